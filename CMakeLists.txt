@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+project(terrainfo VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TERRAINFO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TERRAINFO_WERROR "Treat warnings as errors" ON)
+option(TERRAINFO_BUILD_TESTS "Build the unit tests" ON)
+option(TERRAINFO_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(TERRAINFO_CLANG_TIDY "Run clang-tidy while compiling" OFF)
+
+# Warnings apply to our own targets only (through this interface target), never to system headers.
+add_library(terrainfo_warnings INTERFACE)
+target_compile_options(terrainfo_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+  -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference)
+if(TERRAINFO_WERROR)
+  target_compile_options(terrainfo_warnings INTERFACE -Werror)
+endif()
+
+if(TERRAINFO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TERRAINFO_CLANG_TIDY)
+  set(CMAKE_CXX_CLANG_TIDY clang-tidy)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(GDAL CONFIG QUIET)
+if(NOT GDAL_FOUND)
+  find_package(GDAL REQUIRED)
+endif()
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+# Debian's OpenImageIOConfig.cmake points at OpenCV headers it does not depend on; pkg-config is exact.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(CGAL REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+
+set(TERRAINFO_SAMPLES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/samples")
+
+# Module layering (see docs/architecture.md): core <- terrain, viewsets, channel, texture <- cli.
+add_subdirectory(src/core)
+add_subdirectory(terrain)
+add_subdirectory(viewsets)
+add_subdirectory(src/channel)
+add_subdirectory(texture)
+add_subdirectory(src/cli)
+
+if(TERRAINFO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,46 @@
+#include "core/output_dir.h"
+
+#include <unistd.h>
+
+#include <system_error>
+
+#include "core/error.h"
+
+namespace terrainfo {
+
+namespace fs = std::filesystem;
+
+OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
+  std::error_code ec;
+  if (fs::exists(destination_, ec) && !fs::is_directory(destination_, ec)) {
+    ThrowInput(destination_.string(), "output path exists and is not a folder");
+  }
+  fs::path parent = fs::absolute(destination_, ec).parent_path();
+  staging_ = parent / ("." + destination_.filename().string() + ".partial-" +
+                       std::to_string(::getpid()));
+  fs::create_directories(staging_, ec);
+  if (ec) throw IoError(staging_.string() + ": cannot create output folder: " + ec.message());
+}
+
+OutputDir::~OutputDir() {
+  std::error_code ec;
+  fs::remove_all(staging_, ec);  // nothing half-written survives a failed run
+}
+
+fs::path OutputDir::File(const std::string& name) const { return staging_ / name; }
+
+void OutputDir::Commit() {
+  std::error_code ec;
+  fs::create_directories(destination_, ec);
+  if (ec) throw IoError(destination_.string() + ": cannot create output folder: " + ec.message());
+  for (const auto& entry : fs::directory_iterator(staging_)) {
+    fs::rename(entry.path(), destination_ / entry.path().filename(), ec);
+    if (ec) {
+      throw IoError((destination_ / entry.path().filename()).string() +
+                    ": cannot move output into place: " + ec.message());
+    }
+  }
+  committed_ = true;
+}
+
+}  // namespace terrainfo

@@ -1,0 +1,60 @@
+#include "core/text.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "core/mesh.h"
+
+namespace terrainfo {
+
+void AppendDouble(std::string& out, double value) {
+  if (std::isnan(value)) {
+    out += "nan";
+    return;
+  }
+  char buf[40];
+  auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, 17);
+  out.append(buf, res.ptr);
+}
+
+std::string FormatDouble(double value) {
+  std::string s;
+  AppendDouble(s, value);
+  return s;
+}
+
+std::optional<double> ParseDouble(std::string_view text) {
+  double v = 0;
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  auto res = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (res.ec != std::errc() || res.ptr != text.data() + text.size() || text.empty()) {
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<long long> ParseInt(std::string_view text) {
+  long long v = 0;
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  auto res = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (res.ec != std::errc() || res.ptr != text.data() + text.size() || text.empty()) {
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::string Frame::Describe() const {
+  std::string s;
+  if (local_enu) {
+    s = "local east-north-up frame (metres) tangent to WGS84 at lat " + FormatDouble(enu_lat0_deg) +
+        " lon " + FormatDouble(enu_lon0_deg) + " h " + FormatDouble(enu_h0_m) +
+        "; input CRS " + (crs_name.empty() ? "geographic" : crs_name);
+  } else {
+    s = "CRS " + (crs_name.empty() ? std::string("unknown") : crs_name);
+  }
+  s += "; origin " + FormatDouble(origin.x) + " " + FormatDouble(origin.y) + " " +
+       FormatDouble(origin.z);
+  return s;
+}
+
+}  // namespace terrainfo

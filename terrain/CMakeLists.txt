@@ -1,0 +1,8 @@
+add_library(terrainfo_terrain
+  dem.cpp
+  export.cpp)
+target_include_directories(terrainfo_terrain PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(terrainfo_terrain
+  PUBLIC terrainfo_core
+  PRIVATE GDAL::GDAL ${GeographicLib_LIBRARIES} terrainfo_warnings)
+target_include_directories(terrainfo_terrain PRIVATE ${GeographicLib_INCLUDE_DIRS})

@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+
+configure_file(test_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/test_config.h @ONLY)
+
+# terrainfo_test(NAME source... LIBS lib...): one GoogleTest executable registered with CTest.
+function(terrainfo_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main terrainfo_warnings)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "TERRAINFO_CLI=$<TARGET_FILE:terrainfo>")
+endfunction()
+
+add_library(terrainfo_testutil STATIC test_util.cpp)
+target_include_directories(terrainfo_testutil PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(terrainfo_testutil PUBLIC terrainfo_core GTest::gtest PRIVATE GDAL::GDAL terrainfo_warnings)
+
+terrainfo_test(core_test core/camera_test.cpp core/text_test.cpp core/output_dir_test.cpp
+  LIBS terrainfo_core terrainfo_testutil)
+terrainfo_test(terrain_test terrain/dem_test.cpp terrain/export_test.cpp
+  LIBS terrainfo_terrain terrainfo_testutil GDAL::GDAL)
+terrainfo_test(viewsets_test viewsets/viewsets_test.cpp
+  LIBS terrainfo_viewsets terrainfo_testutil)
+terrainfo_test(texture_test texture/shading_test.cpp
+  LIBS terrainfo_texture terrainfo_testutil PkgConfig::OIIO)
+terrainfo_test(channel_test channel/rasterizer_test.cpp channel/measures_test.cpp channel/channel_test.cpp
+  LIBS terrainfo_channel terrainfo_viewsets terrainfo_terrain terrainfo_testutil)
+terrainfo_test(cli_test cli/cli_test.cpp
+  LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json)
+add_dependencies(cli_test terrainfo)
+
+if(TERRAINFO_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

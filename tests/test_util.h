@@ -1,0 +1,45 @@
+#pragma once
+// Shared fixtures for the tests: temporary folders, small rasters written with GDAL, meshes.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace terrainfo::test {
+
+// A fresh, empty temporary folder removed when the object dies.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::string File(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Writes a single-band Float32 raster with GDAL (driver "GTiff", "AAIGrid", ...). `values` is
+// row-major, width×height. epsg = 0 writes no CRS. nodata is set when has_nodata.
+void WriteRaster(const std::string& path, int width, int height, const std::vector<float>& values,
+                 const std::array<double, 6>& geotransform, int epsg, bool has_nodata = false,
+                 double nodata = -9999.0, const std::string& driver = "GTiff");
+
+// A synthetic terrain mesh: a width×height grid of unit cells (cell_m metres) with heights from a
+// smooth multi-frequency function (hills and valleys that occlude one another), two triangles per
+// cell, counter-clockwise from above.
+Mesh SyntheticTerrain(int width, int height, double cell_m = 1.0, double relief_m = 0.3);
+
+// Names of all files (recursively) under a folder, sorted; used to assert "nothing written".
+std::vector<std::string> ListFiles(const std::filesystem::path& dir);
+
+// Runs the CLI (path from $TERRAINFO_CLI) with arguments; returns exit code, captures stderr.
+struct CliResult {
+  int exit_code = -1;
+  std::string stderr_text;
+  std::string stdout_text;
+};
+CliResult RunCli(const std::vector<std::string>& args);
+
+}  // namespace terrainfo::test
