@@ -18,7 +18,9 @@ option(TERRAINFO_CLANG_TIDY "Run clang-tidy while compiling" OFF)
 # Warnings apply to our own targets only (through this interface target), never to system headers.
 add_library(terrainfo_warnings INTERFACE)
 target_compile_options(terrainfo_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
-  -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference)
+  -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference
+  # GCC 12 reports false positives of these inside libstdc++ string code at -O2 (GCC bug 105329).
+  -Wno-restrict -Wno-stringop-overflow -Wno-array-bounds)
 if(TERRAINFO_WERROR)
   target_compile_options(terrainfo_warnings INTERFACE -Werror)
 endif()

@@ -1,1 +1,190 @@
-// (to be written)
+#include "channel/channel.h"
+
+#include <atomic>
+#include <cmath>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "core/error.h"
+#include "core/progress.h"
+
+namespace terrainfo {
+
+namespace {
+
+int ResolveThreads(int requested) {
+  if (requested > 0) return requested;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Shared state of ForEachViewOrdered: rows rendered out of order wait in `pending` until every
+// earlier row has been consumed.
+struct OrderedQueue {
+  std::mutex mutex;
+  std::condition_variable cv;
+  size_t next = 0, turn = 0, max_ahead = 0;
+  bool draining = false, stop = false;
+  std::map<size_t, std::unique_ptr<ViewHits>> pending;
+  std::vector<std::unique_ptr<ViewHits>> pool;
+  std::exception_ptr error;
+};
+
+void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
+                   const VisibilityEngine& engine,
+                   const std::function<void(size_t, const ViewHits&)>& consume) {
+  try {
+    std::unique_ptr<EngineWorker> worker = engine.NewWorker();
+    for (;;) {
+      std::unique_ptr<ViewHits> row;
+      size_t v;
+      {
+        std::unique_lock<std::mutex> lock(q.mutex);
+        q.cv.wait(lock, [&] { return q.stop || q.next < q.turn + q.max_ahead; });
+        if (q.stop || q.next >= cameras.size()) return;
+        v = q.next++;
+        if (!q.pool.empty()) {
+          row = std::move(q.pool.back());
+          q.pool.pop_back();
+        } else {
+          row = std::make_unique<ViewHits>();
+        }
+      }
+      worker->Render(cameras[v], *row);
+      std::unique_lock<std::mutex> lock(q.mutex);
+      q.pending.emplace(v, std::move(row));
+      if (q.draining) continue;
+      q.draining = true;
+      for (auto it = q.pending.find(q.turn); it != q.pending.end() && !q.stop;
+           it = q.pending.find(q.turn)) {
+        std::unique_ptr<ViewHits> ready = std::move(it->second);
+        q.pending.erase(it);
+        lock.unlock();
+        consume(q.turn, *ready);  // only the draining thread touches turn's row
+        lock.lock();
+        q.pool.push_back(std::move(ready));
+        ++q.turn;
+        q.cv.notify_all();
+      }
+      q.draining = false;
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(q.mutex);
+    if (!q.error) q.error = std::current_exception();
+    q.stop = true;
+    q.draining = false;
+    q.cv.notify_all();
+  }
+}
+
+// Parallel loop over views whose results need no ordering (pass 2).
+void ForEachViewParallel(const std::vector<size_t>& views, const std::vector<Camera>& cameras,
+                         const VisibilityEngine& engine, int threads,
+                         const std::function<void(size_t, const ViewHits&)>& body) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto run = [&] {
+    try {
+      std::unique_ptr<EngineWorker> worker = engine.NewWorker();
+      ViewHits hits;
+      for (size_t k = next++; k < views.size(); k = next++) {
+        worker->Render(cameras[views[k]], hits);
+        body(views[k], hits);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = views.size();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
+  run();
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+void ChannelOptions::Check() const {
+  if (threads < 0 || threads > 1024) {
+    throw InputError("--threads " + std::to_string(threads) + ": expected 0 (all) to 1024");
+  }
+  if (!std::isfinite(alpha) || alpha <= 0 || alpha == 1) {
+    throw InputError("--alpha " + std::to_string(alpha) +
+                     ": expected a Tsallis entropic index > 0 and different from 1");
+  }
+}
+
+void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
+                        int threads, const std::function<void(size_t, const ViewHits&)>& consume) {
+  OrderedQueue q;
+  q.max_ahead = 2 * static_cast<size_t>(threads) + 1;
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) {
+    pool.emplace_back([&] { OrderedWorker(q, cameras, engine, consume); });
+  }
+  OrderedWorker(q, cameras, engine, consume);
+  for (auto& th : pool) th.join();
+  if (q.error) std::rethrow_exception(q.error);
+}
+
+ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_triangles,
+                             const VisibilityEngine& engine, const ChannelOptions& options) {
+  options.Check();
+  ChannelResult result;
+  result.threads = ResolveThreads(options.threads);
+
+  auto t0 = std::chrono::steady_clock::now();
+  PolygonalAccumulator accumulator(num_triangles, options.alpha);
+  {
+    Progress progress("channel pass 1/2", cameras.size(), options.quiet);
+    ForEachViewOrdered(cameras, engine, result.threads, [&](size_t, const ViewHits& hits) {
+      accumulator.AddView(hits);
+      progress.Add();
+    });
+  }
+  result.polygonal = accumulator.Finish();
+  result.seconds_pass1 = SecondsSince(t0);
+  const PolygonalMeasures& m = result.polygonal;
+  result.pixels_per_visible_triangle =
+      m.nonzeros > 0 ? m.total_area / static_cast<double>(m.nonzeros) : 0.0;
+
+  t0 = std::chrono::steady_clock::now();
+  ViewpointEvaluator evaluator(m);
+  std::vector<ViewpointEvaluator::Row> rows(cameras.size());
+  std::vector<size_t> used;
+  for (size_t v = 0; v < cameras.size(); ++v) {
+    if (m.views[v].total > 0) used.push_back(v);
+  }
+  {
+    Progress progress("channel pass 2/2", used.size(), options.quiet);
+    ForEachViewParallel(used, cameras, engine, result.threads,
+                        [&](size_t v, const ViewHits& hits) {
+                          // Pass 2 must see exactly pass 1's row: engines are deterministic.
+                          if (hits.total != m.views[v].total) {
+                            throw Error(std::string("engine ") + engine.Name() +
+                                        " rendered view " + cameras[v].name +
+                                        " differently in pass 2");
+                          }
+                          rows[v] = evaluator.Evaluate(hits);
+                          progress.Add();
+                        });
+  }
+  result.viewpoints = evaluator.Assemble(rows);
+  result.seconds_pass2 = SecondsSince(t0);
+  return result;
+}
+
+}  // namespace terrainfo

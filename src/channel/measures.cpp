@@ -1,1 +1,196 @@
-// (to be written)
+#include "channel/measures.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+
+namespace terrainfo {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kTable = 4096;
+
+// log2 of the small integer pixel counts that dominate pixel mode, computed once.
+const std::array<double, kTable>& Log2Table() {
+  static const std::array<double, kTable> table = [] {
+    std::array<double, kTable> t{};
+    t[0] = -INFINITY;
+    for (int k = 1; k < kTable; ++k) t[k] = std::log2(static_cast<double>(k));
+    return t;
+  }();
+  return table;
+}
+
+inline bool SmallInteger(double a) { return a < kTable && a == std::floor(a); }
+
+inline double Log2Area(double a) {
+  return SmallInteger(a) ? Log2Table()[static_cast<int>(a)] : std::log2(a);
+}
+
+double Log2(double x) { return std::log2(x); }
+
+}  // namespace
+
+PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
+    : sums_(num_triangles, Sums{0, 0, 0, 0, 0, 0}), pow_table_(kTable, 0.0), alpha_(alpha) {
+  if (!std::isfinite(alpha) || alpha <= 0 || alpha == 1) {
+    throw InputError("--alpha " + std::to_string(alpha) +
+                     ": expected a Tsallis entropic index > 0 and different from 1");
+  }
+  for (int k = 1; k < kTable; ++k) pow_table_[k] = std::pow(static_cast<double>(k), alpha);
+}
+
+void PolygonalAccumulator::AddView(const ViewHits& hits) {
+  ViewStats stats;
+  stats.total = hits.total;
+  stats.hits = hits.size();
+  if (hits.total > 0) {
+    // H(Z|v) = log a_t − (Σ a log a)/a_t, known as soon as the view is rendered.
+    double sum_alog = 0;
+    for (size_t k = 0; k < hits.size(); ++k) sum_alog += hits.areas[k] * Log2Area(hits.areas[k]);
+    const double log_at = Log2(hits.total);
+    stats.entropy_bits = log_at - sum_alog / hits.total;
+    const double at_pow = std::pow(hits.total, 1.0 - alpha_);
+    for (size_t k = 0; k < hits.size(); ++k) {
+      const double a = hits.areas[k];
+      const double lg = Log2Area(a);
+      const double pw = SmallInteger(a) ? pow_table_[static_cast<int>(a)] : std::exp2(alpha_ * lg);
+      Sums& s = sums_[hits.ids[k]];
+      s.s += a;
+      s.l += a * lg;
+      s.p += a * log_at;
+      s.q += a * stats.entropy_bits;
+      s.r += pw * at_pow;
+      s.u += pw;
+    }
+  }
+  views_.push_back(stats);
+}
+
+PolygonalMeasures PolygonalAccumulator::Finish() {
+  PolygonalMeasures m;
+  m.alpha = alpha_;
+  m.views = std::move(views_);
+  const double alpha = alpha_;
+  double total = 0, sum_p_hzv = 0;
+  for (const ViewStats& v : m.views) total += v.total;
+  m.total_area = total;
+  double hv = 0, sum_pv_alpha = 0;
+  for (const ViewStats& v : m.views) {
+    if (v.total <= 0) continue;
+    const double pv = v.total / total;
+    hv -= pv * Log2(pv);
+    sum_p_hzv += pv * v.entropy_bits;
+    sum_pv_alpha += std::pow(pv, alpha);
+    ++m.used_views;
+    m.nonzeros += v.hits;
+  }
+  m.entropy_views_bits = hv;
+  m.tsallis_entropy_views = (1.0 - sum_pv_alpha) / (alpha - 1.0);
+
+  const size_t n = sums_.size();
+  m.p.assign(n, kNaN);
+  m.seen.assign(n, 0);
+  double hz = 0, sum_pz_alpha = 0;
+  for (size_t z = 0; z < n; ++z) {
+    if (sums_[z].s <= 0) continue;
+    const double pz = sums_[z].s / total;
+    m.p[z] = pz;
+    m.seen[z] = 1;
+    ++m.seen_triangles;
+    hz -= pz * Log2(pz);
+    sum_pz_alpha += std::pow(pz, alpha);
+  }
+  m.entropy_triangles_bits = hz;
+  m.mutual_information_bits = hz - sum_p_hzv;
+
+  m.i1.assign(n, kNaN);
+  m.i2.assign(n, kNaN);
+  m.i3.assign(n, kNaN);
+  m.i1_tsallis.assign(n, kNaN);
+  m.i2_tsallis.assign(n, kNaN);
+  const double log_a = Log2(total);
+  const double a_pow = std::pow(total, alpha - 1.0);
+  const double i2a_base = m.tsallis_entropy_views / sum_pz_alpha;
+  for (size_t z = 0; z < n; ++z) {
+    const Sums& s = sums_[z];
+    if (s.s <= 0) continue;
+    const double log_s = Log2(s.s);
+    const double s_pow = std::pow(s.s, -alpha);
+    m.i1[z] = (s.l - s.p) / s.s - log_s + log_a;
+    m.i2[z] = hv - log_s + s.l / s.s;
+    m.i3[z] = hz - s.q / s.s;
+    m.i1_tsallis[z] = (1.0 - s_pow * a_pow * s.r) / (1.0 - alpha);
+    m.i2_tsallis[z] = i2a_base - (1.0 - s_pow * s.u) / (alpha - 1.0);
+    m.tsallis_mutual_information += m.p[z] * m.i1_tsallis[z];
+    m.tsallis_mutual_entropy += std::pow(m.p[z], alpha) * m.i2_tsallis[z];
+  }
+  sums_.clear();
+  sums_.shrink_to_fit();
+  return m;
+}
+
+ViewpointEvaluator::ViewpointEvaluator(const PolygonalMeasures& m) : m_(m) {
+  log2_p_.assign(m.p.size(), kNaN);
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  const std::vector<double>* fields[3] = {&m.i1, &m.i2, &m.i3};
+  for (size_t z = 0; z < m.p.size(); ++z) {
+    if (!m.seen[z]) continue;
+    log2_p_[z] = Log2(m.p[z]);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], (*fields[k])[z]);
+      hi[k] = std::max(hi[k], (*fields[k])[z]);
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    lo_[k] = std::isfinite(lo[k]) ? lo[k] : 0.0;
+    // A constant field scales to 0 (SPEC.md §6).
+    inv_range_[k] = hi[k] > lo[k] ? 1.0 / (hi[k] - lo[k]) : 0.0;
+  }
+}
+
+ViewpointEvaluator::Row ViewpointEvaluator::Evaluate(const ViewHits& hits) const {
+  Row row{0, 0, 0, 0, 0};
+  if (hits.total <= 0) return row;
+  const double log_at = Log2(hits.total);
+  const double total_area = m_.total_area;
+  for (size_t k = 0; k < hits.size(); ++k) {
+    const uint32_t z = hits.ids[k];
+    const double a = hits.areas[k];
+    const double pzv = a / hits.total;                // p(z|v)
+    const double pvz = a / (m_.p[z] * total_area);    // p(v|z) = a / S_z
+    row.vmi += pzv * (Log2Area(a) - log_at - log2_p_[z]);
+    row.i3 += pzv * m_.i2[z];
+    row.vq1 += pvz * (m_.i1[z] - lo_[0]) * inv_range_[0];
+    row.vq2 += pvz * (m_.i2[z] - lo_[1]) * inv_range_[1];
+    row.vq3 += pvz * (1.0 - (m_.i3[z] - lo_[2]) * inv_range_[2]);
+  }
+  return row;
+}
+
+ViewpointMeasures ViewpointEvaluator::Assemble(const std::vector<Row>& rows) const {
+  ViewpointMeasures out;
+  const size_t nv = m_.views.size();
+  for (auto* f : {&out.p, &out.vmi, &out.i2, &out.i3, &out.vq1, &out.vq2, &out.vq3}) {
+    f->assign(nv, kNaN);
+  }
+  for (size_t v = 0; v < nv; ++v) {
+    const ViewStats& s = m_.views[v];
+    if (s.total <= 0) continue;
+    out.p[v] = s.total / m_.total_area;
+    out.i2[v] = m_.entropy_triangles_bits - s.entropy_bits;
+    out.vmi[v] = rows[v].vmi;
+    out.i3[v] = rows[v].i3;
+    out.vq1[v] = rows[v].vq1;
+    out.vq2[v] = rows[v].vq2;
+    out.vq3[v] = rows[v].vq3;
+  }
+  return out;
+}
+
+}  // namespace terrainfo

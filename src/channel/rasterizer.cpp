@@ -1,1 +1,289 @@
-// (to be written)
+#include "channel/rasterizer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace terrainfo {
+
+namespace {
+
+constexpr int kSubBits = 8;                      // fixed point: 1/256 pixel
+constexpr int64_t kSub = int64_t{1} << kSubBits;
+constexpr double kGuardPx = double(1 << 21);     // keeps every edge product below 2^62
+constexpr uint32_t kBehind = 1, kOutside = 2;
+
+// Smallest pixel index whose centre (i·256 + 128) is >= v, and largest whose centre is <= v.
+inline int64_t FirstCentreAtOrAfter(int64_t v) {
+  const int64_t n = v - kSub / 2;
+  return n >= 0 ? (n + kSub - 1) >> kSubBits : -((-n) >> kSubBits);
+}
+inline int64_t LastCentreAtOrBefore(int64_t v) {
+  const int64_t n = v - kSub / 2;
+  return n >= 0 ? n >> kSubBits : -((-n + kSub - 1) >> kSubBits);
+}
+
+// A triangle ready to rasterize: positions in 1/256-pixel units (int64 exact, or double for the
+// guard-band fallback) and 1/z per vertex.
+template <typename T>
+struct ScreenTri {
+  T x[3], y[3];
+  double iz[3];
+};
+
+// Tie rule for a pixel centre exactly on edge a→b: antisymmetric in the edge direction, so the two
+// triangles sharing an edge (which traverse it in opposite directions) never both take the pixel.
+template <typename T>
+inline bool OwnsTies(T dx, T dy) {
+  return dy > 0 || (dy == 0 && dx < 0);
+}
+
+// Rasterizes one triangle with edge functions E_ab(p) = dx·(py − ay) − dy·(px − ax).
+// Returns without drawing when culled or degenerate.
+template <typename T>
+void DrawTri(ScreenTri<T> t, uint32_t id, CullMode cull, ItemBuffer& buf) {
+  T area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
+  if (area == 0) return;
+  // With x right and y down, a triangle whose counter-clockwise side faces the camera has
+  // negative area here.
+  if (area > 0 && cull == CullMode::kBack) return;
+  if (area < 0) {
+    std::swap(t.x[1], t.x[2]);
+    std::swap(t.y[1], t.y[2]);
+    std::swap(t.iz[1], t.iz[2]);
+    area = -area;
+  }
+  const T minx = std::min({t.x[0], t.x[1], t.x[2]}), maxx = std::max({t.x[0], t.x[1], t.x[2]});
+  const T miny = std::min({t.y[0], t.y[1], t.y[2]}), maxy = std::max({t.y[0], t.y[1], t.y[2]});
+  int64_t i0, i1, j0, j1;
+  if constexpr (std::is_integral_v<T>) {
+    i0 = FirstCentreAtOrAfter(minx), i1 = LastCentreAtOrBefore(maxx);
+    j0 = FirstCentreAtOrAfter(miny), j1 = LastCentreAtOrBefore(maxy);
+  } else {
+    // Clamp in double before converting: fallback coordinates may be far beyond int64 pixels.
+    const auto first = [](double v, int n) {
+      return static_cast<int64_t>(std::clamp(std::ceil((v - 0.5 * kSub) / kSub), -1.0, double(n)));
+    };
+    const auto last = [](double v, int n) {
+      return static_cast<int64_t>(std::clamp(std::floor((v - 0.5 * kSub) / kSub), -1.0, double(n)));
+    };
+    i0 = first(minx, buf.width), i1 = last(maxx, buf.width);
+    j0 = first(miny, buf.height), j1 = last(maxy, buf.height);
+  }
+  i0 = std::max<int64_t>(i0, 0), j0 = std::max<int64_t>(j0, 0);
+  i1 = std::min<int64_t>(i1, buf.width - 1), j1 = std::min<int64_t>(j1, buf.height - 1);
+  if (i0 > i1 || j0 > j1) return;
+
+  // Edge k is opposite vertex k: e0 = E_12, e1 = E_20, e2 = E_01.
+  const int a[3] = {1, 2, 0}, b[3] = {2, 0, 1};
+  T dx[3], dy[3], e_row[3];
+  bool owns[3];
+  const T px0 = static_cast<T>(i0 * kSub + kSub / 2), py0 = static_cast<T>(j0 * kSub + kSub / 2);
+  for (int k = 0; k < 3; ++k) {
+    dx[k] = t.x[b[k]] - t.x[a[k]];
+    dy[k] = t.y[b[k]] - t.y[a[k]];
+    owns[k] = OwnsTies(dx[k], dy[k]);
+    e_row[k] = dx[k] * (py0 - t.y[a[k]]) - dy[k] * (px0 - t.x[a[k]]);
+  }
+  const double inv_area = 1.0 / static_cast<double>(area);
+  for (int64_t j = j0; j <= j1; ++j) {
+    T e[3] = {e_row[0], e_row[1], e_row[2]};
+    uint32_t* items = buf.items.data() + j * buf.width;
+    float* depth = buf.inv_depth.data() + j * buf.width;
+    for (int64_t i = i0; i <= i1; ++i) {
+      const bool inside = (e[0] > 0 || (e[0] == 0 && owns[0])) &&
+                          (e[1] > 0 || (e[1] == 0 && owns[1])) &&
+                          (e[2] > 0 || (e[2] == 0 && owns[2]));
+      if (inside) {
+        const float iz = static_cast<float>(
+            (static_cast<double>(e[0]) * t.iz[0] + static_cast<double>(e[1]) * t.iz[1] +
+             static_cast<double>(e[2]) * t.iz[2]) * inv_area);
+        if (iz > depth[i] || (iz == depth[i] && id < items[i])) {
+          depth[i] = iz;
+          items[i] = id;
+        }
+      }
+      for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kSub;
+    }
+    for (int k = 0; k < 3; ++k) e_row[k] += dx[k] * kSub;
+  }
+}
+
+}  // namespace
+
+CullMode ParseCullMode(const std::string& text) {
+  if (text == "back") return CullMode::kBack;
+  if (text == "none") return CullMode::kNone;
+  throw InputError("--cull " + text + ": expected 'back' or 'none'");
+}
+
+const char* CullModeName(CullMode mode) { return mode == CullMode::kBack ? "back" : "none"; }
+
+void RasterOptions::Check() const {
+  if (!(near_m > 0) || !std::isfinite(near_m)) {
+    throw InputError("--near " + std::to_string(near_m) + ": expected a positive distance in metres");
+  }
+}
+
+Rasterizer::Rasterizer(const Mesh& mesh, const RasterOptions& options)
+    : mesh_(mesh), options_(options) {
+  options_.Check();
+}
+
+void Rasterizer::Project(const Camera& cam) {
+  projected_.resize(mesh_.vertices.size());
+  const auto& r = cam.cam_from_world;
+  const double near = options_.near_m;
+  for (size_t k = 0; k < mesh_.vertices.size(); ++k) {
+    const Vec3f& v = mesh_.vertices[k];
+    const double dx = v.x - cam.center.x, dy = v.y - cam.center.y, dz = v.z - cam.center.z;
+    const double x = r[0] * dx + r[1] * dy + r[2] * dz;
+    const double y = r[3] * dx + r[4] * dy + r[5] * dz;
+    const double z = r[6] * dx + r[7] * dy + r[8] * dz;
+    Projected& p = projected_[k];
+    if (!(z >= near)) {
+      p = {0, 0, 0.0f, kBehind};
+      continue;
+    }
+    const double iz = 1.0 / z;
+    const double sx = cam.fx * x * iz + cam.cx, sy = cam.fy * y * iz + cam.cy;
+    if (!(std::fabs(sx) < kGuardPx && std::fabs(sy) < kGuardPx)) {
+      p = {0, 0, static_cast<float>(iz), kOutside};
+      continue;
+    }
+    p = {static_cast<int32_t>(std::lround(sx * kSub)), static_cast<int32_t>(std::lround(sy * kSub)),
+         static_cast<float>(iz), 0};
+  }
+}
+
+void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
+  buf.width = cam.width;
+  buf.height = cam.height;
+  const size_t n = static_cast<size_t>(cam.width) * cam.height;
+  buf.items.assign(n, ItemBuffer::kEmpty);
+  buf.inv_depth.assign(n, 0.0f);
+  Project(cam);
+  const int64_t w_fixed = int64_t{buf.width} * kSub, h_fixed = int64_t{buf.height} * kSub;
+  const auto& tris = mesh_.triangles;
+  for (uint32_t t = 0; t < tris.size(); ++t) {
+    const Projected& p0 = projected_[tris[t][0]];
+    const Projected& p1 = projected_[tris[t][1]];
+    const Projected& p2 = projected_[tris[t][2]];
+    const uint32_t any = p0.flags | p1.flags | p2.flags;
+    if (any != 0) {
+      if ((p0.flags & p1.flags & p2.flags & kBehind) == 0) DrawClipped(cam, t, buf);
+      continue;
+    }
+    // Quick reject of triangles entirely off screen before any further set-up.
+    if (std::max({p0.x, p1.x, p2.x}) < 0 || std::min({p0.x, p1.x, p2.x}) > w_fixed ||
+        std::max({p0.y, p1.y, p2.y}) < 0 || std::min({p0.y, p1.y, p2.y}) > h_fixed) {
+      continue;
+    }
+    ScreenTri<int64_t> st{{p0.x, p1.x, p2.x}, {p0.y, p1.y, p2.y}, {p0.inv_z, p1.inv_z, p2.inv_z}};
+    DrawTri(st, t, options_.cull, buf);
+  }
+}
+
+// Slow path for triangles that cross the near plane or leave the guard band: clip against the
+// near plane in camera space, then draw the fan in fixed point when it fits the guard band and in
+// double precision otherwise.
+void Rasterizer::DrawClipped(const Camera& cam, uint32_t tri, ItemBuffer& buf) const {
+  std::array<Vec3d, 3> in;
+  for (int k = 0; k < 3; ++k) in[k] = cam.ToCamera(mesh_.vertices[mesh_.triangles[tri][k]].ToDouble());
+  const double near = options_.near_m;
+  std::array<Vec3d, 4> poly;
+  int n = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3d& a = in[k];
+    const Vec3d& b = in[(k + 1) % 3];
+    const bool a_in = a.z >= near, b_in = b.z >= near;
+    if (a_in) poly[n++] = a;
+    if (a_in != b_in) {
+      const double s = (near - a.z) / (b.z - a.z);
+      poly[n++] = a + (b - a) * s;
+      poly[n - 1].z = near;
+    }
+  }
+  if (n < 3) return;
+  double sx[4], sy[4], iz[4];
+  bool fits = true;
+  for (int k = 0; k < n; ++k) {
+    iz[k] = 1.0 / poly[k].z;
+    sx[k] = cam.fx * poly[k].x * iz[k] + cam.cx;
+    sy[k] = cam.fy * poly[k].y * iz[k] + cam.cy;
+    fits = fits && std::fabs(sx[k]) < kGuardPx && std::fabs(sy[k]) < kGuardPx;
+  }
+  for (int k = 1; k + 1 < n; ++k) {
+    const int v[3] = {0, k, k + 1};
+    if (fits) {
+      ScreenTri<int64_t> st;
+      for (int q = 0; q < 3; ++q) {
+        st.x[q] = std::lround(sx[v[q]] * kSub);
+        st.y[q] = std::lround(sy[v[q]] * kSub);
+        st.iz[q] = iz[v[q]];
+      }
+      DrawTri(st, tri, options_.cull, buf);
+    } else {
+      ScreenTri<double> st;
+      for (int q = 0; q < 3; ++q) {
+        st.x[q] = sx[v[q]] * kSub;
+        st.y[q] = sy[v[q]] * kSub;
+        st.iz[q] = iz[v[q]];
+      }
+      DrawTri(st, tri, options_.cull, buf);
+    }
+  }
+}
+
+}  // namespace terrainfo
+
+namespace terrainfo {
+
+namespace {
+
+class RasterWorker : public EngineWorker {
+ public:
+  RasterWorker(const Mesh& mesh, const RasterOptions& options)
+      : rasterizer_(mesh, options), counts_(mesh.triangles.size(), 0) {}
+  void Render(const Camera& camera, ViewHits& hits) override {
+    rasterizer_.Render(camera, buffer_);
+    CountItems(buffer_, counts_, hits);
+  }
+
+ private:
+  Rasterizer rasterizer_;
+  ItemBuffer buffer_;
+  std::vector<uint32_t> counts_;
+};
+
+}  // namespace
+
+void CountItems(const ItemBuffer& buffer, std::vector<uint32_t>& counts, ViewHits& hits) {
+  hits.Clear();
+  for (uint32_t id : buffer.items) {
+    if (id == ItemBuffer::kEmpty) continue;
+    if (counts[id]++ == 0) hits.ids.push_back(id);
+  }
+  hits.areas.resize(hits.ids.size());
+  double total = 0;
+  for (size_t k = 0; k < hits.ids.size(); ++k) {
+    const uint32_t c = counts[hits.ids[k]];
+    counts[hits.ids[k]] = 0;
+    hits.areas[k] = c;
+    total += c;
+  }
+  hits.total = total;
+}
+
+RasterEngine::RasterEngine(const Mesh& mesh, const RasterOptions& options)
+    : mesh_(mesh), options_(options) {
+  options_.Check();
+}
+
+std::unique_ptr<EngineWorker> RasterEngine::NewWorker() const {
+  return std::make_unique<RasterWorker>(mesh_, options_);
+}
+
+}  // namespace terrainfo

@@ -1,0 +1,42 @@
+#pragma once
+// The visibility channel between a view set and a mesh, and all its measures (SPEC.md §3–5).
+//
+// Pass 1 renders every view and streams its row into the per-triangle accumulators, in view
+// order (rows are rendered in parallel, consumed in order), so the result is bitwise identical for
+// any thread count. Pass 2 re-renders the views that saw anything to evaluate the viewpoint
+// measures; we re-render rather than store the channel, keeping memory O(|Z|) (a compact sparse
+// store for best-view selection is a separate feature).
+#include <functional>
+#include <vector>
+
+#include "channel/engine.h"
+#include "channel/measures.h"
+#include "core/camera.h"
+
+namespace terrainfo {
+
+struct ChannelOptions {
+  int threads = 0;      // worker threads; 0 = all hardware threads
+  double alpha = 0.6;   // Tsallis entropic index (> 0, ≠ 1)
+  bool quiet = false;   // no progress on stderr
+  void Check() const;   // throws InputError naming --threads or --alpha
+};
+
+struct ChannelResult {
+  PolygonalMeasures polygonal;
+  ViewpointMeasures viewpoints;
+  double seconds_pass1 = 0, seconds_pass2 = 0;
+  double pixels_per_visible_triangle = 0;  // A / nonzeros: mean a_z(v) over (v, z) with a_z(v) > 0
+  int threads = 1;                         // threads actually used
+};
+
+ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_triangles,
+                             const VisibilityEngine& engine, const ChannelOptions& options);
+
+// Renders views [0, n) on `threads` workers and calls consume(v, hits) for v = 0, 1, 2, ... in
+// order, one call at a time. At most a few rows per thread are held at once. Exceptions from
+// workers or consume are rethrown after all workers stopped.
+void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
+                        int threads, const std::function<void(size_t, const ViewHits&)>& consume);
+
+}  // namespace terrainfo

@@ -1,0 +1,42 @@
+#pragma once
+// The visibility-channel engine interface (CONVENTIONS.md: backends injected). An engine turns a
+// camera into the list of triangles it sees and how much of each: a_z(v) of SPEC.md §3.
+// Engines are shared between threads; each thread renders through its own EngineWorker.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/camera.h"
+
+namespace terrainfo {
+
+// One view's row of the channel: the triangles with a_z(v) > 0 and their areas, in a deterministic
+// order (for the rasterizer: order of first appearance in pixel scan order), plus a_t(v).
+struct ViewHits {
+  std::vector<uint32_t> ids;
+  std::vector<double> areas;  // a_z(v), pixels (integer counts in pixel mode)
+  double total = 0;           // a_t(v) = Σ areas
+  void Clear() {
+    ids.clear();
+    areas.clear();
+    total = 0;
+  }
+  size_t size() const { return ids.size(); }
+};
+
+class EngineWorker {
+ public:
+  virtual ~EngineWorker() = default;
+  // Fills `hits` (cleared first) with the channel row of `camera`. Deterministic: the same camera
+  // always gives the same hits, whichever worker or thread renders it.
+  virtual void Render(const Camera& camera, ViewHits& hits) = 0;
+};
+
+class VisibilityEngine {
+ public:
+  virtual ~VisibilityEngine() = default;
+  virtual std::unique_ptr<EngineWorker> NewWorker() const = 0;
+  virtual const char* Name() const = 0;
+};
+
+}  // namespace terrainfo

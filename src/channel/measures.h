@@ -1,0 +1,89 @@
+#pragma once
+// The information measures of the visibility channel (SPEC.md §3–5), computed in one streaming
+// pass over the views with O(|Z|) memory, never a dense views×triangles matrix.
+//
+// Pass 1 (PolygonalAccumulator): every view's row a_z(v) updates six per-triangle sums,
+//   S_z = Σ_v a,  L_z = Σ_v a·log a,  P_z = Σ_v a·log a_t(v),  Q_z = Σ_v a·H(Z|v),
+//   R_z = Σ_v a^α·a_t(v)^(1−α),  U_z = Σ_v a^α,
+// from which Finish() gives I1, I2, I3 (bits) and the Tsallis I1α, I2α (nats) of SPEC.md §4.
+// Pass 2 (ViewpointEvaluator): each view's row again, with the polygonal measures known, gives
+// VMI, I2(v), I3(v) and VQ1–3 (SPEC.md §5).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "channel/engine.h"
+
+namespace terrainfo {
+
+struct ViewStats {
+  double total = 0;         // a_t(v)
+  double entropy_bits = 0;  // H(Z|v)
+  size_t hits = 0;          // triangles with a_z(v) > 0
+};
+
+struct PolygonalMeasures {
+  double alpha = 0.6;  // Tsallis entropic index used
+  // Per triangle; NaN where unseen (S_z = 0).
+  std::vector<double> p;                       // p(z)
+  std::vector<double> i1, i2, i3;              // SPEC.md §4, bits
+  std::vector<double> i1_tsallis, i2_tsallis;  // SPEC.md §4 (thesis eqs. 5.15, 5.17), nats
+  std::vector<uint8_t> seen;                   // 1 when S_z > 0
+  std::vector<ViewStats> views;                // per view, in AddView order (a_t = 0: dropped)
+  double total_area = 0;                 // A
+  double entropy_views_bits = 0;         // H(V)
+  double entropy_triangles_bits = 0;     // H(Z)
+  double mutual_information_bits = 0;    // I(V;Z) = H(Z) − Σ_v p(v) H(Z|v)
+  double tsallis_entropy_views = 0;      // H_α(V), nats
+  double tsallis_mutual_information = 0; // MI_α = Σ_z p(z) I1α(z) (eq. 5.14)
+  double tsallis_mutual_entropy = 0;     // ME_α = Σ_z p(z)^α I2α(z) (eq. 5.16)
+  size_t seen_triangles = 0;
+  size_t used_views = 0;                 // views with a_t(v) > 0
+  size_t nonzeros = 0;                   // Σ_v (triangles seen by v)
+};
+
+class PolygonalAccumulator {
+ public:
+  // alpha: Tsallis entropic index, finite, > 0 and ≠ 1.
+  PolygonalAccumulator(size_t num_triangles, double alpha);
+  // Adds one view's row. Results are bitwise reproducible for a fixed order of views.
+  void AddView(const ViewHits& hits);
+  // Computes the measures and releases the accumulators.
+  PolygonalMeasures Finish();
+
+ private:
+  struct Sums {
+    double s, l, p, q, r, u;
+  };
+  std::vector<Sums> sums_;
+  std::vector<ViewStats> views_;
+  std::vector<double> pow_table_;  // k^α for small integer areas k
+  double alpha_;
+};
+
+struct ViewpointMeasures {
+  // Per view, in the order of PolygonalMeasures::views; NaN for dropped views (a_t = 0).
+  std::vector<double> p;                // p(v)
+  std::vector<double> vmi, i2, i3;      // SPEC.md §5, bits
+  std::vector<double> vq1, vq2, vq3;    // SPEC.md §5
+};
+
+// Pass 2. Holds per-triangle log2 p(z) and the min–max ranges of I1, I2, I3 over seen triangles
+// (I'1, I'2 = scaled I1, I2; I'3 = 1 − scaled I3). Evaluate() is const and thread-safe.
+class ViewpointEvaluator {
+ public:
+  explicit ViewpointEvaluator(const PolygonalMeasures& polygonal);
+  struct Row {
+    double vmi, i3, vq1, vq2, vq3;
+  };
+  Row Evaluate(const ViewHits& hits) const;
+  // Assembles the per-view table; rows[v] must be Evaluate() of view v (ignored for dropped views).
+  ViewpointMeasures Assemble(const std::vector<Row>& rows) const;
+
+ private:
+  const PolygonalMeasures& m_;
+  std::vector<double> log2_p_;
+  double lo_[3], inv_range_[3];
+};
+
+}  // namespace terrainfo

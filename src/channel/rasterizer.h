@@ -1,0 +1,87 @@
+#pragma once
+// Terrainfo's CPU rasterizer: an item buffer (integer triangle id per pixel) with a depth test.
+//
+// Contract (docs/channel.md):
+// - Pixel (i, j) shows the nearest surface along the ray through its centre (i + 0.5, j + 0.5).
+// - Vertices are snapped to 1/256 pixel and coverage is decided with exact integer edge functions
+//   and a tie rule, so two triangles sharing an edge never both cover, nor both miss, a pixel
+//   centre on that edge (watertight). Triangles whose projection leaves a ±2^21-pixel guard band
+//   (only those touching the near plane region) use the same rule in double precision.
+// - Depth: 1/z_camera interpolated in screen space; on exactly equal depth the lower id wins, so
+//   the result never depends on drawing order or threads.
+// - Near plane: geometry closer than near_m along the optical axis is clipped away (polygon
+//   clipping, not triangle rejection).
+// - Culling: kBack skips triangles whose front (counter-clockwise) side faces away from the camera:
+//   they neither count nor occlude. kNone draws both sides.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/mesh.h"
+
+namespace terrainfo {
+
+enum class CullMode { kBack, kNone };
+
+// "back" or "none"; anything else throws InputError naming `--cull`.
+CullMode ParseCullMode(const std::string& text);
+const char* CullModeName(CullMode mode);
+
+struct RasterOptions {
+  CullMode cull = CullMode::kBack;  // face handling (SPEC.md §3)
+  double near_m = 1e-3;             // near-plane distance along the optical axis, metres (> 0)
+  void Check() const;               // throws InputError naming the wrong field
+};
+
+struct ItemBuffer {
+  static constexpr uint32_t kEmpty = 0xFFFFFFFFu;
+  int width = 0, height = 0;
+  std::vector<uint32_t> items;     // row-major triangle ids, kEmpty for background
+  std::vector<float> inv_depth;    // 1 / z_camera of the visible surface; 0 for background
+};
+
+class Rasterizer {
+ public:
+  Rasterizer(const Mesh& mesh, const RasterOptions& options);
+  // Renders the whole mesh as seen by `camera` into `buffer` (resized to the camera's image).
+  void Render(const Camera& camera, ItemBuffer& buffer);
+
+ private:
+  struct Projected {  // a vertex in fixed-point screen space (1/256 pixel units)
+    int32_t x, y;
+    float inv_z;
+    uint32_t flags;   // kBehind: in front of the near plane is false; kOutside: beyond guard band
+  };
+  void Project(const Camera& camera);
+  void DrawClipped(const Camera& camera, uint32_t tri, ItemBuffer& buffer) const;
+
+  const Mesh& mesh_;
+  RasterOptions options_;
+  std::vector<Projected> projected_;
+};
+
+}  // namespace terrainfo
+
+#include "channel/engine.h"
+
+namespace terrainfo {
+
+// The built-in engine: pixel counting on the rasterizer's item buffer (a_z(v) = number of pixels
+// showing z, SPEC.md §3). Each worker keeps its own buffers and an O(|Z|) counter array.
+class RasterEngine : public VisibilityEngine {
+ public:
+  RasterEngine(const Mesh& mesh, const RasterOptions& options);
+  std::unique_ptr<EngineWorker> NewWorker() const override;
+  const char* Name() const override { return "raster"; }
+
+ private:
+  const Mesh& mesh_;
+  RasterOptions options_;
+};
+
+// Counts the pixels of each triangle in an item buffer into `hits` (ids in order of first
+// appearance in row-major scan). `counts` is scratch of size |Z|, all zero on entry and on exit.
+void CountItems(const ItemBuffer& buffer, std::vector<uint32_t>& counts, ViewHits& hits);
+
+}  // namespace terrainfo
