@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Terrainfo set-up for a fresh Debian 12 machine (run as root; no sudo needed there).
+#
+#   bash setup.sh demo   install what is missing, build, run the demo on samples/
+#   bash setup.sh test   install what is missing, build, run the test suite twice:
+#                        a Release build, then an ASan+UBSan build
+#   bash setup.sh deps   only install the Debian packages
+#   bash setup.sh build  install and build (Release, in build/)
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libgdal-dev gdal-bin            # rasters, CRS
+  libgeographiclib-dev            # geodesy, local frames
+  libvtk9-dev                     # mesh I/O (PLY, OBJ, VTP) for VTK/ParaView users
+  libopenimageio-dev openimageio-tools  # images (tools: its CMake config references them)
+  libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev  # bounding sphere, mesh repair
+  libosmesa6-dev                  # offscreen rendering of images
+  libcli11-dev nlohmann-json3-dev # arguments, JSON
+  libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
+)
+JOBS=$(nproc 2>/dev/null || echo 2)
+
+install_deps() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "setup: all ${#PACKAGES[@]} Debian packages present"
+    return
+  fi
+  echo "setup: installing ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {  # build DIR [cmake options...]
+  local dir=$1; shift
+  cmake -S . -B "$dir" "$@"
+  cmake --build "$dir" -j"$JOBS"
+}
+
+run_tests() {  # run_tests DIR
+  ctest --test-dir "$1" --output-on-failure -j"$JOBS"
+}
+
+case "${1:-build}" in
+  deps) install_deps ;;
+  build) install_deps; build build -DCMAKE_BUILD_TYPE=Release ;;
+  demo)
+    install_deps
+    build build -DCMAKE_BUILD_TYPE=Release -DTERRAINFO_BUILD_TESTS=OFF
+    ./build/src/cli/terrainfo demo --out terrainfo-demo
+    ;;
+  test)
+    install_deps
+    build build -DCMAKE_BUILD_TYPE=Release
+    run_tests build
+    echo "setup: test suite under AddressSanitizer + UndefinedBehaviorSanitizer"
+    build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTERRAINFO_SANITIZE=ON \
+      -DTERRAINFO_BUILD_BENCH=OFF
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+      LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" \
+      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 run_tests build-asan
+    ;;
+  *) echo "usage: bash setup.sh [deps|build|demo|test]" >&2; exit 2 ;;
+esac

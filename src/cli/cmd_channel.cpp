@@ -1,0 +1,197 @@
+// terrainfo channel: DEM in, the visibility channel and its information measures out.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "channel/channel.h"
+#include "channel/rasterizer.h"
+#include "cli/commands.h"
+#include "cli/outputs.h"
+#include "core/error.h"
+#include "core/output_dir.h"
+#include "core/progress.h"
+#include "terrain/dem.h"
+#include "terrain/export.h"
+#include "texture/shading.h"
+#include "viewsets/viewsets.h"
+
+namespace terrainfo::cli {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// JSON has no NaN: absent values are null.
+json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json SummaryJson(const ChannelArgs& args, const DemResult& dem, const ViewSet& views,
+                 const ChannelResult& r, const RasterOptions& raster, double seconds_import) {
+  const PolygonalMeasures& m = r.polygonal;
+  const Frame& f = dem.mesh.frame;
+  json j;
+  j["terrainfo_version"] = TERRAINFO_VERSION;
+  j["command"] = "channel";
+  j["input"] = {{"dem", fs::absolute(args.dem).string()},
+                {"width", dem.grid.width},
+                {"height", dem.grid.height},
+                {"valid_cells", dem.valid_cells},
+                {"geographic", dem.geographic},
+                {"crs_name", f.crs_name},
+                {"crs_wkt", f.crs_wkt}};
+  j["frame"] = {{"origin", {f.origin.x, f.origin.y, f.origin.z}},
+                {"local_enu", f.local_enu},
+                {"description", f.Describe()}};
+  if (f.local_enu) {
+    j["frame"]["enu_lat0_deg"] = f.enu_lat0_deg;
+    j["frame"]["enu_lon0_deg"] = f.enu_lon0_deg;
+    j["frame"]["enu_h0_m"] = f.enu_h0_m;
+  }
+  const Vec3d c = views.sphere.center + f.origin;
+  j["view_set"] = {{"spec", views.spec},
+                   {"distance_factor", args.distance_factor},
+                   {"bounding_sphere", {{"center", {c.x, c.y, c.z}}, {"radius", views.sphere.radius}}}};
+  j["engine"] = "raster";
+  j["area_mode"] = "pixels";
+  j["cull"] = CullModeName(raster.cull);
+  j["near_m"] = raster.near_m;
+  j["views_in_set"] = views.cameras.size();
+  j["views"] = m.used_views;
+  j["views_dropped"] = views.cameras.size() - m.used_views;
+  j["triangles"] = m.p.size();
+  j["seen_triangles"] = m.seen_triangles;
+  j["resolution"] = args.resolution_px;
+  j["nonzeros"] = m.nonzeros;
+  j["pixels_per_visible_triangle"] = r.pixels_per_visible_triangle;
+  j["total_area_pixels"] = m.total_area;
+  j["mutual_information_bits"] = Num(m.mutual_information_bits);
+  j["entropy_views_bits"] = Num(m.entropy_views_bits);
+  j["entropy_triangles_bits"] = Num(m.entropy_triangles_bits);
+  j["tsallis_alpha"] = m.alpha;
+  j["tsallis_entropy_views_nats"] = Num(m.tsallis_entropy_views);
+  j["tsallis_mutual_information_nats"] = Num(m.tsallis_mutual_information);
+  j["tsallis_mutual_entropy_nats"] = Num(m.tsallis_mutual_entropy);
+  j["second_pass"] = "re-render";
+  j["threads"] = r.threads;
+  j["seconds_import"] = seconds_import;
+  j["seconds_pass1"] = r.seconds_pass1;
+  j["seconds_pass2"] = r.seconds_pass2;
+  return j;
+}
+
+void WriteDemRasters(OutputDir& out, const DemResult& dem, const PolygonalMeasures& m) {
+  const std::pair<const char*, const std::vector<double>*> fields[] = {
+      {"i1", &m.i1}, {"i2", &m.i2}, {"i3", &m.i3}};
+  for (const auto& [name, values] : fields) {
+    WriteGeoTiff(out.File(std::string(name) + ".tif").string(), dem.grid,
+                 CellValues(dem.grid, *values), -9999.0,
+                 std::string("polygonal information ") + name + " (bits)");
+  }
+  // Display grey of I2, power 4 (SPEC.md §6), averaged per cell; nodata cells are transparent.
+  const std::vector<double> grey = CellValues(dem.grid, GreyShading(m.i2, 4.0));
+  std::vector<uint8_t> valid(grey.size());
+  for (size_t k = 0; k < grey.size(); ++k) valid[k] = dem.grid.first_triangle[k] != DemGrid::kNoCell;
+  WriteGreyPng(out.File("i2_grey.png").string(), dem.grid.width, dem.grid.height, grey, valid);
+}
+
+}  // namespace
+
+int RunChannelJob(const ChannelArgs& args) {
+  const auto t_start = std::chrono::steady_clock::now();
+  // Every input is validated before any output exists.
+  RasterOptions raster;
+  raster.cull = ParseCullMode(args.cull);
+  raster.near_m = args.near_m;
+  raster.Check();
+  ViewSetOptions view_options;
+  view_options.distance_factor = args.distance_factor;
+  view_options.resolution_px = args.resolution_px;
+  view_options.Check();
+  ChannelOptions channel_options;
+  channel_options.threads = args.threads;
+  channel_options.alpha = args.alpha;
+  channel_options.quiet = args.quiet;
+  channel_options.Check();
+  if (args.out.empty()) throw InputError("--out: an output folder is required");
+
+  auto t0 = std::chrono::steady_clock::now();
+  const DemResult dem = ImportDem(args.dem);
+  const double seconds_import = Since(t0);
+  const ViewSet views = MakeViewSet(args.views, dem.mesh, view_options);
+  if (!args.quiet) {
+    std::fprintf(stderr, "terrainfo: %s: %zu triangles (%d×%d cells, %s); %zu views (%s) at %d px\n",
+                 args.dem.c_str(), dem.mesh.NumTriangles(), dem.grid.width, dem.grid.height,
+                 dem.mesh.frame.Describe().c_str(), views.cameras.size(), views.spec.c_str(),
+                 args.resolution_px);
+  }
+  OutputDir out(args.out);
+
+  const RasterEngine engine(dem.mesh, raster);
+  const ChannelResult result =
+      ComputeChannel(views.cameras, dem.mesh.NumTriangles(), engine, channel_options);
+  const PolygonalMeasures& m = result.polygonal;
+  if (m.used_views == 0) {
+    throw InputError(args.dem + ": no view of " + views.spec +
+                     " sees any triangle (check --cull and the view set)");
+  }
+
+  t0 = std::chrono::steady_clock::now();
+  WritePolygonalCsv(out.File("polygonal.csv").string(), m);
+  WriteViewpointsCsv(out.File("viewpoints.csv").string(), views.cameras, dem.mesh.frame,
+                     result.viewpoints);
+  WritePly(out.File("polygonal.ply").string(), dem.mesh,
+           {{"i1", m.i1}, {"i2", m.i2}, {"i3", m.i3}});
+  WriteDemRasters(out, dem, m);
+  json summary = SummaryJson(args, dem, views, result, raster, seconds_import);
+  summary["seconds_write"] = Since(t0);
+  summary["seconds"] = Since(t_start);
+  summary["outputs"] = {"summary.json", "polygonal.csv", "viewpoints.csv", "polygonal.ply",
+                        "i1.tif",       "i2.tif",        "i3.tif",         "i2_grey.png"};
+  WriteTextFile(out.File("summary.json").string(), summary.dump(2) + "\n");
+  out.Commit();
+  if (!args.quiet) {
+    std::fprintf(stderr, "terrainfo: I(V;Z) = %.6f bits, %zu/%zu triangles seen, %.1f s\n",
+                 m.mutual_information_bits, m.seen_triangles, m.p.size(), Since(t_start));
+  }
+  return kExitOk;
+}
+
+void AddChannelOptions(CLI::App& cmd, ChannelArgs& a) {
+  cmd.add_option("--views", a.views,
+                 "View set: sphere:N, hemisphere:N or cap:N:EL0:EL1:AZ0:AZ1 (N = 12, 42, 162, 642, "
+                 "2562, ...)")
+      ->capture_default_str();
+  cmd.add_option("--resolution", a.resolution_px, "Square image side in pixels")->capture_default_str();
+  cmd.add_option("--cull", a.cull, "Face handling: back (back faces neither count nor occlude) or none")
+      ->capture_default_str();
+  cmd.add_option("--alpha", a.alpha, "Tsallis entropic index (> 0, != 1)")->capture_default_str();
+  cmd.add_option("--distance", a.distance_factor,
+                 "Camera distance in bounding-sphere radii (> 1); fov = 2 asin(1/d)")
+      ->capture_default_str();
+  cmd.add_option("--near", a.near_m, "Near-plane distance in metres")->capture_default_str();
+  cmd.add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd.add_flag("--quiet,-q", a.quiet, "No progress on stderr (warnings and errors still print)");
+}
+
+void AddChannelCommand(CLI::App& app, Action& action) {
+  auto args = std::make_shared<ChannelArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "channel",
+      "Compute the visibility channel between a view set and a DEM and write the polygonal\n"
+      "information I1, I2, I3 (and Tsallis variants) per triangle and the viewpoint measures\n"
+      "(VMI, I2, I3, VQ1-3) per view. Outputs in --out: summary.json, polygonal.csv,\n"
+      "viewpoints.csv, polygonal.ply, i1.tif, i2.tif, i3.tif, i2_grey.png (docs/cli.md).");
+  cmd->add_option("--dem", args->dem, "DEM raster (any GDAL format; band 1)")->required();
+  AddChannelOptions(*cmd, *args);
+  cmd->add_option("--out", args->out, "Output folder (created; files written only on success)")
+      ->required();
+  cmd->callback([args, &action] { action = [args] { return RunChannelJob(*args); }; });
+}
+
+}  // namespace terrainfo::cli

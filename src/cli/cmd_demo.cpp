@@ -1,0 +1,61 @@
+// terrainfo demo: the main job on the bundled sample DEM.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+namespace terrainfo::cli {
+
+namespace fs = std::filesystem;
+
+
+namespace {
+
+constexpr const char* kSampleDem = "jacksboro_fault_dem.tif";
+
+// $TERRAINFO_SAMPLES, then the source tree's samples/ (configured at build time).
+fs::path SamplesDir() {
+  if (const char* env = std::getenv("TERRAINFO_SAMPLES")) return env;
+  return TERRAINFO_SAMPLES_DIR;
+}
+
+int RunDemo(ChannelArgs args) {
+  const fs::path dem = SamplesDir() / kSampleDem;
+  if (!fs::exists(dem)) {
+    throw InputError(dem.string() + ": the bundled sample DEM is missing (set TERRAINFO_SAMPLES "
+                     "to the folder holding " + kSampleDem + ")");
+  }
+  args.dem = dem.string();
+  if (!args.quiet) {
+    std::fprintf(stderr, "terrainfo demo: %s (USGS NED, Jacksboro Fault, Tennessee; see "
+                 "samples/README.md)\n", args.dem.c_str());
+  }
+  const int rc = RunChannelJob(args);
+  if (rc == kExitOk) {
+    const fs::path out = fs::absolute(args.out);
+    std::printf("terrainfo demo: outputs written to %s\n", out.c_str());
+    for (const char* f : {"summary.json", "polygonal.csv", "viewpoints.csv", "polygonal.ply",
+                          "i1.tif", "i2.tif", "i3.tif", "i2_grey.png"}) {
+      std::printf("  %s\n", (out / f).c_str());
+    }
+  }
+  return rc;
+}
+
+}  // namespace
+
+void AddDemoCommand(CLI::App& app, Action& action) {
+  auto args = std::make_shared<ChannelArgs>();
+  args->out = "terrainfo-demo";
+  CLI::App* cmd = app.add_subcommand(
+      "demo",
+      "Run the channel job on the bundled sample DEM (samples/jacksboro_fault_dem.tif,\n"
+      "hemisphere:642 at 640 px by default) and print where the outputs went.");
+  AddChannelOptions(*cmd, *args);
+  cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
+  cmd->callback([args, &action] { action = [args] { return RunDemo(*args); }; });
+}
+
+}  // namespace terrainfo::cli

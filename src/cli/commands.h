@@ -1,0 +1,35 @@
+#pragma once
+// One function per subcommand (CONVENTIONS.md: thin main). Each registers its options on the CLI11
+// app and returns the action to run after parsing.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace terrainfo::cli {
+
+using Action = std::function<int()>;
+
+// Options shared by the channel and demo subcommands.
+struct ChannelArgs {
+  std::string dem;
+  std::string views = "hemisphere:642";
+  int resolution_px = 640;
+  std::string cull = "back";
+  double alpha = 0.6;
+  double distance_factor = 3.0;
+  double near_m = 1e-3;
+  int threads = 0;
+  bool quiet = false;
+  std::string out;
+};
+
+void AddChannelCommand(CLI::App& app, Action& action);
+// The options common to channel and demo (all but --dem and --out).
+void AddChannelOptions(CLI::App& cmd, ChannelArgs& args);
+void AddDemoCommand(CLI::App& app, Action& action);
+
+// Runs the whole channel job and writes its outputs; returns the process exit code.
+int RunChannelJob(const ChannelArgs& args);
+
+}  // namespace terrainfo::cli
