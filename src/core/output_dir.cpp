@@ -15,9 +15,11 @@ OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
   if (fs::exists(destination_, ec) && !fs::is_directory(destination_, ec)) {
     ThrowInput(destination_.string(), "output path exists and is not a folder");
   }
-  fs::path parent = fs::absolute(destination_, ec).parent_path();
-  staging_ = parent / ("." + destination_.filename().string() + ".partial-" +
-                       std::to_string(::getpid()));
+  // "out/" and "out/." name the folder "out": the staging folder goes beside it, never inside it.
+  fs::path target = fs::absolute(destination_, ec).lexically_normal();
+  if (!target.has_filename()) target = target.parent_path();
+  staging_ = target.parent_path() / ("." + target.filename().string() + ".partial-" +
+                                     std::to_string(::getpid()));
   fs::create_directories(staging_, ec);
   if (ec) throw IoError(staging_.string() + ": cannot create output folder: " + ec.message());
 }

@@ -23,9 +23,16 @@ std::string FormatDouble(double value) {
   return s;
 }
 
+// from_chars takes no '+'; one leading '+' is allowed here, but not a second sign after it.
+static bool StripPlus(std::string_view& text) {
+  if (text.empty() || text.front() != '+') return true;
+  text.remove_prefix(1);
+  return text.empty() || (text.front() != '+' && text.front() != '-');
+}
+
 std::optional<double> ParseDouble(std::string_view text) {
   double v = 0;
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (!StripPlus(text)) return std::nullopt;
   auto res = std::from_chars(text.data(), text.data() + text.size(), v);
   if (res.ec != std::errc() || res.ptr != text.data() + text.size() || text.empty()) {
     return std::nullopt;
@@ -35,7 +42,7 @@ std::optional<double> ParseDouble(std::string_view text) {
 
 std::optional<long long> ParseInt(std::string_view text) {
   long long v = 0;
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (!StripPlus(text)) return std::nullopt;
   auto res = std::from_chars(text.data(), text.data() + text.size(), v);
   if (res.ec != std::errc() || res.ptr != text.data() + text.size() || text.empty()) {
     return std::nullopt;
