@@ -122,7 +122,7 @@ INSTANTIATE_TEST_SUITE_P(
                       RayCase{"grazing_two_sided", 110, 4, 28, CullMode::kNone, 1200},
                       RayCase{"from_below_two_sided", 60, -35, 30, CullMode::kNone, 5000},
                       RayCase{"from_below_culled", 60, -35, 30, CullMode::kBack, 20}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(Rasterizer, NearPlaneClipsTrianglesThatCrossIt) {
   // A camera standing on the terrain, looking across it, with a far-reaching near plane: many
