@@ -25,9 +25,10 @@ terrainfo_test(viewsets_test viewsets/viewsets_test.cpp
 terrainfo_test(texture_test texture/shading_test.cpp
   LIBS terrainfo_texture terrainfo_testutil PkgConfig::OIIO)
 terrainfo_test(channel_test channel/rasterizer_test.cpp channel/measures_test.cpp channel/channel_test.cpp
+  channel/sparse_store_test.cpp
   LIBS terrainfo_channel terrainfo_viewsets terrainfo_terrain terrainfo_testutil)
-terrainfo_test(cli_test cli/cli_test.cpp
-  LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json)
+terrainfo_test(cli_test cli/cli_test.cpp cli/cli_errors_test.cpp
+  LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json PkgConfig::OIIO)
 add_dependencies(cli_test terrainfo)
 
 if(TERRAINFO_BUILD_BENCH)

@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "channel/sparse_store.h"
 #include "core/error.h"
 #include "core/progress.h"
 
@@ -87,25 +88,21 @@ void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
   }
 }
 
-// Parallel loop over views whose results need no ordering (pass 2).
-void ForEachViewParallel(const std::vector<size_t>& views, const std::vector<Camera>& cameras,
-                         const VisibilityEngine& engine, int threads,
-                         const std::function<void(size_t, const ViewHits&)>& body) {
+// Runs body(k, state) for k in [0, n) on `threads` threads, each with its own state from
+// make_state(); for work whose results need no ordering (pass 2). Rethrows the first exception.
+template <class MakeState, class Body>
+void ParallelFor(size_t n, int threads, MakeState make_state, Body body) {
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   auto run = [&] {
     try {
-      std::unique_ptr<EngineWorker> worker = engine.NewWorker();
-      ViewHits hits;
-      for (size_t k = next++; k < views.size(); k = next++) {
-        worker->Render(cameras[views[k]], hits);
-        body(views[k], hits);
-      }
+      auto state = make_state();
+      for (size_t k = next++; k < n; k = next++) body(k, state);
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mutex);
       if (!error) error = std::current_exception();
-      next = views.size();
+      next = n;
     }
   };
   std::vector<std::thread> pool;
@@ -148,10 +145,12 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
 
   auto t0 = std::chrono::steady_clock::now();
   PolygonalAccumulator accumulator(num_triangles, options.alpha);
+  SparseChannelStore store(options.store_budget_bytes);
   {
     Progress progress("channel pass 1/2", cameras.size(), options.quiet);
     ForEachViewOrdered(cameras, engine, result.threads, [&](size_t, const ViewHits& hits) {
       accumulator.AddView(hits);
+      store.Append(hits);
       progress.Add();
     });
   }
@@ -168,19 +167,38 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
   for (size_t v = 0; v < cameras.size(); ++v) {
     if (m.views[v].total > 0) used.push_back(v);
   }
+  result.second_pass_from_store = !store.overflowed();
+  result.store_bytes = store.bytes();
   {
     Progress progress("channel pass 2/2", used.size(), options.quiet);
-    ForEachViewParallel(used, cameras, engine, result.threads,
-                        [&](size_t v, const ViewHits& hits) {
-                          // Pass 2 must see exactly pass 1's row: engines are deterministic.
-                          if (hits.total != m.views[v].total) {
-                            throw Error(std::string("engine ") + engine.Name() +
-                                        " rendered view " + cameras[v].name +
-                                        " differently in pass 2");
-                          }
-                          rows[v] = evaluator.Evaluate(hits);
-                          progress.Add();
-                        });
+    const auto evaluate = [&](size_t v, const ViewHits& hits) {
+      // Pass 2 must see exactly pass 1's row: engines are deterministic.
+      if (hits.total != m.views[v].total) {
+        throw Error(std::string("engine ") + engine.Name() + " rendered view " + cameras[v].name +
+                    " differently in pass 2");
+      }
+      rows[v] = evaluator.Evaluate(hits);
+      progress.Add();
+    };
+    if (result.second_pass_from_store) {
+      ParallelFor(
+          used.size(), result.threads, [] { return ViewHits{}; },
+          [&](size_t k, ViewHits& hits) {
+            store.Decode(used[k], hits);
+            evaluate(used[k], hits);
+          });
+    } else {
+      struct Renderer {
+        std::unique_ptr<EngineWorker> worker;
+        ViewHits hits;
+      };
+      ParallelFor(
+          used.size(), result.threads, [&] { return Renderer{engine.NewWorker(), {}}; },
+          [&](size_t k, Renderer& r) {
+            r.worker->Render(cameras[used[k]], r.hits);
+            evaluate(used[k], r.hits);
+          });
+    }
   }
   result.viewpoints = evaluator.Assemble(rows);
   result.seconds_pass2 = SecondsSince(t0);

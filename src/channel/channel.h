@@ -3,9 +3,9 @@
 //
 // Pass 1 renders every view and streams its row into the per-triangle accumulators, in view
 // order (rows are rendered in parallel, consumed in order), so the result is bitwise identical for
-// any thread count. Pass 2 re-renders the views that saw anything to evaluate the viewpoint
-// measures; we re-render rather than store the channel, keeping memory O(|Z|) (a compact sparse
-// store for best-view selection is a separate feature).
+// any thread count. Pass 2 evaluates the viewpoint measures from the same rows: read back from a
+// compact in-memory SparseChannelStore while it fits its byte budget (about 2 bytes per nonzero),
+// otherwise by re-rendering every view that saw anything. Both give the same bits.
 #include <functional>
 #include <vector>
 
@@ -19,6 +19,7 @@ struct ChannelOptions {
   int threads = 0;      // worker threads; 0 = all hardware threads
   double alpha = 0.6;   // Tsallis entropic index (> 0, ≠ 1)
   bool quiet = false;   // no progress on stderr
+  size_t store_budget_bytes = size_t{1} << 30;  // sparse-store budget for pass 2; 0 = re-render
   void Check() const;   // throws InputError naming --threads or --alpha
 };
 
@@ -27,6 +28,8 @@ struct ChannelResult {
   ViewpointMeasures viewpoints;
   double seconds_pass1 = 0, seconds_pass2 = 0;
   double pixels_per_visible_triangle = 0;  // A / nonzeros: mean a_z(v) over (v, z) with a_z(v) > 0
+  bool second_pass_from_store = false;     // pass 2 read the sparse store (else re-rendered)
+  size_t store_bytes = 0;                  // encoded size of the store (0 when re-rendered)
   int threads = 1;                         // threads actually used
 };
 

@@ -16,13 +16,16 @@ constexpr double kGuardPx = double(1 << 21);     // keeps every edge product bel
 constexpr uint32_t kBehind = 1, kOutside = 2;
 
 // Smallest pixel index whose centre (i·256 + 128) is >= v, and largest whose centre is <= v.
-inline int64_t FirstCentreAtOrAfter(int64_t v) {
-  const int64_t n = v - kSub / 2;
-  return n >= 0 ? (n + kSub - 1) >> kSubBits : -((-n) >> kSubBits);
-}
-inline int64_t LastCentreAtOrBefore(int64_t v) {
-  const int64_t n = v - kSub / 2;
-  return n >= 0 ? n >> kSubBits : -((-n + kSub - 1) >> kSubBits);
+// C++20 defines >> on negative values as an arithmetic shift, i.e. floor division by 256.
+inline int64_t FirstCentreAtOrAfter(int64_t v) { return (v - kSub / 2 + kSub - 1) >> kSubBits; }
+inline int64_t LastCentreAtOrBefore(int64_t v) { return (v - kSub / 2) >> kSubBits; }
+
+// Round to nearest without a libm call (lrint is not inlined unless errno handling is disabled);
+// |v| < 2^30 here. Halves round up; any consistent rule will do for snapping.
+inline int32_t RoundToInt(double v) {
+  const double f = v + 0.5;
+  int32_t i = static_cast<int32_t>(f);
+  return i - (f < i);
 }
 
 // A triangle ready to rasterize: positions in 1/256-pixel units (int64 exact, or double for the
@@ -40,21 +43,68 @@ inline bool OwnsTies(T dx, T dy) {
   return dy > 0 || (dy == 0 && dx < 0);
 }
 
-// Rasterizes one triangle with edge functions E_ab(p) = dx·(py − ay) − dy·(px − ax).
-// Returns without drawing when culled or degenerate.
+// Fills the pixels of a triangle with positive area (vertices in 1/256-pixel units) whose centres
+// lie inside, within the pixel bounds [i0, i1] × [j0, j1] (already clamped to the image).
+// Edge functions E_ab(p) = dx·(py − ay) − dy·(px − ax); edge k is opposite vertex k.
 template <typename T>
-void DrawTri(ScreenTri<T> t, uint32_t id, CullMode cull, ItemBuffer& buf) {
-  T area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
-  if (area == 0) return;
-  // With x right and y down, a triangle whose counter-clockwise side faces the camera has
-  // negative area here.
-  if (area > 0 && cull == CullMode::kBack) return;
+inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area, int64_t i0,
+                 int64_t i1, int64_t j0, int64_t j1, uint32_t id, ItemBuffer& buf) {
+  constexpr int a[3] = {1, 2, 0}, b[3] = {2, 0, 1};
+  T dx[3], dy[3], e_row[3];
+  bool owns[3];
+  const T px0 = static_cast<T>(i0 * kSub + kSub / 2), py0 = static_cast<T>(j0 * kSub + kSub / 2);
+  for (int k = 0; k < 3; ++k) {
+    dx[k] = x[b[k]] - x[a[k]];
+    dy[k] = y[b[k]] - y[a[k]];
+    owns[k] = OwnsTies(dx[k], dy[k]);
+    e_row[k] = dx[k] * (py0 - y[a[k]]) - dy[k] * (px0 - x[a[k]]);
+  }
+  const double inv_area = 1.0 / static_cast<double>(area);
+  for (int64_t j = j0; j <= j1; ++j) {
+    T e[3] = {e_row[0], e_row[1], e_row[2]};
+    uint32_t* items = buf.items.data() + j * buf.width;
+    float* depth = buf.inv_depth.data() + j * buf.width;
+    for (int64_t i = i0; i <= i1; ++i) {
+      const bool inside = (e[0] > 0 || (e[0] == 0 && owns[0])) &&
+                          (e[1] > 0 || (e[1] == 0 && owns[1])) &&
+                          (e[2] > 0 || (e[2] == 0 && owns[2]));
+      if (inside) {
+        const float depth_here = static_cast<float>(
+            (static_cast<double>(e[0]) * iz[0] + static_cast<double>(e[1]) * iz[1] +
+             static_cast<double>(e[2]) * iz[2]) * inv_area);
+        if (depth_here > depth[i] || (depth_here == depth[i] && id < items[i])) {
+          depth[i] = depth_here;
+          items[i] = id;
+        }
+      }
+      for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kSub;
+    }
+    for (int k = 0; k < 3; ++k) e_row[k] += dx[k] * kSub;
+  }
+}
+
+// Signed doubled area; with x right and y down, a triangle whose counter-clockwise side faces the
+// camera has negative area. Returns false when the triangle is degenerate or culled; otherwise
+// reorders it to positive area.
+template <typename T>
+inline bool Orient(T (&x)[3], T (&y)[3], double (&iz)[3], CullMode cull, T& area) {
+  area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+  if (area == 0) return false;
+  if (area > 0 && cull == CullMode::kBack) return false;
   if (area < 0) {
-    std::swap(t.x[1], t.x[2]);
-    std::swap(t.y[1], t.y[2]);
-    std::swap(t.iz[1], t.iz[2]);
+    std::swap(x[1], x[2]);
+    std::swap(y[1], y[2]);
+    std::swap(iz[1], iz[2]);
     area = -area;
   }
+  return true;
+}
+
+// Generic path (clipped or guard-band triangles): orientation, bounds, fill.
+template <typename T>
+void DrawTri(ScreenTri<T> t, uint32_t id, CullMode cull, ItemBuffer& buf) {
+  T area;
+  if (!Orient(t.x, t.y, t.iz, cull, area)) return;
   const T minx = std::min({t.x[0], t.x[1], t.x[2]}), maxx = std::max({t.x[0], t.x[1], t.x[2]});
   const T miny = std::min({t.y[0], t.y[1], t.y[2]}), maxy = std::max({t.y[0], t.y[1], t.y[2]});
   int64_t i0, i1, j0, j1;
@@ -75,40 +125,7 @@ void DrawTri(ScreenTri<T> t, uint32_t id, CullMode cull, ItemBuffer& buf) {
   i0 = std::max<int64_t>(i0, 0), j0 = std::max<int64_t>(j0, 0);
   i1 = std::min<int64_t>(i1, buf.width - 1), j1 = std::min<int64_t>(j1, buf.height - 1);
   if (i0 > i1 || j0 > j1) return;
-
-  // Edge k is opposite vertex k: e0 = E_12, e1 = E_20, e2 = E_01.
-  const int a[3] = {1, 2, 0}, b[3] = {2, 0, 1};
-  T dx[3], dy[3], e_row[3];
-  bool owns[3];
-  const T px0 = static_cast<T>(i0 * kSub + kSub / 2), py0 = static_cast<T>(j0 * kSub + kSub / 2);
-  for (int k = 0; k < 3; ++k) {
-    dx[k] = t.x[b[k]] - t.x[a[k]];
-    dy[k] = t.y[b[k]] - t.y[a[k]];
-    owns[k] = OwnsTies(dx[k], dy[k]);
-    e_row[k] = dx[k] * (py0 - t.y[a[k]]) - dy[k] * (px0 - t.x[a[k]]);
-  }
-  const double inv_area = 1.0 / static_cast<double>(area);
-  for (int64_t j = j0; j <= j1; ++j) {
-    T e[3] = {e_row[0], e_row[1], e_row[2]};
-    uint32_t* items = buf.items.data() + j * buf.width;
-    float* depth = buf.inv_depth.data() + j * buf.width;
-    for (int64_t i = i0; i <= i1; ++i) {
-      const bool inside = (e[0] > 0 || (e[0] == 0 && owns[0])) &&
-                          (e[1] > 0 || (e[1] == 0 && owns[1])) &&
-                          (e[2] > 0 || (e[2] == 0 && owns[2]));
-      if (inside) {
-        const float iz = static_cast<float>(
-            (static_cast<double>(e[0]) * t.iz[0] + static_cast<double>(e[1]) * t.iz[1] +
-             static_cast<double>(e[2]) * t.iz[2]) * inv_area);
-        if (iz > depth[i] || (iz == depth[i] && id < items[i])) {
-          depth[i] = iz;
-          items[i] = id;
-        }
-      }
-      for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kSub;
-    }
-    for (int k = 0; k < 3; ++k) e_row[k] += dx[k] * kSub;
-  }
+  Fill(t.x, t.y, t.iz, area, i0, i1, j0, j1, id, buf);
 }
 
 }  // namespace
@@ -153,8 +170,7 @@ void Rasterizer::Project(const Camera& cam) {
       p = {0, 0, static_cast<float>(iz), kOutside};
       continue;
     }
-    p = {static_cast<int32_t>(std::lround(sx * kSub)), static_cast<int32_t>(std::lround(sy * kSub)),
-         static_cast<float>(iz), 0};
+    p = {RoundToInt(sx * kSub), RoundToInt(sy * kSub), static_cast<float>(iz), 0};
   }
 }
 
@@ -165,7 +181,6 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
   buf.items.assign(n, ItemBuffer::kEmpty);
   buf.inv_depth.assign(n, 0.0f);
   Project(cam);
-  const int64_t w_fixed = int64_t{buf.width} * kSub, h_fixed = int64_t{buf.height} * kSub;
   const auto& tris = mesh_.triangles;
   for (uint32_t t = 0; t < tris.size(); ++t) {
     const Projected& p0 = projected_[tris[t][0]];
@@ -176,13 +191,19 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
       if ((p0.flags & p1.flags & p2.flags & kBehind) == 0) DrawClipped(cam, t, buf);
       continue;
     }
-    // Quick reject of triangles entirely off screen before any further set-up.
-    if (std::max({p0.x, p1.x, p2.x}) < 0 || std::min({p0.x, p1.x, p2.x}) > w_fixed ||
-        std::max({p0.y, p1.y, p2.y}) < 0 || std::min({p0.y, p1.y, p2.y}) > h_fixed) {
-      continue;
-    }
-    ScreenTri<int64_t> st{{p0.x, p1.x, p2.x}, {p0.y, p1.y, p2.y}, {p0.inv_z, p1.inv_z, p2.inv_z}};
-    DrawTri(st, t, options_.cull, buf);
+    // Most triangles of a dense mesh contain no pixel centre at all, or lie off screen: reject
+    // them on their bounding box before any further set-up.
+    const int64_t i0 = FirstCentreAtOrAfter(std::min({p0.x, p1.x, p2.x}));
+    const int64_t i1 = LastCentreAtOrBefore(std::max({p0.x, p1.x, p2.x}));
+    if (i0 > i1 || i1 < 0 || i0 >= buf.width) continue;
+    const int64_t j0 = FirstCentreAtOrAfter(std::min({p0.y, p1.y, p2.y}));
+    const int64_t j1 = LastCentreAtOrBefore(std::max({p0.y, p1.y, p2.y}));
+    if (j0 > j1 || j1 < 0 || j0 >= buf.height) continue;
+    int64_t x[3] = {p0.x, p1.x, p2.x}, y[3] = {p0.y, p1.y, p2.y}, area;
+    double iz[3] = {p0.inv_z, p1.inv_z, p2.inv_z};
+    if (!Orient(x, y, iz, options_.cull, area)) continue;
+    Fill(x, y, iz, area, std::max<int64_t>(i0, 0), std::min<int64_t>(i1, buf.width - 1),
+         std::max<int64_t>(j0, 0), std::min<int64_t>(j1, buf.height - 1), t, buf);
   }
 }
 
@@ -220,8 +241,8 @@ void Rasterizer::DrawClipped(const Camera& cam, uint32_t tri, ItemBuffer& buf) c
     if (fits) {
       ScreenTri<int64_t> st;
       for (int q = 0; q < 3; ++q) {
-        st.x[q] = std::lround(sx[v[q]] * kSub);
-        st.y[q] = std::lround(sy[v[q]] * kSub);
+        st.x[q] = RoundToInt(sx[v[q]] * kSub);
+        st.y[q] = RoundToInt(sy[v[q]] * kSub);
         st.iz[q] = iz[v[q]];
       }
       DrawTri(st, tri, options_.cull, buf);

@@ -1,0 +1,124 @@
+#include "channel/sparse_store.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace terrainfo {
+
+namespace {
+
+constexpr size_t kChunkBytes = size_t{16} << 20;
+
+inline uint8_t* PutVarint(uint8_t* p, uint64_t v) {
+  while (v >= 0x80) {
+    *p++ = static_cast<uint8_t>(v | 0x80);
+    v >>= 7;
+  }
+  *p++ = static_cast<uint8_t>(v);
+  return p;
+}
+
+inline const uint8_t* GetVarint(const uint8_t* p, uint64_t& v) {
+  v = 0;
+  for (int shift = 0;; shift += 7) {
+    const uint8_t b = *p++;
+    v |= static_cast<uint64_t>(b & 0x7F) << shift;
+    if (!(b & 0x80)) return p;
+  }
+}
+
+inline uint64_t ZigZag(int64_t d) { return (static_cast<uint64_t>(d) << 1) ^ static_cast<uint64_t>(d >> 63); }
+inline int64_t UnZigZag(uint64_t v) { return static_cast<int64_t>(v >> 1) ^ -static_cast<int64_t>(v & 1); }
+
+bool AllWholeNumbers(const ViewHits& hits) {
+  for (double a : hits.areas) {
+    if (!(a >= 0 && a < 4294967296.0 && a == std::floor(a))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+SparseChannelStore::SparseChannelStore(size_t budget_bytes) : budget_(budget_bytes) {
+  if (budget_ == 0) overflowed_ = true;
+}
+
+void SparseChannelStore::Overflow() {
+  overflowed_ = true;
+  chunks_.clear();
+  chunk_used_.clear();
+  chunk_size_.clear();
+  rows_.clear();
+  rows_.shrink_to_fit();
+  bytes_ = 0;
+}
+
+uint8_t* SparseChannelStore::Reserve(size_t bytes, Row& row) {
+  if (chunks_.empty() || chunk_used_.back() + bytes > chunk_size_.back()) {
+    const size_t size = std::max(kChunkBytes, bytes);
+    chunks_.push_back(std::make_unique<uint8_t[]>(size));
+    chunk_used_.push_back(0);
+    chunk_size_.push_back(size);
+  }
+  row.chunk = static_cast<uint32_t>(chunks_.size() - 1);
+  row.offset = chunk_used_.back();
+  return chunks_.back().get() + row.offset;
+}
+
+bool SparseChannelStore::Append(const ViewHits& hits) {
+  if (overflowed_) return false;
+  Row row{};
+  row.count = hits.size();
+  row.total = hits.total;
+  row.integer_areas = AllWholeNumbers(hits);
+  const size_t worst = hits.size() * (10 + (row.integer_areas ? 5 : 8));
+  uint8_t* start = Reserve(worst, row);
+  uint8_t* p = start;
+  int64_t previous = 0;
+  for (uint32_t id : hits.ids) {
+    p = PutVarint(p, ZigZag(static_cast<int64_t>(id) - previous));
+    previous = id;
+  }
+  if (row.integer_areas) {
+    for (double a : hits.areas) p = PutVarint(p, static_cast<uint64_t>(a));
+  } else {
+    std::memcpy(p, hits.areas.data(), hits.areas.size() * sizeof(double));
+    p += hits.areas.size() * sizeof(double);
+  }
+  row.bytes = static_cast<size_t>(p - start);
+  if (bytes_ + row.bytes > budget_) {
+    Overflow();
+    return false;
+  }
+  chunk_used_.back() += row.bytes;
+  bytes_ += row.bytes;
+  nonzeros_ += row.count;
+  rows_.push_back(row);
+  return true;
+}
+
+void SparseChannelStore::Decode(size_t view, ViewHits& out) const {
+  const Row& row = rows_.at(view);
+  out.ids.resize(row.count);
+  out.areas.resize(row.count);
+  out.total = row.total;
+  const uint8_t* p = chunks_[row.chunk].get() + row.offset;
+  int64_t previous = 0;
+  for (size_t k = 0; k < row.count; ++k) {
+    uint64_t v;
+    p = GetVarint(p, v);
+    previous += UnZigZag(v);
+    out.ids[k] = static_cast<uint32_t>(previous);
+  }
+  if (row.integer_areas) {
+    for (size_t k = 0; k < row.count; ++k) {
+      uint64_t v;
+      p = GetVarint(p, v);
+      out.areas[k] = static_cast<double>(v);
+    }
+  } else {
+    std::memcpy(out.areas.data(), p, row.count * sizeof(double));
+  }
+}
+
+}  // namespace terrainfo

@@ -1,0 +1,60 @@
+// Benchmark: the visibility channel (both passes) on synthetic terrains of 100K, 1M and 4M
+// triangles, sphere:162 at 640×640 (half the views look from below and see only back faces, as
+// in a sphere set around a terrain). Reports ms per view and the channel's peak memory beyond the
+// mesh. Run one size per process for a clean peak:  channel_bench --benchmark_filter=/1000000
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "bench_util.h"
+#include "channel/channel.h"
+#include "channel/rasterizer.h"
+#include "test_util.h"
+#include "viewsets/viewsets.h"
+
+namespace terrainfo {
+namespace {
+
+void BM_Channel(benchmark::State& state) {
+  const int64_t triangles = state.range(0);
+  const int cells = static_cast<int>(std::lround(std::sqrt(triangles / 2.0)));
+  const Mesh mesh = test::SyntheticTerrain(cells, cells, 10.0, 0.3);
+  ViewSetOptions vo;
+  vo.resolution_px = 640;
+  const ViewSet views = MakeViewSet("sphere:162", mesh, vo);
+  const RasterEngine engine(mesh, RasterOptions{});
+  ChannelOptions co;
+  co.threads = static_cast<int>(state.range(1));
+  co.quiet = true;
+  const double rss_before = bench::StatusBytes("VmRSS");
+  bench::ResetPeakRss();
+  double pass1 = 0, pass2 = 0, ppt = 0;
+  for (auto _ : state) {
+    ChannelResult r = ComputeChannel(views.cameras, mesh.NumTriangles(), engine, co);
+    pass1 += r.seconds_pass1;
+    pass2 += r.seconds_pass2;
+    ppt = r.pixels_per_visible_triangle;
+    benchmark::DoNotOptimize(r.polygonal.mutual_information_bits);
+  }
+  const double n = static_cast<double>(state.iterations()) * views.cameras.size();
+  state.counters["triangles"] = static_cast<double>(mesh.NumTriangles());
+  state.counters["ms_per_view"] = 1e3 * (pass1 + pass2) / n;
+  state.counters["pass1_ms_per_view"] = 1e3 * pass1 / n;
+  state.counters["pass2_ms_per_view"] = 1e3 * pass2 / n;
+  state.counters["px_per_visible_tri"] = ppt;
+  state.counters["peak_MB_beyond_mesh"] = (bench::StatusBytes("VmHWM") - rss_before) / 1e6;
+  state.counters["bytes_per_tri"] =
+      (bench::StatusBytes("VmHWM") - rss_before) / static_cast<double>(mesh.NumTriangles());
+}
+
+BENCHMARK(BM_Channel)
+    ->ArgsProduct({{100'000, 1'000'000, 4'000'000}, {1, 2}})
+    ->ArgNames({"triangles", "threads"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace terrainfo
+
+BENCHMARK_MAIN();
