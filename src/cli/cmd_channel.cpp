@@ -1,4 +1,6 @@
 // terrainfo channel: DEM in, the visibility channel and its information measures out.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -77,7 +79,10 @@ json SummaryJson(const ChannelArgs& args, const DemResult& dem, const ViewSet& v
   j["tsallis_entropy_views_nats"] = Num(m.tsallis_entropy_views);
   j["tsallis_mutual_information_nats"] = Num(m.tsallis_mutual_information);
   j["tsallis_mutual_entropy_nats"] = Num(m.tsallis_mutual_entropy);
-  j["second_pass"] = "re-render";
+  j["second_pass"] = r.second_pass_from_store ? "sparse store" : "re-render";
+  j["store_bytes"] = r.store_bytes;
+  j["store_bytes_per_nonzero"] =
+      m.nonzeros > 0 ? static_cast<double>(r.store_bytes) / static_cast<double>(m.nonzeros) : 0.0;
   j["threads"] = r.threads;
   j["seconds_import"] = seconds_import;
   j["seconds_pass1"] = r.seconds_pass1;
@@ -100,6 +105,16 @@ void WriteDemRasters(OutputDir& out, const DemResult& dem, const PolygonalMeasur
   WriteGreyPng(out.File("i2_grey.png").string(), dem.grid.width, dem.grid.height, grey, valid);
 }
 
+// --store-mb: -1 = a quarter of the physical memory; otherwise MiB (0 = always re-render).
+size_t StoreBudget(long long store_mb) {
+  if (store_mb < -1) throw InputError("--store-mb " + std::to_string(store_mb) +
+                                      ": expected -1 (auto), 0 (re-render) or a size in MiB");
+  if (store_mb >= 0) return static_cast<size_t>(store_mb) << 20;
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<size_t>(pages) * static_cast<size_t>(page) / 4
+                               : size_t{1} << 30;
+}
+
 }  // namespace
 
 int RunChannelJob(const ChannelArgs& args) {
@@ -117,6 +132,7 @@ int RunChannelJob(const ChannelArgs& args) {
   channel_options.threads = args.threads;
   channel_options.alpha = args.alpha;
   channel_options.quiet = args.quiet;
+  channel_options.store_budget_bytes = StoreBudget(args.store_mb);
   channel_options.Check();
   if (args.out.empty()) throw InputError("--out: an output folder is required");
 
@@ -176,6 +192,10 @@ void AddChannelOptions(CLI::App& cmd, ChannelArgs& a) {
       ->capture_default_str();
   cmd.add_option("--near", a.near_m, "Near-plane distance in metres")->capture_default_str();
   cmd.add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd.add_option("--store-mb", a.store_mb,
+                 "Memory budget in MiB for keeping the channel rows for pass 2 (about 2 bytes per "
+                 "visible triangle per view); -1 = a quarter of the RAM, 0 = re-render instead")
+      ->capture_default_str();
   cmd.add_flag("--quiet,-q", a.quiet, "No progress on stderr (warnings and errors still print)");
 }
 
@@ -189,6 +209,7 @@ void AddChannelCommand(CLI::App& app, Action& action) {
       "viewpoints.csv, polygonal.ply, i1.tif, i2.tif, i3.tif, i2_grey.png (docs/cli.md).");
   cmd->add_option("--dem", args->dem, "DEM raster (any GDAL format; band 1)")->required();
   AddChannelOptions(*cmd, *args);
+  cmd->get_option("--views")->required();
   cmd->add_option("--out", args->out, "Output folder (created; files written only on success)")
       ->required();
   cmd->callback([args, &action] { action = [args] { return RunChannelJob(*args); }; });

@@ -20,6 +20,7 @@ struct ChannelArgs {
   double distance_factor = 3.0;
   double near_m = 1e-3;
   int threads = 0;
+  long long store_mb = -1;  // sparse-store budget for pass 2 in MiB; -1 = a quarter of the RAM
   bool quiet = false;
   std::string out;
 };
