@@ -1,1 +1,857 @@
-// (to be written)
+// End-to-end tests of `terrainfo channel` and `terrainfo demo` through the real binary
+// ($TERRAINFO_CLI): every output is read back with an independent reader (GDAL, OpenImageIO, a
+// hand-written PLY and CSV parser) and checked against the definitions of SPEC.md §3–6 and the
+// contracts of docs/cli.md, never against a snapshot of our own output.
+// Bad input, usage errors and help/version are in cli_errors_test.cpp.
+#include <OpenImageIO/imageio.h>
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <ogr_spatialref.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_util.h"
+
+namespace terrainfo {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr float kInputNodata = -9999.0f;
+constexpr double kOutputNodata = -9999.0;
+
+const std::vector<std::string> kOutputs = {"i1.tif",         "i2.tif",        "i2_grey.png",
+                                           "i3.tif",         "polygonal.csv", "polygonal.ply",
+                                           "summary.json",   "viewpoints.csv"};
+
+// ---- Small readers ----------------------------------------------------------------------------
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Whole-field parse in the C locale (from_chars knows "nan" and "inf").
+double ParseNumber(const std::string& s) {
+  double v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+    ADD_FAILURE() << "not a number: '" << s << "'";
+    return kNaN;
+  }
+  return v;
+}
+
+// True when `s` is exactly what "%.17g" (C locale) prints for its value, i.e. 17 significant
+// digits without trailing zeros; "nan" for NaN.
+bool Is17Digits(const std::string& s, double v) {
+  if (std::isnan(v)) return s == "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return s == buf;
+}
+
+struct Csv {
+  std::string header;
+  std::vector<std::vector<std::string>> rows;
+  size_t Column(const std::string& name) const {
+    std::vector<std::string> names;
+    std::stringstream ss(header);
+    for (std::string f; std::getline(ss, f, ',');) names.push_back(f);
+    const auto it = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(it, names.end()) << "no column " << name;
+    return static_cast<size_t>(it - names.begin());
+  }
+  std::vector<double> Numbers(const std::string& name) const {
+    const size_t c = Column(name);
+    std::vector<double> out;
+    out.reserve(rows.size());
+    for (const auto& r : rows) out.push_back(ParseNumber(r.at(c)));
+    return out;
+  }
+};
+
+Csv ReadCsv(const fs::path& p) {
+  const std::string text = ReadFile(p);
+  Csv csv;
+  EXPECT_FALSE(text.empty()) << p;
+  EXPECT_EQ(text.back(), '\n') << p << ": last line is not terminated";
+  size_t pos = text.find('\n');
+  csv.header = text.substr(0, pos);
+  size_t columns = std::count(csv.header.begin(), csv.header.end(), ',') + 1;
+  while (pos != std::string::npos && pos + 1 < text.size()) {
+    const size_t end = text.find('\n', pos + 1);
+    const std::string line = text.substr(pos + 1, end - pos - 1);
+    std::vector<std::string> fields;
+    size_t b = 0;
+    for (;;) {
+      const size_t comma = line.find(',', b);
+      fields.push_back(line.substr(b, comma - b));
+      if (comma == std::string::npos) break;
+      b = comma + 1;
+    }
+    EXPECT_EQ(fields.size(), columns) << p << " line " << csv.rows.size() + 2 << ": " << line;
+    csv.rows.push_back(std::move(fields));
+    pos = end;
+  }
+  return csv;
+}
+
+struct Raster {
+  int width = 0, height = 0;
+  std::array<double, 6> gt{};
+  std::string wkt;
+  bool has_nodata = false;
+  double nodata = 0;
+  std::vector<float> values;
+};
+
+Raster ReadRaster(const fs::path& p) {
+  GDALAllRegister();
+  Raster r;
+  GDALDatasetUniquePtr ds(GDALDataset::Open(p.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  if (!ds) {
+    ADD_FAILURE() << "GDAL cannot open " << p;
+    return r;
+  }
+  r.width = ds->GetRasterXSize();
+  r.height = ds->GetRasterYSize();
+  EXPECT_EQ(ds->GetGeoTransform(r.gt.data()), CE_None) << p;
+  if (const OGRSpatialReference* srs = ds->GetSpatialRef()) {
+    char* wkt = nullptr;
+    srs->exportToWkt(&wkt);
+    r.wkt = wkt ? wkt : "";
+    CPLFree(wkt);
+  }
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  int has = 0;
+  r.nodata = band->GetNoDataValue(&has);
+  r.has_nodata = has != 0;
+  r.values.resize(static_cast<size_t>(r.width) * r.height);
+  EXPECT_EQ(band->RasterIO(GF_Read, 0, 0, r.width, r.height, r.values.data(), r.width, r.height,
+                           GDT_Float32, 0, 0, nullptr),
+            CE_None);
+  return r;
+}
+
+bool SameCrs(const std::string& a, const std::string& b) {
+  OGRSpatialReference sa, sb;
+  if (sa.importFromWkt(a.c_str()) != OGRERR_NONE || sb.importFromWkt(b.c_str()) != OGRERR_NONE) {
+    return false;
+  }
+  return sa.IsSame(&sb) != 0;
+}
+
+struct Ply {
+  std::vector<std::string> header_lines;
+  size_t vertices = 0, faces = 0;
+  std::vector<std::string> vertex_properties;  // after x, y, z
+  std::vector<std::string> face_properties;    // after vertex_indices
+  std::vector<std::array<float, 3>> xyz;
+  std::vector<std::array<uint32_t, 3>> tris;
+  std::map<std::string, std::vector<float>> fields;         // per face
+  std::map<std::string, std::vector<float>> vertex_fields;  // per vertex
+  std::string Comment(const std::string& key) const {
+    for (const auto& l : header_lines) {
+      if (l.rfind("comment " + key + " ", 0) == 0) return l.substr(9 + key.size());
+    }
+    return "";
+  }
+};
+
+template <typename T>
+T Get(const std::string& body, size_t& at) {
+  T v;
+  std::memcpy(&v, body.data() + at, sizeof(T));  // test machines are little-endian
+  at += sizeof(T);
+  return v;
+}
+
+Ply ReadPly(const fs::path& p) {
+  Ply ply;
+  const std::string text = ReadFile(p);
+  const std::string end_marker = "end_header\n";
+  const size_t end = text.find(end_marker);
+  if (end == std::string::npos) {
+    ADD_FAILURE() << p << ": no end_header";
+    return ply;
+  }
+  std::stringstream hs(text.substr(0, end));
+  std::string element;
+  for (std::string line; std::getline(hs, line);) {
+    ply.header_lines.push_back(line);
+    std::stringstream ls(line);
+    std::string word;
+    ls >> word;
+    if (word == "element") {
+      size_t n = 0;
+      ls >> element >> n;
+      (element == "vertex" ? ply.vertices : ply.faces) = n;
+    } else if (word == "property" && element == "vertex") {
+      std::string type, name;
+      ls >> type >> name;
+      EXPECT_EQ(type, "float") << line;
+      ply.vertex_properties.push_back(name);
+    } else if (word == "property" && element == "face") {
+      std::string type, name;
+      ls >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        ls >> count_type >> item_type >> name;
+        EXPECT_EQ(count_type, "uchar");
+        EXPECT_EQ(item_type, "uint");
+        EXPECT_EQ(name, "vertex_indices");
+      } else {
+        ls >> name;
+        EXPECT_EQ(type, "float") << line;
+        ply.face_properties.push_back(name);
+      }
+    }
+  }
+  EXPECT_EQ(ply.header_lines.at(0), "ply");
+  EXPECT_EQ(ply.header_lines.at(1), "format binary_little_endian 1.0");
+  const std::string body = text.substr(end + end_marker.size());
+  EXPECT_GE(ply.vertex_properties.size(), 3u);
+  if (ply.vertex_properties.size() < 3) return ply;
+  EXPECT_EQ(ply.vertex_properties[0], "x");
+  EXPECT_EQ(ply.vertex_properties[1], "y");
+  EXPECT_EQ(ply.vertex_properties[2], "z");
+  const size_t vertex_bytes = 4 * ply.vertex_properties.size();
+  const size_t face_bytes = 1 + 12 + 4 * ply.face_properties.size();
+  const size_t want_bytes = vertex_bytes * ply.vertices + face_bytes * ply.faces;
+  EXPECT_EQ(body.size(), want_bytes) << p << ": body size";
+  if (body.size() != want_bytes) return ply;
+  size_t at = 0;
+  for (size_t v = 0; v < ply.vertices; ++v) {
+    const float x = Get<float>(body, at), y = Get<float>(body, at), z = Get<float>(body, at);
+    ply.xyz.push_back({x, y, z});
+    for (size_t k = 3; k < ply.vertex_properties.size(); ++k) {
+      ply.vertex_fields[ply.vertex_properties[k]].push_back(Get<float>(body, at));
+    }
+  }
+  for (size_t f = 0; f < ply.faces; ++f) {
+    EXPECT_EQ(Get<uint8_t>(body, at), 3u);
+    std::array<uint32_t, 3> t{};
+    for (auto& i : t) i = Get<uint32_t>(body, at);
+    ply.tris.push_back(t);
+    for (const auto& name : ply.face_properties) ply.fields[name].push_back(Get<float>(body, at));
+  }
+  return ply;
+}
+
+struct FileStamp {
+  uintmax_t size;
+  fs::file_time_type mtime;
+  std::string content;
+  bool operator==(const FileStamp&) const = default;
+};
+FileStamp Stamp(const fs::path& p) { return {fs::file_size(p), fs::last_write_time(p), ReadFile(p)}; }
+
+// ---- Test DEMs --------------------------------------------------------------------------------
+
+struct Dem {
+  int width = 30, height = 25;
+  std::array<double, 6> gt{};
+  int epsg = 0;
+  std::vector<float> z;
+  bool Valid(size_t k) const { return std::isfinite(z[k]) && z[k] != kInputNodata; }
+  size_t ValidCells() const {
+    size_t n = 0;
+    for (size_t k = 0; k < z.size(); ++k) n += Valid(k);
+    return n;
+  }
+  float MinValid() const {
+    float m = std::numeric_limits<float>::infinity();
+    for (size_t k = 0; k < z.size(); ++k) {
+      if (Valid(k)) m = std::min(m, z[k]);
+    }
+    return m;
+  }
+};
+
+// Hills and a valley that occlude one another, with a few nodata cells (corner, edge, an inner
+// block) and one NaN cell.
+Dem HillyDem(const std::array<double, 6>& gt, int epsg, double relief) {
+  Dem d;
+  d.gt = gt;
+  d.epsg = epsg;
+  for (int r = 0; r < d.height; ++r) {
+    for (int c = 0; c < d.width; ++c) {
+      const double z = 400 + relief * (std::sin(0.35 * c) * std::cos(0.3 * r) + 0.02 * c +
+                                       0.6 * std::exp(-((c - 18.0) * (c - 18.0) +
+                                                        (r - 8.0) * (r - 8.0)) / 10.0));
+      d.z.push_back(static_cast<float>(z));
+    }
+  }
+  auto at = [&](int c, int r) -> float& { return d.z[static_cast<size_t>(r) * d.width + c]; };
+  at(0, 0) = at(1, 0) = at(29, 24) = at(15, 0) = kInputNodata;
+  for (int r = 20; r <= 21; ++r) {
+    for (int c = 10; c <= 12; ++c) at(c, r) = kInputNodata;
+  }
+  at(5, 7) = std::numeric_limits<float>::quiet_NaN();
+  return d;
+}
+
+Dem ProjectedDem() {  // UTM 33N, 10 m cells, coordinates of the order of 1e6 m
+  return HillyDem({502340.0, 10.0, 0.0, 5203410.0, 0.0, -10.0}, 32633, 30.0);
+}
+Dem GeographicDem() {  // WGS 84, 0.001° cells (about 77 m × 111 m at 46° N)
+  return HillyDem({11.30, 0.001, 0.0, 46.50, 0.0, -0.001}, 4326, 150.0);
+}
+
+void Write(const Dem& d, const std::string& path) {
+  test::WriteRaster(path, d.width, d.height, d.z, d.gt, d.epsg, true, kInputNodata);
+}
+
+// ---- Checks -----------------------------------------------------------------------------------
+
+double Rel(double a, double b) {
+  return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300});
+}
+
+// Neumaier-compensated sum: the identities are checked to 1e-9 over up to 10^5 terms, so the
+// check's own rounding must stay far below that.
+class Sum {
+ public:
+  void operator+=(double x) {
+    const double t = s_ + x;
+    c_ += std::abs(s_) >= std::abs(x) ? (s_ - t) + x : (x - t) + s_;
+    s_ = t;
+  }
+  void operator-=(double x) { *this += -x; }
+  operator double() const { return s_ + c_; }
+
+ private:
+  double s_ = 0, c_ = 0;
+};
+
+#define EXPECT_REL(a, b, tol)                                                          \
+  EXPECT_LE(Rel((a), (b)), (tol)) << #a " = " << static_cast<double>(a) << ", " #b " = " \
+                                  << static_cast<double>(b)
+
+// polygonal.csv: format, NaN convention, Σp = 1, Σ p·Ik = I(V;Z), H(Z) and the Tsallis identities.
+void CheckPolygonalCsv(const Csv& csv, const json& summary, bool check_digits) {
+  EXPECT_EQ(csv.header, "triangle,seen,p,i1,i2,i3,i1_tsallis,i2_tsallis");
+  ASSERT_EQ(csv.rows.size(), summary.at("triangles").get<size_t>());
+  const double alpha = summary.at("tsallis_alpha").get<double>();
+  Sum sum_p, s1, s2, s3, hz, mi_a, me_a;
+  size_t seen = 0;
+  for (size_t z = 0; z < csv.rows.size(); ++z) {
+    const auto& row = csv.rows[z];
+    ASSERT_EQ(row[0], std::to_string(z));
+    ASSERT_TRUE(row[1] == "0" || row[1] == "1") << row[1];
+    std::array<double, 6> v{};
+    for (size_t k = 0; k < 6; ++k) {
+      v[k] = ParseNumber(row[2 + k]);
+      if (check_digits) {
+        EXPECT_TRUE(Is17Digits(row[2 + k], v[k])) << "'" << row[2 + k] << "'";
+      }
+    }
+    if (row[1] == "0") {
+      for (double x : v) EXPECT_TRUE(std::isnan(x)) << "unseen triangle " << z;
+      continue;
+    }
+    ++seen;
+    for (double x : v) ASSERT_TRUE(std::isfinite(x)) << "seen triangle " << z;
+    const double p = v[0];
+    EXPECT_GT(p, 0.0);
+    sum_p += p;
+    s1 += p * v[1];
+    s2 += p * v[2];
+    s3 += p * v[3];
+    hz -= p * std::log2(p);
+    mi_a += p * v[4];
+    me_a += std::pow(p, alpha) * v[5];
+  }
+  EXPECT_EQ(seen, summary.at("seen_triangles").get<size_t>());
+  EXPECT_GT(seen, 0u);
+  const double mi = summary.at("mutual_information_bits").get<double>();
+  EXPECT_GT(mi, 0.0);
+  EXPECT_REL(sum_p, 1.0, 1e-12);
+  EXPECT_REL(s1, mi, 1e-9);
+  EXPECT_REL(s2, mi, 1e-9);
+  EXPECT_REL(s3, mi, 1e-9);
+  EXPECT_REL(hz, summary.at("entropy_triangles_bits").get<double>(), 1e-9);
+  EXPECT_REL(mi_a, summary.at("tsallis_mutual_information_nats").get<double>(), 1e-9);
+  EXPECT_REL(me_a, summary.at("tsallis_mutual_entropy_nats").get<double>(), 1e-9);
+  EXPECT_LE(mi, summary.at("entropy_views_bits").get<double>() + 1e-12);
+  EXPECT_LE(mi, summary.at("entropy_triangles_bits").get<double>() + 1e-12);
+}
+
+// viewpoints.csv: format, Σ p(v)·{vmi, i2, i3} = I(V;Z), H(V); camera centres in world
+// coordinates at d·R from the bounding sphere's centre (also in world coordinates).
+void CheckViewpointsCsv(const Csv& csv, const json& summary, bool hemisphere) {
+  EXPECT_EQ(csv.header, "view,name,x,y,z,p,vmi,i2,i3,vq1,vq2,vq3");
+  ASSERT_EQ(csv.rows.size(), summary.at("views_in_set").get<size_t>());
+  const json& sphere = summary.at("view_set").at("bounding_sphere");
+  const std::array<double, 3> c = {sphere.at("center")[0].get<double>(),
+                                   sphere.at("center")[1].get<double>(),
+                                   sphere.at("center")[2].get<double>()};
+  const double radius = sphere.at("radius").get<double>();
+  const double d = summary.at("view_set").at("distance_factor").get<double>();
+  Sum sum_p, s_vmi, s_i2, s_i3, hv;
+  size_t used = 0;
+  for (size_t v = 0; v < csv.rows.size(); ++v) {
+    const auto& row = csv.rows[v];
+    ASSERT_EQ(row[0], std::to_string(v));
+    EXPECT_FALSE(row[1].empty());
+    ASSERT_EQ(row.size(), 12u);
+    std::array<double, 10> x{};  // x, y, z, p, vmi, i2, i3, vq1, vq2, vq3
+    for (size_t k = 0; k < x.size(); ++k) {
+      x[k] = ParseNumber(row[k + 2]);
+      EXPECT_TRUE(Is17Digits(row[k + 2], x[k])) << "'" << row[k + 2] << "'";
+    }
+    const double dist = std::hypot(x[0] - c[0], x[1] - c[1], x[2] - c[2]);
+    EXPECT_REL(dist, d * radius, 1e-9);
+    if (hemisphere) {
+      EXPECT_GE(x[2], c[2] - 1e-6 * radius) << "hemisphere view below the centre";
+    }
+    const double p = x[3];
+    if (std::isnan(p)) {  // a view that saw nothing: all its measures are NaN
+      for (size_t k = 4; k < x.size(); ++k) EXPECT_TRUE(std::isnan(x[k]));
+      continue;
+    }
+    for (size_t k = 4; k < x.size(); ++k) EXPECT_TRUE(std::isfinite(x[k]));
+    ++used;
+    sum_p += p;
+    s_vmi += p * x[4];
+    s_i2 += p * x[5];
+    s_i3 += p * x[6];
+    hv -= p * std::log2(p);
+  }
+  EXPECT_EQ(used, summary.at("views").get<size_t>());
+  EXPECT_EQ(summary.at("views_dropped").get<size_t>(), csv.rows.size() - used);
+  const double mi = summary.at("mutual_information_bits").get<double>();
+  EXPECT_REL(sum_p, 1.0, 1e-12);
+  EXPECT_REL(s_vmi, mi, 1e-9);
+  EXPECT_REL(s_i2, mi, 1e-9);
+  EXPECT_REL(s_i3, mi, 1e-9);
+  EXPECT_REL(hv, summary.at("entropy_views_bits").get<double>(), 1e-9);
+}
+
+void CheckSummaryKeys(const json& s, const fs::path& dem, size_t valid_cells, int resolution) {
+  for (const char* key : {"views", "triangles", "seen_triangles", "mutual_information_bits",
+                          "entropy_views_bits", "entropy_triangles_bits", "resolution", "seconds",
+                          "area_mode", "pixels_per_visible_triangle", "input", "frame"}) {
+    EXPECT_TRUE(s.contains(key)) << "summary.json lacks " << key;
+  }
+  EXPECT_EQ(s.at("triangles").get<size_t>(), 2 * valid_cells);
+  EXPECT_EQ(s.at("input").at("valid_cells").get<size_t>(), valid_cells);
+  EXPECT_EQ(s.at("input").at("dem").get<std::string>(), fs::absolute(dem).string());
+  EXPECT_EQ(s.at("resolution").get<int>(), resolution);
+  EXPECT_EQ(s.at("area_mode").get<std::string>(), "pixels");
+  EXPECT_GE(s.at("seconds").get<double>(), 0.0);
+  EXPECT_GE(s.at("pixels_per_visible_triangle").get<double>(), 1.0);  // integer pixel counts
+  EXPECT_GT(s.at("views").get<size_t>(), 0u);
+  EXPECT_LE(s.at("seen_triangles").get<size_t>(), s.at("triangles").get<size_t>());
+}
+
+struct CellCounts {
+  size_t both_unseen = 0, one_unseen = 0;  // valid cells with two / one unseen triangles
+};
+
+// i1/i2/i3.tif: the input's grid and georeferencing; per cell the mean of its two triangles
+// (unseen ones ignored); nodata where the input is nodata/NaN or both triangles are unseen.
+CellCounts CheckGeoTiffs(const fs::path& out, const fs::path& dem_path, const Dem& dem, const Csv& csv) {
+  const Raster input = ReadRaster(dem_path);
+  CellCounts counts;
+  for (const char* name : {"i1", "i2", "i3"}) {
+    SCOPED_TRACE(name);
+    counts = {};
+    const Raster r = ReadRaster(out / (std::string(name) + ".tif"));
+    EXPECT_EQ(r.width, dem.width);
+    EXPECT_EQ(r.height, dem.height);
+    if (r.values.size() != dem.z.size()) return counts;
+    EXPECT_EQ(r.gt, dem.gt);
+    EXPECT_EQ(r.gt, input.gt);
+    EXPECT_FALSE(r.wkt.empty());
+    EXPECT_TRUE(SameCrs(r.wkt, input.wkt)) << r.wkt << "\nvs\n" << input.wkt;
+    EXPECT_TRUE(r.has_nodata);
+    EXPECT_EQ(r.nodata, kOutputNodata);
+    const std::vector<double> tri = csv.Numbers(name);
+    size_t n = 0, nodata_cells = 0;
+    for (size_t k = 0; k < dem.z.size(); ++k) {
+      const float got = r.values[k];
+      if (!dem.Valid(k)) {
+        EXPECT_EQ(got, static_cast<float>(kOutputNodata)) << "input nodata cell " << k;
+        ++nodata_cells;
+        continue;
+      }
+      const double a = tri.at(2 * n), b = tri.at(2 * n + 1);
+      ++n;
+      if (std::isnan(a) && std::isnan(b)) {
+        EXPECT_EQ(got, static_cast<float>(kOutputNodata)) << "cell " << k << " unseen";
+        ++counts.both_unseen;
+        continue;
+      }
+      counts.one_unseen += std::isnan(a) || std::isnan(b);
+      const double want = std::isnan(a) ? b : std::isnan(b) ? a : 0.5 * (a + b);
+      EXPECT_NE(got, static_cast<float>(kOutputNodata)) << "cell " << k;
+      EXPECT_LE(std::abs(got - want), 2e-7 * std::max(1.0, std::abs(want)))
+          << "cell " << k << ": " << got << " vs mean of triangles " << a << ", " << b;
+    }
+    EXPECT_EQ(n, dem.ValidCells());
+    EXPECT_GT(nodata_cells, 0u);
+  }
+  return counts;
+}
+
+// polygonal.ply: header, frame comments, geometry on the DEM's cell corners (world coordinates =
+// origin + vertex), triangles 2n/2n+1 on the n-th valid cell, face fields = the CSV as float.
+void CheckPly(const fs::path& out, const Dem& dem, const Csv& csv, const json& summary,
+              bool projected) {
+  const Ply ply = ReadPly(out / "polygonal.ply");
+  EXPECT_EQ(ply.faces, summary.at("triangles").get<size_t>());
+  EXPECT_EQ(ply.face_properties, (std::vector<std::string>{"i1", "i2", "i3"}));
+  const std::string origin_text = ply.Comment("origin");
+  std::stringstream os(origin_text);
+  std::array<std::string, 3> o_txt;
+  os >> o_txt[0] >> o_txt[1] >> o_txt[2];
+  std::array<double, 3> origin{};
+  for (int i = 0; i < 3; ++i) {
+    origin[i] = ParseNumber(o_txt[i]);
+    EXPECT_EQ(origin[i], summary.at("frame").at("origin")[i].get<double>());
+  }
+  const std::string crs = ply.Comment("crs");
+  EXPECT_EQ(crs, "EPSG:" + std::to_string(dem.epsg));
+  EXPECT_FALSE(ply.Comment("crs_wkt").empty());
+  EXPECT_FALSE(ply.Comment("frame").empty());
+  if (ply.tris.size() != ply.faces) return;
+  for (const auto& t : ply.tris) {
+    for (uint32_t i : t) ASSERT_LT(i, ply.vertices);
+  }
+  for (const char* name : {"i1", "i2", "i3"}) {
+    const std::vector<double> want = csv.Numbers(name);
+    const std::vector<float>& got = ply.fields.at(name);
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t z = 0; z < want.size(); ++z) {
+      if (std::isnan(want[z])) {
+        EXPECT_TRUE(std::isnan(got[z])) << name << " face " << z;
+      } else {
+        EXPECT_EQ(got[z], static_cast<float>(want[z])) << name << " face " << z;
+      }
+    }
+  }
+  // Per-vertex fields, when written (smooth display, SPEC.md §6): the area-weighted mean of the
+  // finite values of the incident faces, NaN where there is none.
+  for (const auto& [name, got] : ply.vertex_fields) {
+    SCOPED_TRACE("vertex field " + name);
+    const auto face = ply.fields.find(name);
+    ASSERT_NE(face, ply.fields.end()) << "vertex field without a face field";
+    std::vector<double> sum(ply.vertices, 0.0), weight(ply.vertices, 0.0);
+    for (size_t t = 0; t < ply.tris.size(); ++t) {
+      const float value = face->second[t];
+      if (!std::isfinite(value)) continue;
+      const auto& a = ply.xyz[ply.tris[t][0]];
+      const auto& b = ply.xyz[ply.tris[t][1]];
+      const auto& c = ply.xyz[ply.tris[t][2]];
+      const std::array<double, 3> u = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+      const std::array<double, 3> w = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      const double area = 0.5 * std::hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                                            u[0] * w[1] - u[1] * w[0]);
+      for (uint32_t v : ply.tris[t]) {
+        sum[v] += area * value;
+        weight[v] += area;
+      }
+    }
+    for (size_t v = 0; v < ply.vertices; ++v) {
+      if (weight[v] == 0) {
+        EXPECT_TRUE(std::isnan(got[v])) << "vertex " << v;
+        continue;
+      }
+      const double want = sum[v] / weight[v];
+      EXPECT_LE(std::abs(got[v] - want), 1e-5 * std::max(1.0, std::abs(want))) << "vertex " << v;
+    }
+  }
+  if (!projected) return;
+  // Projected frame: origin + vertex = CRS coordinates of the cell corners, to the millimetre.
+  EXPECT_EQ(origin[2], static_cast<double>(dem.MinValid()));
+  size_t n = 0;
+  for (int r = 0; r < dem.height; ++r) {
+    for (int c = 0; c < dem.width; ++c) {
+      if (!dem.Valid(static_cast<size_t>(r) * dem.width + c)) continue;
+      auto corner = [&](int cc, int rr) {
+        return std::array<double, 2>{dem.gt[0] + cc * dem.gt[1], dem.gt[3] + rr * dem.gt[5]};
+      };
+      // first = (NW, SW, SE), second = (NW, SE, NE) (terrain/dem.h)
+      const std::array<std::array<std::array<double, 2>, 3>, 2> want = {
+          {{corner(c, r), corner(c, r + 1), corner(c + 1, r + 1)},
+           {corner(c, r), corner(c + 1, r + 1), corner(c + 1, r)}}};
+      for (int k = 0; k < 2; ++k) {
+        const auto& t = ply.tris.at(2 * n + k);
+        for (int j = 0; j < 3; ++j) {
+          const auto& v = ply.xyz.at(t[j]);
+          EXPECT_NEAR(origin[0] + v[0], want[k][j][0], 1e-3) << "cell " << c << "," << r;
+          EXPECT_NEAR(origin[1] + v[1], want[k][j][1], 1e-3) << "cell " << c << "," << r;
+        }
+      }
+      ++n;
+    }
+  }
+}
+
+// Type-7 quantile of sorted values.
+double Quantile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return kNaN;
+  const double h = p * static_cast<double>(sorted.size() - 1);
+  const size_t k = static_cast<size_t>(h);
+  if (k + 1 >= sorted.size()) return sorted[sorted.size() - 1];
+  return sorted[k] + (h - static_cast<double>(k)) * (sorted[k + 1] - sorted[k]);
+}
+
+// i2_grey.png: grey + alpha, DEM size; alpha 0 exactly on nodata cells; grey = cell mean of
+// (1 − s)^4, s = I2 scaled between its 0.05 % and 99.95 % quantiles, unseen triangles black.
+void CheckGreyPng(const fs::path& out, const Dem& dem, const Csv& csv) {
+  const std::string path = (out / "i2_grey.png").string();
+  const std::string bytes = ReadFile(path);
+  ASSERT_GE(bytes.size(), 24u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(bytes.substr(12, 4), "IHDR");
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  ASSERT_TRUE(in) << OIIO::geterror();
+  const OIIO::ImageSpec& spec = in->spec();
+  ASSERT_EQ(spec.width, dem.width);
+  ASSERT_EQ(spec.height, dem.height);
+  ASSERT_EQ(spec.nchannels, 2);
+  std::vector<uint8_t> px(static_cast<size_t>(dem.width) * dem.height * 2);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 2, OIIO::TypeDesc::UINT8, px.data()));
+  in->close();
+
+  const std::vector<double> i2 = csv.Numbers("i2");
+  std::vector<double> seen;
+  for (double v : i2) {
+    if (std::isfinite(v)) seen.push_back(v);
+  }
+  std::sort(seen.begin(), seen.end());
+  const double lo = Quantile(seen, 0.0005), hi = Quantile(seen, 0.9995);
+  auto grey = [&](double v) {
+    if (std::isnan(v)) return 0.0;
+    const double s = hi > lo ? std::clamp((v - lo) / (hi - lo), 0.0, 1.0) : 0.0;
+    return std::pow(1.0 - s, 4.0);
+  };
+  size_t n = 0, distinct = 0;
+  int last = -1;
+  for (size_t k = 0; k < dem.z.size(); ++k) {
+    const int g = px[2 * k], a = px[2 * k + 1];
+    if (!dem.Valid(k)) {
+      EXPECT_EQ(a, 0) << "nodata cell " << k << " not transparent";
+      continue;
+    }
+    EXPECT_EQ(a, 255) << "cell " << k;
+    const double want = 255.0 * 0.5 * (grey(i2.at(2 * n)) + grey(i2.at(2 * n + 1)));
+    ++n;
+    EXPECT_LE(std::abs(g - want), 0.5 + 1e-6) << "cell " << k;
+    distinct += g != last;
+    last = g;
+  }
+  EXPECT_GT(distinct, 10u) << "grey image is nearly constant";
+}
+
+// Everything a successful channel run must leave: exactly the eight outputs, no staging folder.
+void CheckFolder(const fs::path& parent, const fs::path& out, const std::string& dem_name) {
+  EXPECT_EQ(test::ListFiles(out), kOutputs);
+  std::vector<std::string> parent_entries = test::ListFiles(parent);
+  std::vector<std::string> top;
+  for (const auto& e : parent_entries) {
+    if (e.find('/') == std::string::npos) top.push_back(e);
+  }
+  std::vector<std::string> want = {dem_name, out.filename().string()};
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(top, want) << "leftovers beside the output folder";
+}
+
+json ReadSummary(const fs::path& out) {
+  return json::parse(ReadFile(out / "summary.json"));
+}
+
+std::vector<std::string> ChannelArgs(const std::string& dem, const std::string& out,
+                                     const std::string& views = "hemisphere:42") {
+  return {"channel", "--dem", dem, "--out", out, "--views", views, "--resolution", "128"};
+}
+
+// ---- Tests ------------------------------------------------------------------------------------
+
+TEST(CliChannel, ProjectedDemWritesConsistentOutputs) {
+  test::TempDir tmp;
+  const Dem dem = ProjectedDem();
+  const fs::path dem_path = tmp.File("utm.tif"), out = tmp.path() / "result";
+  Write(dem, dem_path);
+  const FileStamp before = Stamp(dem_path);
+  auto args = ChannelArgs(dem_path, out);
+  args.push_back("--quiet");
+  const test::CliResult r = test::RunCli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text, "") << "--quiet must keep stderr empty on success";
+  EXPECT_TRUE(Stamp(dem_path) == before) << "input DEM modified";
+  CheckFolder(tmp.path(), out, "utm.tif");
+
+  const json s = ReadSummary(out);
+  CheckSummaryKeys(s, dem_path, dem.ValidCells(), 128);
+  EXPECT_FALSE(s.at("input").at("geographic").get<bool>());
+  EXPECT_FALSE(s.at("frame").at("local_enu").get<bool>());
+  EXPECT_EQ(s.at("input").at("crs_name").get<std::string>(), "EPSG:32633");
+  EXPECT_EQ(s.at("views_in_set").get<size_t>(), 26u);  // hemisphere:42
+  // Origin = grid centre at the minimum elevation, in CRS metres.
+  EXPECT_DOUBLE_EQ(s.at("frame").at("origin")[0].get<double>(), dem.gt[0] + 15 * dem.gt[1]);
+  EXPECT_DOUBLE_EQ(s.at("frame").at("origin")[1].get<double>(), dem.gt[3] + 12.5 * dem.gt[5]);
+
+  const Csv poly = ReadCsv(out / "polygonal.csv");
+  CheckPolygonalCsv(poly, s, true);
+  const Csv views = ReadCsv(out / "viewpoints.csv");
+  CheckViewpointsCsv(views, s, true);
+  // Camera centres in UTM metres: within a few bounding radii of the DEM, above its lowest cell.
+  const double radius = s.at("view_set").at("bounding_sphere").at("radius").get<double>();
+  const std::vector<double> x = views.Numbers("x"), y = views.Numbers("y"), z = views.Numbers("z");
+  for (size_t v = 0; v < x.size(); ++v) {
+    EXPECT_GT(x[v], dem.gt[0] - 3.5 * radius);
+    EXPECT_LT(x[v], dem.gt[0] + 300 + 3.5 * radius);
+    EXPECT_GT(y[v], dem.gt[3] - 250 - 3.5 * radius);
+    EXPECT_LT(y[v], dem.gt[3] + 3.5 * radius);
+    EXPECT_GE(z[v], dem.MinValid());
+  }
+  CheckGeoTiffs(out, dem_path, dem, poly);
+  CheckPly(out, dem, poly, s, true);
+  CheckGreyPng(out, dem, poly);
+}
+
+TEST(CliChannel, GeographicDemUsesLocalEnuAndKeepsGeoreferencing) {
+  test::TempDir tmp;
+  const Dem dem = GeographicDem();
+  const fs::path dem_path = tmp.File("wgs84.tif"), out = tmp.path() / "geo";
+  Write(dem, dem_path);
+  const FileStamp before = Stamp(dem_path);
+  // Eastern views only, from the nadir up to 35° (12 of sphere:42): the nadir view sees only back
+  // faces (dropped), and slopes facing west stay unseen, so every NaN path is exercised.
+  auto args = ChannelArgs(dem_path, out, "cap:42:-90:35:0:120");
+  args.push_back("-q");
+  const test::CliResult r = test::RunCli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text, "");
+  EXPECT_TRUE(Stamp(dem_path) == before) << "input DEM modified";
+  CheckFolder(tmp.path(), out, "wgs84.tif");
+
+  const json s = ReadSummary(out);
+  CheckSummaryKeys(s, dem_path, dem.ValidCells(), 128);
+  EXPECT_TRUE(s.at("input").at("geographic").get<bool>());
+  EXPECT_TRUE(s.at("frame").at("local_enu").get<bool>());
+  EXPECT_EQ(s.at("input").at("crs_name").get<std::string>(), "EPSG:4326");
+  EXPECT_NEAR(s.at("frame").at("enu_lat0_deg").get<double>(), 46.50 - 12.5 * 0.001, 1e-9);
+  EXPECT_NEAR(s.at("frame").at("enu_lon0_deg").get<double>(), 11.30 + 15 * 0.001, 1e-9);
+  EXPECT_EQ(s.at("views_in_set").get<size_t>(), 12u);
+  EXPECT_LT(s.at("seen_triangles").get<size_t>(), s.at("triangles").get<size_t>());
+  // The frame is metric: the DEM spans about 2.3 km × 2.8 km, so R is about 1.8 km, not degrees.
+  const double radius = s.at("view_set").at("bounding_sphere").at("radius").get<double>();
+  EXPECT_GT(radius, 1000.0);
+  EXPECT_LT(radius, 3000.0);
+
+  const Csv poly = ReadCsv(out / "polygonal.csv");
+  CheckPolygonalCsv(poly, s, true);
+  const Csv views = ReadCsv(out / "viewpoints.csv");
+  CheckViewpointsCsv(views, s, false);
+  // Views from below see only back faces (culled): those rows are NaN and dropped.
+  EXPECT_GT(s.at("views_dropped").get<size_t>(), 0u);
+  const CellCounts cells = CheckGeoTiffs(out, dem_path, dem, poly);
+  EXPECT_GT(cells.both_unseen, 0u);
+  EXPECT_GT(cells.one_unseen, 0u);
+  CheckPly(out, dem, poly, s, false);
+  CheckGreyPng(out, dem, poly);
+}
+
+// Pass 1 consumes views in order and pass 2 reads the same rows, from the sparse store or by
+// re-rendering: the data outputs must not depend on the thread count or on where pass 2 got them.
+TEST(CliChannel, SameOutputForAnyThreadCountAndSecondPass) {
+  test::TempDir tmp;
+  const Dem dem = ProjectedDem();
+  const fs::path dem_path = tmp.File("utm.tif");
+  Write(dem, dem_path);
+  struct Run {
+    std::string name, threads, store_mb, second_pass;
+  };
+  const std::vector<Run> runs = {{"t1", "1", "-1", "sparse store"},
+                                 {"t2", "2", "-1", "sparse store"},
+                                 {"t2-render", "2", "0", "re-render"}};
+  for (const Run& run : runs) {
+    auto args = ChannelArgs(dem_path, tmp.File(run.name));
+    args.insert(args.end(), {"--threads", run.threads, "--store-mb", run.store_mb, "--quiet"});
+    const test::CliResult r = test::RunCli(args);
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const json s = ReadSummary(tmp.path() / run.name);
+    EXPECT_EQ(s.at("threads").get<int>(), std::stoi(run.threads));
+    EXPECT_EQ(s.at("second_pass").get<std::string>(), run.second_pass) << run.name;
+  }
+  for (const char* f : {"polygonal.csv", "viewpoints.csv", "polygonal.ply"}) {
+    const std::string a = ReadFile(tmp.path() / "t1" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    for (const char* other : {"t2", "t2-render"}) {
+      EXPECT_TRUE(a == ReadFile(tmp.path() / other / f)) << f << " differs between t1 and " << other;
+    }
+  }
+}
+
+TEST(CliChannel, ProgressOnStderrUnlessQuiet) {
+  test::TempDir tmp;
+  const Dem dem = ProjectedDem();
+  const fs::path dem_path = tmp.File("utm.tif");
+  Write(dem, dem_path);
+  const test::CliResult r = test::RunCli(ChannelArgs(dem_path, tmp.File("out")));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("pass 1/2"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("pass 2/2"), std::string::npos) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text.find("error"), std::string::npos) << r.stderr_text;
+  EXPECT_EQ(r.stdout_text, "") << "channel prints nothing on stdout";
+}
+
+TEST(CliDemo, BundledSampleRunsAndPrintsItsOutputFolder) {
+  test::TempDir tmp;
+  const fs::path out = tmp.path() / "demo-out";
+  const test::CliResult r = test::RunCli(
+      {"demo", "--out", out.string(), "--views", "hemisphere:42", "--resolution", "160", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text, "");
+  const std::string first_line = r.stdout_text.substr(0, r.stdout_text.find('\n'));
+  EXPECT_NE(first_line.find(out.string()), std::string::npos) << r.stdout_text;
+  for (const auto& f : kOutputs) {
+    EXPECT_NE(r.stdout_text.find((out / f).string()), std::string::npos) << f;
+  }
+  EXPECT_EQ(test::ListFiles(out), kOutputs);
+  EXPECT_EQ(test::ListFiles(tmp.path()).size(), kOutputs.size() + 1) << "leftovers beside it";
+
+  const json s = ReadSummary(out);
+  const std::string dem = s.at("input").at("dem").get<std::string>();
+  EXPECT_EQ(fs::path(dem).filename(), "jacksboro_fault_dem.tif");
+  EXPECT_EQ(s.at("resolution").get<int>(), 160);
+  EXPECT_EQ(s.at("view_set").at("spec").get<std::string>(), "hemisphere:42");
+  EXPECT_EQ(s.at("triangles").get<size_t>(), 2 * s.at("input").at("valid_cells").get<size_t>());
+  CheckPolygonalCsv(ReadCsv(out / "polygonal.csv"), s, false);
+  CheckViewpointsCsv(ReadCsv(out / "viewpoints.csv"), s, true);
+  const Raster sample = ReadRaster(dem), i2 = ReadRaster(out / "i2.tif");
+  EXPECT_EQ(sample.width, 403);
+  EXPECT_EQ(sample.height, 344);
+  EXPECT_EQ(i2.width, sample.width);
+  EXPECT_EQ(i2.height, sample.height);
+  EXPECT_EQ(i2.gt, sample.gt);
+  EXPECT_TRUE(SameCrs(i2.wkt, sample.wkt));
+}
+
+}  // namespace
+}  // namespace terrainfo
