@@ -162,7 +162,9 @@ int RunChannelJob(const ChannelArgs& args) {
   WriteViewpointsCsv(out.File("viewpoints.csv").string(), views.cameras, dem.mesh.frame,
                      result.viewpoints);
   WritePly(out.File("polygonal.ply").string(), dem.mesh,
-           {{"i1", m.i1}, {"i2", m.i2}, {"i3", m.i3}});
+           {{"i1", m.i1}, {"i2", m.i2}, {"i3", m.i3}},
+           {{"i1", VertexValues(dem.mesh, m.i1)}, {"i2", VertexValues(dem.mesh, m.i2)},
+            {"i3", VertexValues(dem.mesh, m.i3)}});
   WriteDemRasters(out, dem, m);
   json summary = SummaryJson(args, dem, views, result, raster, seconds_import);
   summary["seconds_write"] = Since(t0);

@@ -1,6 +1,7 @@
 add_library(terrainfo_core
   error.cpp
   camera.cpp
+  mesh.cpp
   output_dir.cpp
   progress.cpp
   text.cpp)

@@ -32,6 +32,10 @@ struct Mesh {
   size_t NumVertices() const { return vertices.size(); }
 };
 
+// Per-vertex values of a per-triangle field for smooth display (SPEC.md §6): the area-weighted
+// mean over the vertex's incident triangles whose value is finite; NaN when there is none.
+std::vector<double> VertexValues(const Mesh& mesh, const std::vector<double>& per_triangle);
+
 // Where a DEM-derived mesh came from: the raster grid, and which triangles each cell produced.
 // A valid cell k (row-major) owns triangles first_triangle[k] and first_triangle[k] + 1; a nodata
 // cell holds kNoCell. Per-triangle fields map back onto the DEM grid through this.

@@ -28,12 +28,15 @@ void BM_Channel(benchmark::State& state) {
   co.quiet = true;
   const double rss_before = bench::StatusBytes("VmRSS");
   bench::ResetPeakRss();
-  double pass1 = 0, pass2 = 0, ppt = 0;
+  double pass1 = 0, pass2 = 0, ppt = 0, store_bytes = 0, nonzeros = 0, from_store = 0;
   for (auto _ : state) {
     ChannelResult r = ComputeChannel(views.cameras, mesh.NumTriangles(), engine, co);
     pass1 += r.seconds_pass1;
     pass2 += r.seconds_pass2;
     ppt = r.pixels_per_visible_triangle;
+    store_bytes = static_cast<double>(r.store_bytes);
+    nonzeros = static_cast<double>(r.polygonal.nonzeros);
+    from_store = r.second_pass_from_store ? 1 : 0;
     benchmark::DoNotOptimize(r.polygonal.mutual_information_bits);
   }
   const double n = static_cast<double>(state.iterations()) * views.cameras.size();
@@ -42,6 +45,8 @@ void BM_Channel(benchmark::State& state) {
   state.counters["pass1_ms_per_view"] = 1e3 * pass1 / n;
   state.counters["pass2_ms_per_view"] = 1e3 * pass2 / n;
   state.counters["px_per_visible_tri"] = ppt;
+  state.counters["pass2_from_store"] = from_store;
+  state.counters["store_bytes_per_nonzero"] = nonzeros > 0 ? store_bytes / nonzeros : 0;
   state.counters["peak_MB_beyond_mesh"] = (bench::StatusBytes("VmHWM") - rss_before) / 1e6;
   state.counters["bytes_per_tri"] =
       (bench::StatusBytes("VmHWM") - rss_before) / static_cast<double>(mesh.NumTriangles());

@@ -1,0 +1,32 @@
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/mesh.h"
+
+namespace terrainfo {
+
+std::vector<double> VertexValues(const Mesh& mesh, const std::vector<double>& per_triangle) {
+  if (per_triangle.size() != mesh.NumTriangles()) {
+    throw std::invalid_argument("VertexValues: one value per triangle expected");
+  }
+  std::vector<double> sum(mesh.NumVertices(), 0.0), weight(mesh.NumVertices(), 0.0);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const double value = per_triangle[t];
+    if (!std::isfinite(value)) continue;
+    const auto& tri = mesh.triangles[t];
+    const Vec3d a = mesh.vertices[tri[0]].ToDouble();
+    const double area =
+        0.5 * (mesh.vertices[tri[1]].ToDouble() - a).Cross(mesh.vertices[tri[2]].ToDouble() - a).Norm();
+    for (uint32_t v : tri) {
+      sum[v] += area * value;
+      weight[v] += area;
+    }
+  }
+  for (size_t v = 0; v < sum.size(); ++v) {
+    sum[v] = weight[v] > 0 ? sum[v] / weight[v] : std::numeric_limits<double>::quiet_NaN();
+  }
+  return sum;
+}
+
+}  // namespace terrainfo
