@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -151,8 +151,21 @@ TEST(CliUsage, HelpMentionsEveryOption) {
 TEST(CliUsage, VersionPrintsAVersion) {
   const test::CliResult r = test::RunCli({"--version"});
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_TRUE(std::regex_search(r.stdout_text, std::regex(R"(^terrainfo \d+\.\d+\.\d+\n$)")))
-      << r.stdout_text;
+  // "terrainfo MAJOR.MINOR.PATCH\n" (no std::regex: GCC 12 warns inside it under the sanitizers)
+  const std::string& v = r.stdout_text;
+  const std::string prefix = "terrainfo ";
+  ASSERT_EQ(v.rfind(prefix, 0), 0u) << v;
+  ASSERT_FALSE(v.empty());
+  EXPECT_EQ(v.back(), '\n') << v;
+  const std::string number = v.substr(prefix.size(), v.size() - prefix.size() - 1);
+  int dots = 0;
+  bool ok = !number.empty() && std::isdigit(static_cast<unsigned char>(number.front())) &&
+            std::isdigit(static_cast<unsigned char>(number.back()));
+  for (char ch : number) {
+    dots += ch == '.';
+    ok = ok && (ch == '.' || std::isdigit(static_cast<unsigned char>(ch)));
+  }
+  EXPECT_TRUE(ok && dots == 2) << "not a version: '" << number << "'";
 }
 
 TEST(CliUsage, UsageErrorsExitTwo) {
