@@ -81,7 +81,7 @@ bool SparseChannelStore::Append(const ViewHits& hits) {
   }
   if (row.integer_areas) {
     for (double a : hits.areas) p = PutVarint(p, static_cast<uint64_t>(a));
-  } else {
+  } else if (!hits.areas.empty()) {
     std::memcpy(p, hits.areas.data(), hits.areas.size() * sizeof(double));
     p += hits.areas.size() * sizeof(double);
   }
@@ -116,7 +116,7 @@ void SparseChannelStore::Decode(size_t view, ViewHits& out) const {
       p = GetVarint(p, v);
       out.areas[k] = static_cast<double>(v);
     }
-  } else {
+  } else if (row.count > 0) {
     std::memcpy(out.areas.data(), p, row.count * sizeof(double));
   }
 }

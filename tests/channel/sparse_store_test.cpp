@@ -44,8 +44,7 @@ TEST(SparseStore, RoundTripsRowsExactly) {
     store.Decode(v, back);
     EXPECT_EQ(back.ids, rows[v].ids) << v;
     ASSERT_EQ(back.areas.size(), rows[v].areas.size());
-    EXPECT_EQ(0, std::memcmp(back.areas.data(), rows[v].areas.data(),
-                             back.areas.size() * sizeof(double)));
+    EXPECT_EQ(back.areas, rows[v].areas) << v;  // exact: no NaN in areas
     EXPECT_EQ(back.total, rows[v].total);
     nonzeros += rows[v].size();
   }
