@@ -13,6 +13,7 @@
 
 #include "channel/sparse_store.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "core/progress.h"
 
 namespace terrainfo {
@@ -119,7 +120,7 @@ void ChannelOptions::Check() const {
     throw InputError("--threads " + std::to_string(threads) + ": expected 0 (all) to 1024");
   }
   if (!std::isfinite(alpha) || alpha <= 0 || alpha == 1) {
-    throw InputError("--alpha " + std::to_string(alpha) +
+    throw InputError("--alpha " + FormatDouble(alpha) +
                      ": expected a Tsallis entropic index > 0 and different from 1");
   }
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace terrainfo {
 
@@ -39,7 +40,7 @@ double Log2(double x) { return std::log2(x); }
 PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
     : sums_(num_triangles, Sums{0, 0, 0, 0, 0, 0}), pow_table_(kTable, 0.0), alpha_(alpha) {
   if (!std::isfinite(alpha) || alpha <= 0 || alpha == 1) {
-    throw InputError("--alpha " + std::to_string(alpha) +
+    throw InputError("--alpha " + FormatDouble(alpha) +
                      ": expected a Tsallis entropic index > 0 and different from 1");
   }
   for (int k = 1; k < kTable; ++k) pow_table_[k] = std::pow(static_cast<double>(k), alpha);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace terrainfo {
 
@@ -140,7 +141,7 @@ const char* CullModeName(CullMode mode) { return mode == CullMode::kBack ? "back
 
 void RasterOptions::Check() const {
   if (!(near_m > 0) || !std::isfinite(near_m)) {
-    throw InputError("--near " + std::to_string(near_m) + ": expected a positive distance in metres");
+    throw InputError("--near " + FormatDouble(near_m) + ": expected a positive distance in metres");
   }
 }
 

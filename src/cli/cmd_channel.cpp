@@ -210,6 +210,7 @@ void AddChannelCommand(CLI::App& app, Action& action) {
       "(VMI, I2, I3, VQ1-3) per view. Outputs in --out: summary.json, polygonal.csv,\n"
       "viewpoints.csv, polygonal.ply, i1.tif, i2.tif, i3.tif, i2_grey.png (docs/cli.md).");
   cmd->add_option("--dem", args->dem, "DEM raster (any GDAL format; band 1)")->required();
+  args->views.clear();  // required here: no default to show
   AddChannelOptions(*cmd, *args);
   cmd->get_option("--views")->required();
   cmd->add_option("--out", args->out, "Output folder (created; files written only on success)")

@@ -20,13 +20,27 @@ OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
   if (!target.has_filename()) target = target.parent_path();
   staging_ = target.parent_path() / ("." + target.filename().string() + ".partial-" +
                                      std::to_string(::getpid()));
+  // Remember the missing ancestors we create, so that a failed run removes them again.
+  for (fs::path p = target.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    created_parents_.push_back(p);
+    if (p == p.root_path()) break;
+  }
   fs::create_directories(staging_, ec);
-  if (ec) throw IoError(staging_.string() + ": cannot create output folder: " + ec.message());
+  if (ec) {
+    RemoveCreatedParents();
+    throw IoError(destination_.string() + ": cannot create output folder: " + ec.message());
+  }
 }
 
 OutputDir::~OutputDir() {
   std::error_code ec;
   fs::remove_all(staging_, ec);  // nothing half-written survives a failed run
+  if (!committed_) RemoveCreatedParents();
+}
+
+void OutputDir::RemoveCreatedParents() {
+  std::error_code ec;
+  for (const fs::path& p : created_parents_) fs::remove(p, ec);  // innermost first; only if empty
 }
 
 fs::path OutputDir::File(const std::string& name) const { return staging_ / name; }

@@ -4,6 +4,7 @@
 // leaves no file behind; an existing destination is only touched when the whole run succeeded.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace terrainfo {
 
@@ -21,8 +22,11 @@ class OutputDir {
   const std::filesystem::path& destination() const { return destination_; }
 
  private:
+  void RemoveCreatedParents();
+
   std::filesystem::path destination_;
   std::filesystem::path staging_;
+  std::vector<std::filesystem::path> created_parents_;  // innermost first
   bool committed_ = false;
 };
 

@@ -143,8 +143,8 @@ TEST(CliUsage, HelpMentionsEveryOption) {
     EXPECT_NE(channel.stdout_text.find(s), std::string::npos) << "channel --help lacks " << s;
     EXPECT_NE(demo.stdout_text.find(s), std::string::npos) << "demo --help lacks " << s;
   }
-  // Defaults are shown.
-  EXPECT_NE(channel.stdout_text.find("hemisphere:642"), std::string::npos);
+  // Defaults are shown (--views is required for channel, so only demo has one).
+  EXPECT_NE(demo.stdout_text.find("hemisphere:642"), std::string::npos);
   EXPECT_NE(channel.stdout_text.find("640"), std::string::npos);
 }
 
@@ -326,7 +326,7 @@ TEST(CliRuntimeFailure, UncreatableOutputFolderExitsOne) {
 // Known bug (reported, not fixed here: src/core/output_dir.cpp, OutputDir::OutputDir): the
 // staging folder is made with create_directories, so missing parents of --out are created, and a
 // failed run leaves them behind. Enable once OutputDir removes what it created.
-TEST(CliBadInput, DISABLED_FailedRunCreatesNoParentFolders) {
+TEST(CliBadInput, FailedRunCreatesNoParentFolders) {
   test::TempDir tmp;
   std::vector<float> flat(20 * 20, 100.0f);
   test::WriteRaster(tmp.File("flat.tif"), 20, 20, flat, kUtmGrid, 32633, true, kNodata);
