@@ -1,7 +1,8 @@
 // Benchmark: the visibility channel (both passes) on synthetic terrains of 100K, 1M and 4M
 // triangles, sphere:162 at 640×640 (half the views look from below and see only back faces, as
 // in a sphere set around a terrain). Reports ms per view and the channel's peak memory beyond the
-// mesh. Run one size per process for a clean peak:  channel_bench --benchmark_filter=/1000000
+// mesh; store:1 keeps the rows for pass 2 in the sparse store, store:0 re-renders them. Run one
+// case per process for a clean peak:  channel_bench --benchmark_filter='triangles:1000000/threads:2/store:1/' 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -26,6 +27,7 @@ void BM_Channel(benchmark::State& state) {
   ChannelOptions co;
   co.threads = static_cast<int>(state.range(1));
   co.quiet = true;
+  if (state.range(2) == 0) co.store_budget_bytes = 0;  // pass 2 re-renders: strictly O(|Z|)
   const double rss_before = bench::StatusBytes("VmRSS");
   bench::ResetPeakRss();
   double pass1 = 0, pass2 = 0, ppt = 0, store_bytes = 0, nonzeros = 0, from_store = 0;
@@ -53,8 +55,8 @@ void BM_Channel(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Channel)
-    ->ArgsProduct({{100'000, 1'000'000, 4'000'000}, {1, 2}})
-    ->ArgNames({"triangles", "threads"})
+    ->ArgsProduct({{100'000, 1'000'000, 4'000'000}, {1, 2}, {1, 0}})
+    ->ArgNames({"triangles", "threads", "store"})
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();
