@@ -44,6 +44,8 @@ find_package(GeographicLib REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(CGAL REQUIRED)
+# VTK's I/O modules only, never its rendering modules (they would pull in libGL next to OSMesa).
+find_package(VTK REQUIRED COMPONENTS IOXML CommonCore CommonDataModel CommonMisc)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 

@@ -29,4 +29,10 @@ struct FaceField {
 void WritePly(const std::string& path, const Mesh& mesh, const std::vector<FaceField>& fields,
               const std::vector<FaceField>& vertex_fields = {});
 
+// VTK XML PolyData (.vtp, zlib-compressed appended data) with the same fields as cell data (face
+// fields) and point data (vertex fields), and field data "origin" (3 doubles) and "crs" (name,
+// WKT, frame description). For ParaView, whose PLY reader ignores custom properties.
+void WriteVtp(const std::string& path, const Mesh& mesh, const std::vector<FaceField>& fields,
+              const std::vector<FaceField>& vertex_fields = {});
+
 }  // namespace terrainfo

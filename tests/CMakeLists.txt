@@ -18,8 +18,8 @@ target_link_libraries(terrainfo_testutil PUBLIC terrainfo_core GTest::gtest PRIV
 
 terrainfo_test(core_test core/mesh_test.cpp core/camera_test.cpp core/text_test.cpp core/output_dir_test.cpp
   LIBS terrainfo_core terrainfo_testutil)
-terrainfo_test(terrain_test terrain/dem_test.cpp terrain/export_test.cpp
-  LIBS terrainfo_terrain terrainfo_testutil GDAL::GDAL)
+terrainfo_test(terrain_test terrain/dem_test.cpp terrain/export_test.cpp terrain/export_vtp_test.cpp
+  LIBS terrainfo_terrain terrainfo_testutil GDAL::GDAL VTK::IOXML VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc)
 terrainfo_test(viewsets_test viewsets/viewsets_test.cpp
   LIBS terrainfo_viewsets terrainfo_testutil)
 terrainfo_test(texture_test texture/shading_test.cpp

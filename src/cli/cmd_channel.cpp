@@ -161,16 +161,19 @@ int RunChannelJob(const ChannelArgs& args) {
   WritePolygonalCsv(out.File("polygonal.csv").string(), m);
   WriteViewpointsCsv(out.File("viewpoints.csv").string(), views.cameras, dem.mesh.frame,
                      result.viewpoints);
-  WritePly(out.File("polygonal.ply").string(), dem.mesh,
-           {{"i1", m.i1}, {"i2", m.i2}, {"i3", m.i3}},
-           {{"i1", VertexValues(dem.mesh, m.i1)}, {"i2", VertexValues(dem.mesh, m.i2)},
-            {"i3", VertexValues(dem.mesh, m.i3)}});
+  const std::vector<FaceField> face_fields = {{"i1", m.i1}, {"i2", m.i2}, {"i3", m.i3}};
+  const std::vector<FaceField> vertex_fields = {{"i1", VertexValues(dem.mesh, m.i1)},
+                                                {"i2", VertexValues(dem.mesh, m.i2)},
+                                                {"i3", VertexValues(dem.mesh, m.i3)}};
+  WritePly(out.File("polygonal.ply").string(), dem.mesh, face_fields, vertex_fields);
+  WriteVtp(out.File("polygonal.vtp").string(), dem.mesh, face_fields, vertex_fields);
   WriteDemRasters(out, dem, m);
   json summary = SummaryJson(args, dem, views, result, raster, seconds_import);
   summary["seconds_write"] = Since(t0);
   summary["seconds"] = Since(t_start);
   summary["outputs"] = {"summary.json", "polygonal.csv", "viewpoints.csv", "polygonal.ply",
-                        "i1.tif",       "i2.tif",        "i3.tif",         "i2_grey.png"};
+                        "polygonal.vtp", "i1.tif",       "i2.tif",         "i3.tif",
+                        "i2_grey.png"};
   WriteTextFile(out.File("summary.json").string(), summary.dump(2) + "\n");
   out.Commit();
   if (!args.quiet) {
@@ -208,7 +211,8 @@ void AddChannelCommand(CLI::App& app, Action& action) {
       "Compute the visibility channel between a view set and a DEM and write the polygonal\n"
       "information I1, I2, I3 (and Tsallis variants) per triangle and the viewpoint measures\n"
       "(VMI, I2, I3, VQ1-3) per view. Outputs in --out: summary.json, polygonal.csv,\n"
-      "viewpoints.csv, polygonal.ply, i1.tif, i2.tif, i3.tif, i2_grey.png (docs/cli.md).");
+      "viewpoints.csv, polygonal.ply, polygonal.vtp, i1.tif, i2.tif, i3.tif, i2_grey.png\n"
+      "(docs/cli.md).");
   cmd->add_option("--dem", args->dem, "DEM raster (any GDAL format; band 1)")->required();
   args->views.clear();  // required here: no default to show
   AddChannelOptions(*cmd, *args);

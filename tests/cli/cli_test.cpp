@@ -38,7 +38,7 @@ constexpr double kOutputNodata = -9999.0;
 
 const std::vector<std::string> kOutputs = {"i1.tif",         "i2.tif",        "i2_grey.png",
                                            "i3.tif",         "polygonal.csv", "polygonal.ply",
-                                           "summary.json",   "viewpoints.csv"};
+                                           "polygonal.vtp",  "summary.json",  "viewpoints.csv"};
 
 // ---- Small readers ----------------------------------------------------------------------------
 
