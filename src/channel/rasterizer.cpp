@@ -139,6 +139,27 @@ CullMode ParseCullMode(const std::string& text) {
 
 const char* CullModeName(CullMode mode) { return mode == CullMode::kBack ? "back" : "none"; }
 
+std::string AreaSpec::Name() const {
+  switch (mode) {
+    case AreaMode::kPixels: return "pixels";
+    case AreaMode::kAnalytic: return "analytic";
+    case AreaMode::kSupersample: return "supersample:" + std::to_string(factor);
+  }
+  return "?";
+}
+
+AreaSpec ParseAreaSpec(const std::string& text) {
+  if (text == "pixels") return {AreaMode::kPixels, 1};
+  if (text == "analytic") return {AreaMode::kAnalytic, 1};
+  const std::string prefix = "supersample:";
+  if (text.rfind(prefix, 0) == 0) {
+    const auto k = ParseInt(text.substr(prefix.size()));
+    if (k && *k >= 2 && *k <= 16) return {AreaMode::kSupersample, static_cast<int>(*k)};
+    throw InputError("--area " + text + ": expected supersample:K with K from 2 to 16");
+  }
+  throw InputError("--area " + text + ": expected pixels, analytic or supersample:K");
+}
+
 void RasterOptions::Check() const {
   if (!(near_m > 0) || !std::isfinite(near_m)) {
     throw InputError("--near " + FormatDouble(near_m) + ": expected a positive distance in metres");
@@ -268,14 +289,37 @@ namespace {
 class RasterWorker : public EngineWorker {
  public:
   RasterWorker(const Mesh& mesh, const RasterOptions& options)
-      : rasterizer_(mesh, options), counts_(mesh.triangles.size(), 0) {}
+      : rasterizer_(mesh, options), area_(options.area), counts_(mesh.triangles.size(), 0) {}
   void Render(const Camera& camera, ViewHits& hits) override {
+    if (area_.mode == AreaMode::kSupersample) return RenderTiles(camera, hits);
     rasterizer_.Render(camera, buffer_);
     CountItems(buffer_, counts_, hits);
   }
 
  private:
+  // supersample:K — pixel counts of the K×K tiles, in tile order, divided by K².
+  void RenderTiles(const Camera& camera, ViewHits& hits) {
+    hits.Clear();
+    const int k = area_.factor;
+    for (int ty = 0; ty < k; ++ty) {
+      for (int tx = 0; tx < k; ++tx) {
+        rasterizer_.Render(TileCamera(camera, k, tx, ty), buffer_);
+        for (uint32_t id : buffer_.items) {
+          if (id != ItemBuffer::kEmpty && counts_[id]++ == 0) hits.ids.push_back(id);
+        }
+      }
+    }
+    const double scale = 1.0 / (static_cast<double>(k) * k);
+    hits.areas.resize(hits.ids.size());
+    for (size_t n = 0; n < hits.ids.size(); ++n) {
+      hits.areas[n] = counts_[hits.ids[n]] * scale;
+      counts_[hits.ids[n]] = 0;
+      hits.total += hits.areas[n];
+    }
+  }
+
   Rasterizer rasterizer_;
+  AreaSpec area_;
   ItemBuffer buffer_;
   std::vector<uint32_t> counts_;
 };
@@ -297,6 +341,15 @@ void CountItems(const ItemBuffer& buffer, std::vector<uint32_t>& counts, ViewHit
     total += c;
   }
   hits.total = total;
+}
+
+Camera TileCamera(const Camera& view, int factor, int tx, int ty) {
+  Camera tile = view;
+  tile.fx = view.fx * factor;
+  tile.fy = view.fy * factor;
+  tile.cx = view.cx * factor - static_cast<double>(tx) * view.width;
+  tile.cy = view.cy * factor - static_cast<double>(ty) * view.height;
+  return tile;
 }
 
 RasterEngine::RasterEngine(const Mesh& mesh, const RasterOptions& options)

@@ -28,9 +28,27 @@ enum class CullMode { kBack, kNone };
 CullMode ParseCullMode(const std::string& text);
 const char* CullModeName(CullMode mode);
 
+// How a_z(v) is measured (SPEC.md §3; docs/channel.md "Area modes").
+//  pixels         the number of pixel centres showing z (the thesis's count)
+//  supersample:K  pixel centres at K× the resolution, rendered in K×K tiles of the view's own
+//                 size (memory does not grow with K), divided by K²
+//  analytic       z's exact projected area in pixels, clipped to the image, times its visible
+//                 fraction estimated from the depth buffer
+enum class AreaMode { kPixels, kSupersample, kAnalytic };
+
+struct AreaSpec {
+  AreaMode mode = AreaMode::kPixels;
+  int factor = 1;            // K for supersample:K (2 to 16), else 1
+  std::string Name() const;  // "pixels", "supersample:4", "analytic"
+};
+
+// "pixels", "analytic" or "supersample:K"; anything else throws InputError naming `--area`.
+AreaSpec ParseAreaSpec(const std::string& text);
+
 struct RasterOptions {
   CullMode cull = CullMode::kBack;  // face handling (SPEC.md §3)
   double near_m = 1e-3;             // near-plane distance along the optical axis, metres (> 0)
+  AreaSpec area;                    // how a_z(v) is measured
   void Check() const;               // throws InputError naming the wrong field
 };
 
@@ -83,5 +101,10 @@ class RasterEngine : public VisibilityEngine {
 // Counts the pixels of each triangle in an item buffer into `hits` (ids in order of first
 // appearance in row-major scan). `counts` is scratch of size |Z|, all zero on entry and on exit.
 void CountItems(const ItemBuffer& buffer, std::vector<uint32_t>& counts, ViewHits& hits);
+
+// The camera of tile (tx, ty) of a view rendered at factor× its resolution in factor×factor tiles
+// of the view's own size: the same centre and orientation, scaled focal lengths and a principal
+// point shifted to the tile.
+Camera TileCamera(const Camera& view, int factor, int tx, int ty);
 
 }  // namespace terrainfo

@@ -60,7 +60,7 @@ json SummaryJson(const ChannelArgs& args, const DemResult& dem, const ViewSet& v
                    {"distance_factor", args.distance_factor},
                    {"bounding_sphere", {{"center", {c.x, c.y, c.z}}, {"radius", views.sphere.radius}}}};
   j["engine"] = "raster";
-  j["area_mode"] = "pixels";
+  j["area_mode"] = raster.area.Name();
   j["cull"] = CullModeName(raster.cull);
   j["near_m"] = raster.near_m;
   j["views_in_set"] = views.cameras.size();
@@ -123,6 +123,7 @@ int RunChannelJob(const ChannelArgs& args) {
   RasterOptions raster;
   raster.cull = ParseCullMode(args.cull);
   raster.near_m = args.near_m;
+  raster.area = ParseAreaSpec(args.area);
   raster.Check();
   ViewSetOptions view_options;
   view_options.distance_factor = args.distance_factor;
@@ -189,6 +190,11 @@ void AddChannelOptions(CLI::App& cmd, ChannelArgs& a) {
                  "2562, ...)")
       ->capture_default_str();
   cmd.add_option("--resolution", a.resolution_px, "Square image side in pixels")->capture_default_str();
+  cmd.add_option("--area", a.area,
+                 "How a triangle's area in a view is measured: pixels (count of pixel centres), "
+                 "supersample:K (pixel centres at K x resolution, in tiles), analytic (exact "
+                 "projected area x visible fraction)")
+      ->capture_default_str();
   cmd.add_option("--cull", a.cull, "Face handling: back (back faces neither count nor occlude) or none")
       ->capture_default_str();
   cmd.add_option("--alpha", a.alpha, "Tsallis entropic index (> 0, != 1)")->capture_default_str();

@@ -16,6 +16,7 @@ struct ChannelArgs {
   std::string views = "hemisphere:642";
   int resolution_px = 640;
   std::string cull = "back";
+  std::string area = "pixels";  // area mode: pixels, analytic, supersample:K
   double alpha = 0.6;
   double distance_factor = 3.0;
   double near_m = 1e-3;
@@ -32,5 +33,7 @@ void AddDemoCommand(CLI::App& app, Action& action);
 
 // Runs the whole channel job and writes its outputs; returns the process exit code.
 int RunChannelJob(const ChannelArgs& args);
+
+
 
 }  // namespace terrainfo::cli
