@@ -31,7 +31,7 @@ Camera TopCamera(double height, int px) {
 }
 
 std::vector<uint32_t> Render(const Mesh& mesh, const Camera& cam, CullMode cull, double near) {
-  Rasterizer r(mesh, RasterOptions{cull, near});
+  Rasterizer r(mesh, RasterOptions{cull, near, {}});
   ItemBuffer buf;
   r.Render(cam, buf);
   return buf.items;
@@ -154,7 +154,7 @@ TEST(Rasterizer, RejectsBadOptions) {
   EXPECT_THROW(ParseCullMode("front"), InputError);
   EXPECT_EQ(ParseCullMode("none"), CullMode::kNone);
   const Mesh m = TwoTriangleSquare();
-  EXPECT_THROW(Rasterizer(m, RasterOptions{CullMode::kBack, 0.0}), InputError);
+  EXPECT_THROW(Rasterizer(m, RasterOptions{CullMode::kBack, 0.0, {}}), InputError);
 }
 
 TEST(Rasterizer, CountItemsCountsPixelsPerTriangle) {
