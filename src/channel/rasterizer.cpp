@@ -355,6 +355,9 @@ Camera TileCamera(const Camera& view, int factor, int tx, int ty) {
 RasterEngine::RasterEngine(const Mesh& mesh, const RasterOptions& options)
     : mesh_(mesh), options_(options) {
   options_.Check();
+  if (options_.area.mode == AreaMode::kAnalytic) {
+    throw InputError("--area analytic: not available in this build yet; use pixels or supersample:K");
+  }
 }
 
 std::unique_ptr<EngineWorker> RasterEngine::NewWorker() const {
