@@ -47,6 +47,8 @@ inline bool OwnsTies(T dx, T dy) {
 // Fills the pixels of a triangle with positive area (vertices in 1/256-pixel units) whose centres
 // lie inside, within the pixel bounds [i0, i1] × [j0, j1] (already clamped to the image).
 // Edge functions E_ab(p) = dx·(py − ay) − dy·(px − ax); edge k is opposite vertex k.
+// In analytic mode (buf.analytic) it also counts the centres inside the triangle, whatever their
+// depth, into buf.coverage[id], and stores the winner's screen-space gradient of 1/z per pixel.
 template <typename T>
 inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area, int64_t i0,
                  int64_t i1, int64_t j0, int64_t j1, uint32_t id, ItemBuffer& buf) {
@@ -61,6 +63,17 @@ inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area
     e_row[k] = dx[k] * (py0 - y[a[k]]) - dy[k] * (px0 - x[a[k]]);
   }
   const double inv_area = 1.0 / static_cast<double>(area);
+  float grad_x = 0, grad_y = 0;
+  uint32_t covered = 0;
+  if (buf.analytic) {  // d(1/z)/d(pixel): edge functions change by −dy·256 and dx·256 per pixel
+    double gx = 0, gy = 0;
+    for (int k = 0; k < 3; ++k) {
+      gx -= static_cast<double>(dy[k]) * kSub * iz[k];
+      gy += static_cast<double>(dx[k]) * kSub * iz[k];
+    }
+    grad_x = static_cast<float>(gx * inv_area);
+    grad_y = static_cast<float>(gy * inv_area);
+  }
   for (int64_t j = j0; j <= j1; ++j) {
     T e[3] = {e_row[0], e_row[1], e_row[2]};
     uint32_t* items = buf.items.data() + j * buf.width;
@@ -70,18 +83,24 @@ inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area
                           (e[1] > 0 || (e[1] == 0 && owns[1])) &&
                           (e[2] > 0 || (e[2] == 0 && owns[2]));
       if (inside) {
+        ++covered;
         const float depth_here = static_cast<float>(
             (static_cast<double>(e[0]) * iz[0] + static_cast<double>(e[1]) * iz[1] +
              static_cast<double>(e[2]) * iz[2]) * inv_area);
         if (depth_here > depth[i] || (depth_here == depth[i] && id < items[i])) {
           depth[i] = depth_here;
           items[i] = id;
+          if (buf.analytic) {
+            buf.grad_x[j * buf.width + i] = grad_x;
+            buf.grad_y[j * buf.width + i] = grad_y;
+          }
         }
       }
       for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kSub;
     }
     for (int k = 0; k < 3; ++k) e_row[k] += dx[k] * kSub;
   }
+  if (buf.analytic) buf.coverage[id] += covered;
 }
 
 // Signed doubled area; with x right and y down, a triangle whose counter-clockwise side faces the
@@ -202,6 +221,12 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
   const size_t n = static_cast<size_t>(cam.width) * cam.height;
   buf.items.assign(n, ItemBuffer::kEmpty);
   buf.inv_depth.assign(n, 0.0f);
+  buf.analytic = options_.area.mode == AreaMode::kAnalytic;
+  if (buf.analytic) {
+    buf.grad_x.assign(n, 0.0f);
+    buf.grad_y.assign(n, 0.0f);
+    buf.coverage.assign(mesh_.triangles.size(), 0);
+  }
   Project(cam);
   const auto& tris = mesh_.triangles;
   for (uint32_t t = 0; t < tris.size(); ++t) {
@@ -227,6 +252,113 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
     Fill(x, y, iz, area, std::max<int64_t>(i0, 0), std::min<int64_t>(i1, buf.width - 1),
          std::max<int64_t>(j0, 0), std::min<int64_t>(j1, buf.height - 1), t, buf);
   }
+}
+
+namespace {
+
+// Area (pixels²) of a triangle (pixel coordinates) clipped to the image rectangle [0,w]×[0,h]:
+// Sutherland–Hodgman against the four sides, then the shoelace formula.
+double ClippedArea(const double (&x)[3], const double (&y)[3], double w, double h) {
+  std::array<std::array<double, 2>, 9> poly{}, next{};
+  int n = 3;
+  for (int k = 0; k < 3; ++k) poly[k] = {x[k], y[k]};
+  // Each side keeps points with sign·(coord − bound) <= 0.
+  const struct { int axis; double bound, sign; } sides[4] = {{0, 0, -1}, {0, w, 1}, {1, 0, -1}, {1, h, 1}};
+  for (const auto& side : sides) {
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+      const auto& a = poly[k];
+      const auto& b = poly[(k + 1) % n];
+      const double da = side.sign * (a[side.axis] - side.bound);
+      const double db = side.sign * (b[side.axis] - side.bound);
+      if (da <= 0) next[m++] = a;
+      if ((da < 0 && db > 0) || (da > 0 && db < 0)) {
+        const double t = da / (da - db);
+        next[m++] = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
+      }
+    }
+    poly = next;
+    n = m;
+    if (n < 3) return 0.0;
+  }
+  double twice = 0;
+  for (int k = 0; k < n; ++k) {
+    const auto& a = poly[k];
+    const auto& b = poly[(k + 1) % n];
+    twice += a[0] * b[1] - b[0] * a[1];
+  }
+  return 0.5 * std::fabs(twice);
+}
+
+}  // namespace
+
+void Rasterizer::MeasureAnalytic(const ItemBuffer& buf, std::vector<uint32_t>& won,
+                                 ViewHits& hits) const {
+  hits.Clear();
+  const auto& tris = mesh_.triangles;
+  const int64_t w_fixed = int64_t{buf.width} * kSub, h_fixed = int64_t{buf.height} * kSub;
+  // Screen-space barycentric sample points: the centroid and three points towards the vertices.
+  static constexpr double kSamples[4][3] = {
+      {1.0 / 3, 1.0 / 3, 1.0 / 3}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6},
+      {1.0 / 6, 1.0 / 6, 2.0 / 3}};
+  for (uint32_t t = 0; t < tris.size(); ++t) {
+    const uint32_t pixels = won[t];
+    won[t] = 0;
+    const Projected& p0 = projected_[tris[t][0]];
+    const Projected& p1 = projected_[tris[t][1]];
+    const Projected& p2 = projected_[tris[t][2]];
+    if ((p0.flags | p1.flags | p2.flags) != 0) {  // near plane or guard band: pixel count
+      if (pixels > 0) hits.ids.push_back(t), hits.areas.push_back(pixels);
+      continue;
+    }
+    int64_t x[3] = {p0.x, p1.x, p2.x}, y[3] = {p0.y, p1.y, p2.y}, area2;
+    if (std::max({x[0], x[1], x[2]}) <= 0 || std::min({x[0], x[1], x[2]}) >= w_fixed ||
+        std::max({y[0], y[1], y[2]}) <= 0 || std::min({y[0], y[1], y[2]}) >= h_fixed) {
+      continue;
+    }
+    double iz[3] = {p0.inv_z, p1.inv_z, p2.inv_z};
+    if (!Orient(x, y, iz, options_.cull, area2)) continue;
+    double fx[3], fy[3];
+    for (int k = 0; k < 3; ++k) fx[k] = double(x[k]) / kSub, fy[k] = double(y[k]) / kSub;
+    const bool inside_image = std::min({x[0], x[1], x[2]}) >= 0 && std::max({x[0], x[1], x[2]}) <= w_fixed &&
+                              std::min({y[0], y[1], y[2]}) >= 0 && std::max({y[0], y[1], y[2]}) <= h_fixed;
+    const double area = inside_image ? 0.5 * double(area2) / double(kSub * kSub)
+                                     : ClippedArea(fx, fy, buf.width, buf.height);
+    if (!(area > 0)) continue;
+    double fraction;
+    const uint32_t covered = buf.coverage[t];
+    if (covered >= kCoveredMin) {
+      fraction = double(pixels) / covered;
+    } else {
+      int tested = 0, visible = 0;
+      for (const auto& b : kSamples) {
+        const double sx = b[0] * fx[0] + b[1] * fx[1] + b[2] * fx[2];
+        const double sy = b[0] * fy[0] + b[1] * fy[1] + b[2] * fy[2];
+        if (!(sx >= 0 && sx < buf.width && sy >= 0 && sy < buf.height)) continue;
+        ++tested;
+        const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
+        const size_t p = static_cast<size_t>(j) * buf.width + i;
+        const uint32_t front = buf.items[p];
+        if (front == t || front == ItemBuffer::kEmpty) {
+          ++visible;
+          continue;
+        }
+        // The visible surface's plane, extended from the pixel centre to the sample point; the
+        // tolerance absorbs the curvature between neighbouring triangles of one surface.
+        const double gx = buf.grad_x[p], gy = buf.grad_y[p];
+        const double surface = buf.inv_depth[p] + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
+        const double own = b[0] * iz[0] + b[1] * iz[1] + b[2] * iz[2];
+        const double tolerance = 1e-5 * surface + 0.5 * (std::fabs(gx) + std::fabs(gy));
+        if (own >= surface - tolerance) ++visible;
+      }
+      fraction = tested > 0 ? double(visible) / tested : 0.0;
+    }
+    if (fraction > 0) {
+      hits.ids.push_back(t);
+      hits.areas.push_back(area * fraction);
+    }
+  }
+  for (double a : hits.areas) hits.total += a;
 }
 
 // Slow path for triangles that cross the near plane or leave the guard band: clip against the
@@ -293,6 +425,13 @@ class RasterWorker : public EngineWorker {
   void Render(const Camera& camera, ViewHits& hits) override {
     if (area_.mode == AreaMode::kSupersample) return RenderTiles(camera, hits);
     rasterizer_.Render(camera, buffer_);
+    if (area_.mode == AreaMode::kAnalytic) {
+      for (uint32_t id : buffer_.items) {
+        if (id != ItemBuffer::kEmpty) ++counts_[id];
+      }
+      rasterizer_.MeasureAnalytic(buffer_, counts_, hits);
+      return;
+    }
     CountItems(buffer_, counts_, hits);
   }
 
@@ -355,9 +494,6 @@ Camera TileCamera(const Camera& view, int factor, int tx, int ty) {
 RasterEngine::RasterEngine(const Mesh& mesh, const RasterOptions& options)
     : mesh_(mesh), options_(options) {
   options_.Check();
-  if (options_.area.mode == AreaMode::kAnalytic) {
-    throw InputError("--area analytic: not available in this build yet; use pixels or supersample:K");
-  }
 }
 
 std::unique_ptr<EngineWorker> RasterEngine::NewWorker() const {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "channel/engine.h"
 #include "core/camera.h"
 #include "core/mesh.h"
 
@@ -57,6 +58,11 @@ struct ItemBuffer {
   int width = 0, height = 0;
   std::vector<uint32_t> items;     // row-major triangle ids, kEmpty for background
   std::vector<float> inv_depth;    // 1 / z_camera of the visible surface; 0 for background
+  // Analytic mode only: the visible surface's screen-space gradient of 1/z per pixel, and per
+  // triangle the number of pixel centres inside it whatever their depth.
+  bool analytic = false;
+  std::vector<float> grad_x, grad_y;
+  std::vector<uint32_t> coverage;
 };
 
 class Rasterizer {
@@ -64,6 +70,14 @@ class Rasterizer {
   Rasterizer(const Mesh& mesh, const RasterOptions& options);
   // Renders the whole mesh as seen by `camera` into `buffer` (resized to the camera's image).
   void Render(const Camera& camera, ItemBuffer& buffer);
+  // Analytic areas (SPEC.md §3) of the view just rendered into `buffer`: per triangle, its exact
+  // projected area in pixels clipped to the image, times its visible fraction — pixels won over
+  // pixel centres covered when it covers at least kCoveredMin centres, otherwise the share of
+  // four screen-space sample points that pass a depth test against the visible surface's plane.
+  // `won` holds each triangle's pixel count (reset to zero here). Triangles that cross the near
+  // plane or leave the guard band keep their pixel count.
+  void MeasureAnalytic(const ItemBuffer& buffer, std::vector<uint32_t>& won, ViewHits& hits) const;
+  static constexpr uint32_t kCoveredMin = 4;
 
  private:
   struct Projected {  // a vertex in fixed-point screen space (1/256 pixel units)

@@ -1,0 +1,155 @@
+// Area modes (SPEC.md §3, issue 3): analytic areas against exact geometry and high-resolution
+// pixel counts, supersampling in tiles, and the channel identities in every mode.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "channel/channel.h"
+#include "channel/rasterizer.h"
+#include "core/error.h"
+#include "test_util.h"
+
+namespace terrainfo {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A camera 10 m above the origin looking straight down; the image spans [−1, 1]² m at z = 0
+// (fov chosen so), so one pixel of an N×N image is (2/N)² m² there and image x = world x.
+Camera Top(int px) {
+  return LookAtCamera("top", {0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 2 * std::atan(0.1) / kDeg, px, px);
+}
+
+ViewHits RenderHits(const Mesh& mesh, const Camera& cam, const std::string& area) {
+  RasterOptions opt;
+  opt.area = ParseAreaSpec(area);
+  RasterEngine engine(mesh, opt);
+  ViewHits hits;
+  engine.NewWorker()->Render(cam, hits);
+  return hits;
+}
+
+double AreaOf(const ViewHits& hits, uint32_t id) {
+  for (size_t k = 0; k < hits.size(); ++k) {
+    if (hits.ids[k] == id) return hits.areas[k];
+  }
+  return 0.0;
+}
+
+Mesh Triangle(Vec3f a, Vec3f b, Vec3f c) {
+  Mesh m;
+  m.vertices = {a, b, c};
+  m.triangles = {{0, 1, 2}};
+  return m;
+}
+
+TEST(AreaModes, ParsesAndNamesModes) {
+  EXPECT_EQ(ParseAreaSpec("pixels").mode, AreaMode::kPixels);
+  EXPECT_EQ(ParseAreaSpec("analytic").Name(), "analytic");
+  EXPECT_EQ(ParseAreaSpec("supersample:4").factor, 4);
+  EXPECT_EQ(ParseAreaSpec("supersample:4").Name(), "supersample:4");
+  for (const char* bad : {"", "exact", "supersample:", "supersample:1", "supersample:17",
+                          "supersample:x", "Pixels"}) {
+    EXPECT_THROW(ParseAreaSpec(bad), InputError) << bad;
+  }
+}
+
+TEST(AreaModes, FullyVisibleTriangleMatchesGeometryAndHighResolutionPixels) {
+  // Counter-clockwise seen from above; area 0.5·1.3·0.9 = 0.585 m² at z = 0.
+  const Mesh m = Triangle({-0.6f, -0.5f, 0}, {0.7f, -0.45f, 0}, {0.1f, 0.4f, 0});
+  const double exact_px = 0.5 * std::fabs(1.3 * 0.9 - 0.05 * 0.7) / std::pow(2.0 / 64, 2);
+  const double analytic = AreaOf(RenderHits(m, Top(64), "analytic"), 0);
+  EXPECT_NEAR(analytic, exact_px, 1e-3 * exact_px);
+  const double fine = AreaOf(RenderHits(m, Top(4096), "pixels"), 0) / (64.0 * 64.0);
+  EXPECT_NEAR(analytic, fine, 0.005 * fine);
+  const double super = AreaOf(RenderHits(m, Top(64), "supersample:8"), 0);
+  EXPECT_NEAR(super, fine, 0.01 * fine);
+}
+
+TEST(AreaModes, TriangleHalfHiddenBehindAnotherKeepsHalfItsArea) {
+  Mesh m = Triangle({-0.8f, -0.8f, 0}, {0.8f, -0.8f, 0}, {-0.8f, 0.8f, 0});
+  // An occluder 1 m higher covering x < 0 of the whole image (a large triangle pair).
+  const uint32_t b = 3;
+  m.vertices.insert(m.vertices.end(), {{-3, -3, 1}, {0, -3, 1}, {-3, 3, 1}, {0, 3, 1}});
+  m.triangles.push_back({b, b + 1, b + 3});
+  m.triangles.push_back({b, b + 3, b + 2});
+  // The lower triangle's projected area, and the part of it at image x > 0 (x = 0 is the line
+  // through the camera, so the occluder's edge projects to the image centre column).
+  const double px = std::pow(2.0 / 128, 2);
+  const double whole = 0.5 * 1.6 * 1.6 / px;
+  const double right = 0.5 * 0.8 * 0.8 / px;  // the corner of the triangle with x > 0
+  const ViewHits hits = RenderHits(m, Top(128), "analytic");
+  EXPECT_NEAR(AreaOf(hits, 0), right, 0.02 * right);
+  EXPECT_LT(AreaOf(hits, 0), 0.5 * whole);
+}
+
+TEST(AreaModes, TriangleCrossingTheImageBorderCountsItsClippedArea) {
+  // Half of this triangle lies beyond the image's right border (world x = 1).
+  const Mesh m = Triangle({0.5f, -0.5f, 0}, {1.5f, -0.5f, 0}, {0.5f, 0.5f, 0});
+  const double px = std::pow(2.0 / 64, 2);
+  // Inside x <= 1: the triangle minus the corner beyond x = 1 (a right triangle of legs 0.5).
+  const double clipped = (0.5 * 1.0 * 1.0 - 0.5 * 0.5 * 0.5) / px;
+  EXPECT_NEAR(AreaOf(RenderHits(m, Top(64), "analytic"), 0), clipped, 1e-3 * clipped);
+  const double fine = AreaOf(RenderHits(m, Top(2048), "pixels"), 0) / (32.0 * 32.0);
+  EXPECT_NEAR(fine, clipped, 0.01 * clipped);
+}
+
+TEST(AreaModes, SupersampleTilesCoverTheFullResolutionImage) {
+  // K×K tiles at the view's own size see exactly what one K-times-larger image sees.
+  const Mesh terrain = test::SyntheticTerrain(30, 30, 1.0, 0.3);
+  const Camera cam = LookAtCamera("c", {40, -50, 45}, {0, 0, 0}, {0, 0, 1}, 40.0, 48, 40);
+  Camera big = cam;
+  big.width *= 3, big.height *= 3, big.fx *= 3, big.fy *= 3, big.cx *= 3, big.cy *= 3;
+  const ViewHits tiles = RenderHits(terrain, cam, "supersample:3");
+  const ViewHits whole = RenderHits(terrain, big, "pixels");
+  ASSERT_EQ(tiles.size(), whole.size());
+  EXPECT_NEAR(tiles.total * 9, whole.total, 1e-9);
+  for (size_t k = 0; k < whole.size(); ++k) {
+    EXPECT_NEAR(AreaOf(tiles, whole.ids[k]) * 9, whole.areas[k], 1e-9);
+  }
+}
+
+class IdentitiesInEveryMode : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(IdentitiesInEveryMode, DecompositionsHold) {
+  const Mesh terrain = test::SyntheticTerrain(40, 40, 1.0, 0.3);
+  std::vector<Camera> cams;
+  for (int k = 0; k < 9; ++k) {
+    const double az = 0.7 * k, el = (20 + 7 * k) * kDeg;
+    cams.push_back(LookAtCamera("v" + std::to_string(k),
+                                {80 * std::cos(el) * std::sin(az), 80 * std::cos(el) * std::cos(az),
+                                 80 * std::sin(el)},
+                                {0, 0, 0}, {0, 0, 1}, 38.9, 64, 64));
+  }
+  RasterOptions ro;
+  ro.area = ParseAreaSpec(GetParam());
+  RasterEngine engine(terrain, ro);
+  ChannelOptions co;
+  co.quiet = true;
+  const ChannelResult r = ComputeChannel(cams, terrain.NumTriangles(), engine, co);
+  const PolygonalMeasures& m = r.polygonal;
+  const double I = m.mutual_information_bits;
+  ASSERT_GT(I, 0.0);
+  double s[3] = {0, 0, 0}, v[3] = {0, 0, 0};
+  for (size_t z = 0; z < m.p.size(); ++z) {
+    if (!m.seen[z]) continue;
+    s[0] += m.p[z] * m.i1[z], s[1] += m.p[z] * m.i2[z], s[2] += m.p[z] * m.i3[z];
+  }
+  for (size_t k = 0; k < cams.size(); ++k) {
+    if (std::isnan(r.viewpoints.p[k])) continue;
+    v[0] += r.viewpoints.p[k] * r.viewpoints.vmi[k];
+    v[1] += r.viewpoints.p[k] * r.viewpoints.i2[k];
+    v[2] += r.viewpoints.p[k] * r.viewpoints.i3[k];
+  }
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(s[k], I, 1e-9 * I) << GetParam() << " triangle I" << k + 1;
+    EXPECT_NEAR(v[k], I, 1e-9 * I) << GetParam() << " view I" << k + 1;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, IdentitiesInEveryMode,
+                         ::testing::Values("pixels", "analytic", "supersample:2"));
+
+}  // namespace
+}  // namespace terrainfo
