@@ -16,10 +16,12 @@ struct ViewHits {
   std::vector<uint32_t> ids;
   std::vector<double> areas;  // a_z(v), pixels (integer counts in pixel mode)
   double total = 0;           // a_t(v) = Σ areas
+  double unit = 0;            // > 0: every area is an exact whole multiple of it (pixel counts: 1)
   void Clear() {
     ids.clear();
     areas.clear();
     total = 0;
+    unit = 0;
   }
   size_t size() const { return ids.size(); }
 };

@@ -355,7 +355,8 @@ void Rasterizer::MeasureAnalytic(const ItemBuffer& buf, std::vector<uint32_t>& w
     }
     if (fraction > 0) {
       hits.ids.push_back(t);
-      hits.areas.push_back(area * fraction);
+      // Rounded to float: ample precision for an area, and the sparse store keeps it in 4 bytes.
+      hits.areas.push_back(static_cast<float>(area * fraction));
     }
   }
   for (double a : hits.areas) hits.total += a;
@@ -449,6 +450,7 @@ class RasterWorker : public EngineWorker {
       }
     }
     const double scale = 1.0 / (static_cast<double>(k) * k);
+    hits.unit = scale;
     hits.areas.resize(hits.ids.size());
     for (size_t n = 0; n < hits.ids.size(); ++n) {
       hits.areas[n] = counts_[hits.ids[n]] * scale;
@@ -472,6 +474,7 @@ void CountItems(const ItemBuffer& buffer, std::vector<uint32_t>& counts, ViewHit
     if (counts[id]++ == 0) hits.ids.push_back(id);
   }
   hits.areas.resize(hits.ids.size());
+  hits.unit = 1.0;
   double total = 0;
   for (size_t k = 0; k < hits.ids.size(); ++k) {
     const uint32_t c = counts[hits.ids[k]];

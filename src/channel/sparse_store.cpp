@@ -30,11 +30,19 @@ inline const uint8_t* GetVarint(const uint8_t* p, uint64_t& v) {
 inline uint64_t ZigZag(int64_t d) { return (static_cast<uint64_t>(d) << 1) ^ static_cast<uint64_t>(d >> 63); }
 inline int64_t UnZigZag(uint64_t v) { return static_cast<int64_t>(v >> 1) ^ -static_cast<int64_t>(v & 1); }
 
-bool AllWholeNumbers(const ViewHits& hits) {
+// The most compact exact encoding of a row's areas.
+uint8_t ChooseEncoding(const ViewHits& hits) {
+  bool multiples = hits.unit > 0;
+  bool floats = true;
   for (double a : hits.areas) {
-    if (!(a >= 0 && a < 4294967296.0 && a == std::floor(a))) return false;
+    if (multiples) {
+      const double n = std::round(a / hits.unit);
+      multiples = n >= 0 && n < 4294967296.0 && n * hits.unit == a;
+    }
+    floats = floats && static_cast<double>(static_cast<float>(a)) == a;
+    if (!multiples && !floats) return 2;
   }
-  return true;
+  return multiples ? 0 : 1;
 }
 
 }  // namespace
@@ -70,8 +78,9 @@ bool SparseChannelStore::Append(const ViewHits& hits) {
   Row row{};
   row.count = hits.size();
   row.total = hits.total;
-  row.integer_areas = AllWholeNumbers(hits);
-  const size_t worst = hits.size() * (10 + (row.integer_areas ? 5 : 8));
+  row.unit = hits.unit;
+  row.encoding = ChooseEncoding(hits);
+  const size_t worst = hits.size() * (10 + 8);
   uint8_t* start = Reserve(worst, row);
   uint8_t* p = start;
   int64_t previous = 0;
@@ -79,8 +88,14 @@ bool SparseChannelStore::Append(const ViewHits& hits) {
     p = PutVarint(p, ZigZag(static_cast<int64_t>(id) - previous));
     previous = id;
   }
-  if (row.integer_areas) {
-    for (double a : hits.areas) p = PutVarint(p, static_cast<uint64_t>(a));
+  if (row.encoding == 0) {
+    for (double a : hits.areas) p = PutVarint(p, static_cast<uint64_t>(std::round(a / row.unit)));
+  } else if (row.encoding == 1) {
+    for (double a : hits.areas) {
+      const float f = static_cast<float>(a);
+      std::memcpy(p, &f, sizeof f);
+      p += sizeof f;
+    }
   } else if (!hits.areas.empty()) {
     std::memcpy(p, hits.areas.data(), hits.areas.size() * sizeof(double));
     p += hits.areas.size() * sizeof(double);
@@ -102,6 +117,7 @@ void SparseChannelStore::Decode(size_t view, ViewHits& out) const {
   out.ids.resize(row.count);
   out.areas.resize(row.count);
   out.total = row.total;
+  out.unit = row.unit;
   const uint8_t* p = chunks_[row.chunk].get() + row.offset;
   int64_t previous = 0;
   for (size_t k = 0; k < row.count; ++k) {
@@ -110,11 +126,18 @@ void SparseChannelStore::Decode(size_t view, ViewHits& out) const {
     previous += UnZigZag(v);
     out.ids[k] = static_cast<uint32_t>(previous);
   }
-  if (row.integer_areas) {
+  if (row.encoding == 0) {
     for (size_t k = 0; k < row.count; ++k) {
       uint64_t v;
       p = GetVarint(p, v);
-      out.areas[k] = static_cast<double>(v);
+      out.areas[k] = static_cast<double>(v) * row.unit;
+    }
+  } else if (row.encoding == 1) {
+    for (size_t k = 0; k < row.count; ++k) {
+      float f;
+      std::memcpy(&f, p, sizeof f);
+      p += sizeof f;
+      out.areas[k] = f;
     }
   } else if (row.count > 0) {
     std::memcpy(out.areas.data(), p, row.count * sizeof(double));

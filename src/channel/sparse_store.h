@@ -4,7 +4,8 @@
 //
 // Encoding, per row: ids as zig-zag varints of the difference to the previous id (rows come in
 // pixel-scan order, where consecutive ids are mostly neighbours: one byte each), then the areas:
-// varints when every area of the row is a whole number below 2^32 (pixel counts: one byte each),
+// varints of area/unit when every area is that whole multiple of the row's unit (pixel counts,
+// supersampled counts: one byte each), floats when every area is exactly a float (analytic areas),
 // raw doubles otherwise. Decoding returns exactly the row that was stored, so pass 2 gives the same
 // bits as a re-render. Typical cost: 2–2.5 bytes per nonzero (docs/performance.md).
 //
@@ -37,8 +38,8 @@ class SparseChannelStore {
   struct Row {
     uint32_t chunk;
     size_t offset, bytes, count;
-    bool integer_areas;
-    double total;
+    uint8_t encoding;  // 0 varint multiples of unit, 1 float, 2 double
+    double total, unit;
   };
   uint8_t* Reserve(size_t bytes, Row& row);
   void Overflow();

@@ -30,6 +30,8 @@ void AddChannelCommand(CLI::App& app, Action& action);
 // The options common to channel and demo (all but --dem and --out).
 void AddChannelOptions(CLI::App& cmd, ChannelArgs& args);
 void AddDemoCommand(CLI::App& app, Action& action);
+// terrainfo converge: the convergence study of area modes and resolutions (docs/cli.md).
+void AddConvergeCommand(CLI::App& app, Action& action);
 
 // Runs the whole channel job and writes its outputs; returns the process exit code.
 int RunChannelJob(const ChannelArgs& args);

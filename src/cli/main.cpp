@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   cli::Action action;
   cli::AddChannelCommand(app, action);
   cli::AddDemoCommand(app, action);
+  cli::AddConvergeCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

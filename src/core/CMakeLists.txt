@@ -4,6 +4,7 @@ add_library(terrainfo_core
   mesh.cpp
   output_dir.cpp
   progress.cpp
+  stats.cpp
   text.cpp)
 target_include_directories(terrainfo_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(terrainfo_core PUBLIC Threads::Threads PRIVATE terrainfo_warnings)

@@ -55,8 +55,35 @@ TEST(SparseStore, NeighbouringIdsAndPixelCountsCostAboutTwoBytes) {
   SparseChannelStore store(size_t{1} << 30);
   ViewHits h;
   for (uint32_t z = 1000; z < 101000; z += 2) h.ids.push_back(z), h.areas.push_back(1 + z % 3);
+  h.unit = 1.0;
   ASSERT_TRUE(store.Append(h));
   EXPECT_LE(static_cast<double>(store.bytes()) / h.size(), 2.01);
+}
+
+TEST(SparseStore, MultiplesOfAUnitAndFloatsRoundTripExactly) {
+  SparseChannelStore store(size_t{1} << 30);
+  ViewHits ninths, floats, doubles;
+  for (uint32_t z = 0; z < 500; ++z) {
+    ninths.ids.push_back(z), ninths.areas.push_back((z % 40) * (1.0 / 9.0));
+    floats.ids.push_back(z), floats.areas.push_back(static_cast<float>(0.1 + z / 7.0));
+    doubles.ids.push_back(z), doubles.areas.push_back(0.1 + z / 7.0);
+  }
+  ninths.unit = 1.0 / 9.0;
+  ASSERT_TRUE(store.Append(ninths));
+  const size_t after_ninths = store.bytes();
+  ASSERT_TRUE(store.Append(floats));
+  const size_t after_floats = store.bytes();
+  ASSERT_TRUE(store.Append(doubles));
+  EXPECT_LE(after_ninths, 2 * ninths.size()) << "varints of whole multiples of 1/9";
+  EXPECT_LE(after_floats - after_ninths, 6 * floats.size()) << "floats";
+  EXPECT_GE(store.bytes() - after_floats, 8 * doubles.size()) << "doubles stay doubles";
+  const ViewHits* rows[3] = {&ninths, &floats, &doubles};
+  for (size_t v = 0; v < 3; ++v) {
+    ViewHits back;
+    store.Decode(v, back);
+    EXPECT_EQ(back.ids, rows[v]->ids);
+    EXPECT_EQ(back.areas, rows[v]->areas) << "row " << v << " must decode bit for bit";
+  }
 }
 
 TEST(SparseStore, OverflowFreesEverything) {
