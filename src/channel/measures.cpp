@@ -52,14 +52,19 @@ void PolygonalAccumulator::AddView(const ViewHits& hits) {
   stats.hits = hits.size();
   if (hits.total > 0) {
     // H(Z|v) = log a_t − (Σ a log a)/a_t, known as soon as the view is rendered.
+    // log a is needed twice per entry; computed once (it dominates for non-integer areas).
+    log_scratch_.resize(hits.size());
     double sum_alog = 0;
-    for (size_t k = 0; k < hits.size(); ++k) sum_alog += hits.areas[k] * Log2Area(hits.areas[k]);
+    for (size_t k = 0; k < hits.size(); ++k) {
+      log_scratch_[k] = Log2Area(hits.areas[k]);
+      sum_alog += hits.areas[k] * log_scratch_[k];
+    }
     const double log_at = Log2(hits.total);
     stats.entropy_bits = log_at - sum_alog / hits.total;
     const double at_pow = std::pow(hits.total, 1.0 - alpha_);
     for (size_t k = 0; k < hits.size(); ++k) {
       const double a = hits.areas[k];
-      const double lg = Log2Area(a);
+      const double lg = log_scratch_[k];
       const double pw = SmallInteger(a) ? pow_table_[static_cast<int>(a)] : std::exp2(alpha_ * lg);
       Sums& s = sums_[hits.ids[k]];
       s.s += a;

@@ -58,6 +58,7 @@ class PolygonalAccumulator {
   std::vector<Sums> sums_;
   std::vector<ViewStats> views_;
   std::vector<double> pow_table_;  // k^α for small integer areas k
+  std::vector<double> log_scratch_;
   double alpha_;
 };
 

@@ -91,8 +91,8 @@ inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area
           depth[i] = depth_here;
           items[i] = id;
           if (buf.analytic) {
-            buf.grad_x[j * buf.width + i] = grad_x;
-            buf.grad_y[j * buf.width + i] = grad_y;
+            buf.gradient[2 * (j * buf.width + i)] = grad_x;
+            buf.gradient[2 * (j * buf.width + i) + 1] = grad_y;
           }
         }
       }
@@ -223,8 +223,7 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
   buf.inv_depth.assign(n, 0.0f);
   buf.analytic = options_.area.mode == AreaMode::kAnalytic;
   if (buf.analytic) {
-    buf.grad_x.assign(n, 0.0f);
-    buf.grad_y.assign(n, 0.0f);
+    buf.gradient.assign(2 * n, 0.0f);
     buf.coverage.assign(mesh_.triangles.size(), 0);
   }
   Project(cam);
@@ -330,8 +329,14 @@ void Rasterizer::MeasureAnalytic(const ItemBuffer& buf, std::vector<uint32_t>& w
     if (covered >= kCoveredMin) {
       fraction = double(pixels) / covered;
     } else {
+      // A triangle inside one pixel whose centroid passes is taken as wholly visible: its other
+      // samples would be tested against the same pixel's plane.
+      const bool one_pixel =
+          (std::min({x[0], x[1], x[2]}) >> kSubBits) == (std::max({x[0], x[1], x[2]}) >> kSubBits) &&
+          (std::min({y[0], y[1], y[2]}) >> kSubBits) == (std::max({y[0], y[1], y[2]}) >> kSubBits);
       int tested = 0, visible = 0;
       for (const auto& b : kSamples) {
+        if (one_pixel && tested == 1 && visible == 1) break;
         const double sx = b[0] * fx[0] + b[1] * fx[1] + b[2] * fx[2];
         const double sy = b[0] * fy[0] + b[1] * fy[1] + b[2] * fy[2];
         if (!(sx >= 0 && sx < buf.width && sy >= 0 && sy < buf.height)) continue;
@@ -345,7 +350,7 @@ void Rasterizer::MeasureAnalytic(const ItemBuffer& buf, std::vector<uint32_t>& w
         }
         // The visible surface's plane, extended from the pixel centre to the sample point; the
         // tolerance absorbs the curvature between neighbouring triangles of one surface.
-        const double gx = buf.grad_x[p], gy = buf.grad_y[p];
+        const double gx = buf.gradient[2 * p], gy = buf.gradient[2 * p + 1];
         const double surface = buf.inv_depth[p] + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
         const double own = b[0] * iz[0] + b[1] * iz[1] + b[2] * iz[2];
         const double tolerance = 1e-5 * surface + 0.5 * (std::fabs(gx) + std::fabs(gy));

@@ -61,7 +61,7 @@ struct ItemBuffer {
   // Analytic mode only: the visible surface's screen-space gradient of 1/z per pixel, and per
   // triangle the number of pixel centres inside it whatever their depth.
   bool analytic = false;
-  std::vector<float> grad_x, grad_y;
+  std::vector<float> gradient;  // interleaved d(1/z)/dx, d(1/z)/dy per pixel
   std::vector<uint32_t> coverage;
 };
 
