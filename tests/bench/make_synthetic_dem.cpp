@@ -1,32 +1,71 @@
-// make_synthetic_dem W H OUT.tif — a W×H-cell synthetic DEM (10 m cells, UTM zone 33N) with the
-// hills and valleys of test::SyntheticTerrain, for end-to-end timings (docs/performance.md).
+// make_synthetic_dem W H OUT.tif [smooth|rough] — a W×H-cell synthetic DEM (10 m cells, UTM zone
+// 33N) for end-to-end timings and the convergence study (docs/performance.md, docs/convergence.md).
+//  smooth  the hills and valleys of test::SyntheticTerrain (a few long wavelengths)
+//  rough   fractal relief: 48 random-direction sine waves with amplitude ∝ wavelength^1.3 (a
+//          red spectrum, as real mountain DEMs have), wavelengths from the grid size down to 3 cells;
+//          fixed seed, so the file is the same on every run
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "test_util.h"
 
+namespace {
+
+struct Wave {
+  double kx, ky, phase, amplitude;
+};
+
+std::vector<Wave> RoughWaves(int w, int h) {
+  std::mt19937_64 rng(20261212);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double cell = 10.0, largest = std::max(w, h) * cell, smallest = 3 * cell;
+  std::vector<Wave> waves;
+  for (int k = 0; k < 48; ++k) {
+    const double wavelength = largest * std::pow(smallest / largest, k / 47.0);
+    const double angle = 2 * std::numbers::pi * u(rng), kk = 2 * std::numbers::pi / wavelength;
+    waves.push_back({kk * std::cos(angle), kk * std::sin(angle), 2 * std::numbers::pi * u(rng),
+                     0.03 * wavelength * std::pow(wavelength / largest, 0.3) * (0.5 + u(rng))});
+  }
+  return waves;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: make_synthetic_dem WIDTH HEIGHT OUT.tif\n");
+  if (argc < 4 || argc > 5) {
+    std::fprintf(stderr, "usage: make_synthetic_dem WIDTH HEIGHT OUT.tif [smooth|rough]\n");
     return 2;
   }
   const int w = std::atoi(argv[1]), h = std::atoi(argv[2]);
-  if (w < 2 || h < 2) return 2;
+  const bool rough = argc == 5 && std::strcmp(argv[4], "rough") == 0;
+  if (w < 2 || h < 2 || (argc == 5 && !rough && std::strcmp(argv[4], "smooth") != 0)) return 2;
+  const std::vector<Wave> waves = RoughWaves(w, h);
   std::vector<float> z(static_cast<size_t>(w) * h);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
-      const double u = (c + 0.5) / w, v = 1.0 - (r + 0.5) / h;
-      z[static_cast<size_t>(r) * w + c] = static_cast<float>(
-          500.0 + 0.3 * w * 10.0 *
-                      (0.25 * std::sin(6.0 * u) * std::cos(5.0 * v) +
-                       0.08 * std::sin(23.0 * u + 3.0 * v) + 0.05 * std::cos(31.0 * v - 7.0 * u)));
+      double value;
+      if (rough) {
+        const double x = (c + 0.5) * 10.0, y = (h - r - 0.5) * 10.0;
+        value = 1500.0;
+        for (const Wave& wave : waves) value += wave.amplitude * std::sin(wave.kx * x + wave.ky * y + wave.phase);
+      } else {
+        const double u = (c + 0.5) / w, v = 1.0 - (r + 0.5) / h;
+        value = 500.0 + 0.3 * w * 10.0 *
+                            (0.25 * std::sin(6.0 * u) * std::cos(5.0 * v) +
+                             0.08 * std::sin(23.0 * u + 3.0 * v) + 0.05 * std::cos(31.0 * v - 7.0 * u));
+      }
+      z[static_cast<size_t>(r) * w + c] = static_cast<float>(value);
     }
   }
   terrainfo::test::WriteRaster(argv[3], w, h, z, {500000.0, 10.0, 0.0, 5100000.0, 0.0, -10.0},
                                32633);
-  std::printf("%s: %d x %d cells, %zu triangles\n", argv[3], w, h, 2 * z.size());
+  std::printf("%s: %d x %d cells, %zu triangles (%s)\n", argv[3], w, h, 2 * z.size(),
+              rough ? "rough" : "smooth");
   return 0;
 }
