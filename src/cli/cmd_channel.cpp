@@ -105,6 +105,8 @@ void WriteDemRasters(OutputDir& out, const DemResult& dem, const PolygonalMeasur
   WriteGreyPng(out.File("i2_grey.png").string(), dem.grid.width, dem.grid.height, grey, valid);
 }
 
+}  // namespace
+
 // --store-mb: -1 = a quarter of the physical memory; otherwise MiB (0 = always re-render).
 size_t StoreBudget(long long store_mb) {
   if (store_mb < -1) throw InputError("--store-mb " + std::to_string(store_mb) +
@@ -114,8 +116,6 @@ size_t StoreBudget(long long store_mb) {
   return pages > 0 && page > 0 ? static_cast<size_t>(pages) * static_cast<size_t>(page) / 4
                                : size_t{1} << 30;
 }
-
-}  // namespace
 
 int RunChannelJob(const ChannelArgs& args) {
   const auto t_start = std::chrono::steady_clock::now();

@@ -45,6 +45,7 @@ struct ConvergeArgs {
   std::string views;
   std::string resolutions = "320,640,1280,2560";
   std::string area = "pixels,analytic";
+  std::string reference = "pixels";  // area mode of the reference run at the finest resolution
   std::string cull = "back";
   double alpha = 0.6;
   double distance_factor = 3.0;
@@ -148,17 +149,6 @@ std::vector<AreaSpec> ParseAreaList(const std::string& text) {
   return out;
 }
 
-// --store-mb: -1 = a quarter of the physical memory; otherwise MiB (0 = always re-render).
-// (The same rule as `channel`.)
-size_t StoreBudget(long long store_mb) {
-  if (store_mb < -1) throw InputError("--store-mb " + std::to_string(store_mb) +
-                                      ": expected -1 (auto), 0 (re-render) or a size in MiB");
-  if (store_mb >= 0) return static_cast<size_t>(store_mb) << 20;
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? static_cast<size_t>(pages) * static_cast<size_t>(page) / 4
-                               : size_t{1} << 30;
-}
-
 using Scaled = std::array<std::vector<double>, 3>;  // scaled I1, I2, I3 per triangle
 
 Scaled ScaleMeasures(const PolygonalMeasures& m) {
@@ -248,7 +238,8 @@ json RowJson(const Row& r) {
 
 void WritePlot(const std::string& path, const std::vector<AreaSpec>& areas,
                const std::vector<int>& resolutions, const std::vector<Row>& rows,
-               int reference_resolution, const std::string& views_spec) {
+               int reference_resolution, const std::string& reference_name,
+               const std::string& views_spec) {
   std::vector<Series> series;
   for (const AreaSpec& a : areas) {
     const std::string name = a.Name();
@@ -264,8 +255,8 @@ void WritePlot(const std::string& path, const std::vector<AreaSpec>& areas,
     }
   }
   PlotOptions o;
-  o.title = "Agreement with pixels at " + std::to_string(reference_resolution) + " px (" +
-            views_spec + ")";
+  o.title = "Agreement with " + reference_name + " at " + std::to_string(reference_resolution) +
+            " px (" + views_spec + ")";
   o.x_label = "resolution (image side, px; log2 scale)";
   o.y_label = "Spearman rank correlation of scaled I1, I2, I3";
   o.log2_x = true;
@@ -308,7 +299,7 @@ int RunConverge(const ConvergeArgs& args) {
   // Engines: the reference (pixels) and one per area mode; their construction refuses modes this
   // build cannot run, before the output folder exists.
   RasterOptions reference_options = raster;
-  reference_options.area = AreaSpec{};  // pixels
+  reference_options.area = ParseAreaSpec(args.reference);
   const RasterEngine reference_engine(dem.mesh, reference_options);
   std::vector<std::unique_ptr<RasterEngine>> engines;
   for (const AreaSpec& a : areas) {
@@ -317,7 +308,7 @@ int RunConverge(const ConvergeArgs& args) {
     engines.push_back(std::make_unique<RasterEngine>(dem.mesh, o));
   }
   const int reference_resolution = resolutions.back();
-  const std::string reference_name = AreaSpec{}.Name();
+  const std::string reference_name = reference_options.area.Name();
   bool reference_in_pairs = false;
   for (const AreaSpec& a : areas) reference_in_pairs |= a.Name() == reference_name;
   const size_t total_runs = areas.size() * resolutions.size() + (reference_in_pairs ? 0 : 1);
@@ -387,6 +378,7 @@ int RunConverge(const ConvergeArgs& args) {
 
   WriteTextFile(out.File("converge.csv").string(), CsvText(rows));
   WritePlot(out.File("converge.svg").string(), areas, resolutions, rows, reference_resolution,
+            reference_name,
             view_sets.back().spec);
   json j;
   j["terrainfo_version"] = TERRAINFO_VERSION;
@@ -452,6 +444,11 @@ void AddConvergeCommand(CLI::App& app, Action& action) {
   cmd->add_option("--area", a->area,
                   "Comma-separated area modes to compare: pixels, analytic, supersample:K (K = 2 "
                   "to 16); each runs at every resolution")
+      ->capture_default_str();
+  cmd->add_option("--reference", a->reference,
+                  "Area mode of the reference run at the finest resolution: pixels (the thesis's "
+                  "count), or supersample:K for pixel counting at K x the finest resolution when "
+                  "the finest pixel run is itself not converged")
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder (created; files written only on success)")
       ->required();

@@ -33,6 +33,10 @@ void AddDemoCommand(CLI::App& app, Action& action);
 // terrainfo converge: the convergence study of area modes and resolutions (docs/cli.md).
 void AddConvergeCommand(CLI::App& app, Action& action);
 
+// The sparse-store budget of --store-mb: -1 = a quarter of the physical memory, otherwise MiB
+// (0 = always re-render); below -1 is an InputError.
+size_t StoreBudget(long long store_mb);
+
 // Runs the whole channel job and writes its outputs; returns the process exit code.
 int RunChannelJob(const ChannelArgs& args);
 
