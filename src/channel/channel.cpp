@@ -44,7 +44,8 @@ struct OrderedQueue {
 
 void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
                    const VisibilityEngine& engine,
-                   const std::function<void(size_t, const ViewHits&)>& consume) {
+                   const std::function<void(size_t, const ViewHits&)>& consume,
+                   const std::function<void(ViewHits&)>& prepare) {
   try {
     std::unique_ptr<EngineWorker> worker = engine.NewWorker();
     for (;;) {
@@ -63,6 +64,7 @@ void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
         }
       }
       worker->Render(cameras[v], *row);
+      if (prepare) prepare(*row);
       std::unique_lock<std::mutex> lock(q.mutex);
       q.pending.emplace(v, std::move(row));
       if (q.draining) continue;
@@ -126,14 +128,15 @@ void ChannelOptions::Check() const {
 }
 
 void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
-                        int threads, const std::function<void(size_t, const ViewHits&)>& consume) {
+                        int threads, const std::function<void(size_t, const ViewHits&)>& consume,
+                        const std::function<void(ViewHits&)>& prepare) {
   OrderedQueue q;
   q.max_ahead = 2 * static_cast<size_t>(threads) + 1;
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) {
-    pool.emplace_back([&] { OrderedWorker(q, cameras, engine, consume); });
+    pool.emplace_back([&] { OrderedWorker(q, cameras, engine, consume, prepare); });
   }
-  OrderedWorker(q, cameras, engine, consume);
+  OrderedWorker(q, cameras, engine, consume, prepare);
   for (auto& th : pool) th.join();
   if (q.error) std::rethrow_exception(q.error);
 }
@@ -149,11 +152,14 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
   SparseChannelStore store(options.store_budget_bytes);
   {
     Progress progress("channel pass 1/2", cameras.size(), options.quiet);
-    ForEachViewOrdered(cameras, engine, result.threads, [&](size_t, const ViewHits& hits) {
-      accumulator.AddView(hits);
-      store.Append(hits);
-      progress.Add();
-    });
+    ForEachViewOrdered(
+        cameras, engine, result.threads,
+        [&](size_t, const ViewHits& hits) {
+          accumulator.AddView(hits);
+          store.Append(hits);
+          progress.Add();
+        },
+        [&](ViewHits& hits) { accumulator.Prepare(hits); });
   }
   result.polygonal = accumulator.Finish();
   result.seconds_pass1 = SecondsSince(t0);

@@ -39,7 +39,9 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
 // Renders views [0, n) on `threads` workers and calls consume(v, hits) for v = 0, 1, 2, ... in
 // order, one call at a time. At most a few rows per thread are held at once. Exceptions from
 // workers or consume are rethrown after all workers stopped.
+// `prepare`, when given, runs on each row in the thread that rendered it, before consume.
 void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
-                        int threads, const std::function<void(size_t, const ViewHits&)>& consume);
+                        int threads, const std::function<void(size_t, const ViewHits&)>& consume,
+                        const std::function<void(ViewHits&)>& prepare = {});
 
 }  // namespace terrainfo

@@ -46,33 +46,49 @@ PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
   for (int k = 1; k < kTable; ++k) pow_table_[k] = std::pow(static_cast<double>(k), alpha);
 }
 
+void PolygonalAccumulator::Prepare(ViewHits& hits) const {
+  const size_t n = hits.areas.size();
+  hits.log2_areas.resize(n);
+  hits.pow_areas.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const double a = hits.areas[k];
+    const double lg = Log2Area(a);
+    hits.log2_areas[k] = lg;
+    hits.pow_areas[k] = SmallInteger(a) ? pow_table_[static_cast<int>(a)] : std::exp2(alpha_ * lg);
+  }
+}
+
 void PolygonalAccumulator::AddView(const ViewHits& hits) {
   ViewStats stats;
   stats.total = hits.total;
   stats.hits = hits.size();
   if (hits.total > 0) {
-    // H(Z|v) = log a_t − (Σ a log a)/a_t, known as soon as the view is rendered.
-    // log a is needed twice per entry; computed once (it dominates for non-integer areas).
-    log_scratch_.resize(hits.size());
-    double sum_alog = 0;
-    for (size_t k = 0; k < hits.size(); ++k) {
-      log_scratch_[k] = Log2Area(hits.areas[k]);
-      sum_alog += hits.areas[k] * log_scratch_[k];
+    const std::vector<double>* lg = &hits.log2_areas;
+    const std::vector<double>* pw = &hits.pow_areas;
+    if (lg->size() != hits.size() || pw->size() != hits.size()) {
+      ViewHits copy;
+      copy.areas = hits.areas;
+      Prepare(copy);
+      log_scratch_ = std::move(copy.log2_areas);
+      pow_scratch_ = std::move(copy.pow_areas);
+      lg = &log_scratch_;
+      pw = &pow_scratch_;
     }
+    // H(Z|v) = log a_t − (Σ a log a)/a_t, known as soon as the view is rendered.
+    double sum_alog = 0;
+    for (size_t k = 0; k < hits.size(); ++k) sum_alog += hits.areas[k] * (*lg)[k];
     const double log_at = Log2(hits.total);
     stats.entropy_bits = log_at - sum_alog / hits.total;
     const double at_pow = std::pow(hits.total, 1.0 - alpha_);
     for (size_t k = 0; k < hits.size(); ++k) {
       const double a = hits.areas[k];
-      const double lg = log_scratch_[k];
-      const double pw = SmallInteger(a) ? pow_table_[static_cast<int>(a)] : std::exp2(alpha_ * lg);
       Sums& s = sums_[hits.ids[k]];
       s.s += a;
-      s.l += a * lg;
+      s.l += a * (*lg)[k];
       s.p += a * log_at;
       s.q += a * stats.entropy_bits;
-      s.r += pw * at_pow;
-      s.u += pw;
+      s.r += (*pw)[k] * at_pow;
+      s.u += (*pw)[k];
     }
   }
   views_.push_back(stats);
@@ -163,14 +179,13 @@ ViewpointEvaluator::ViewpointEvaluator(const PolygonalMeasures& m) : m_(m) {
 ViewpointEvaluator::Row ViewpointEvaluator::Evaluate(const ViewHits& hits) const {
   Row row{0, 0, 0, 0, 0};
   if (hits.total <= 0) return row;
-  const double log_at = Log2(hits.total);
   const double total_area = m_.total_area;
   for (size_t k = 0; k < hits.size(); ++k) {
     const uint32_t z = hits.ids[k];
     const double a = hits.areas[k];
     const double pzv = a / hits.total;                // p(z|v)
     const double pvz = a / (m_.p[z] * total_area);    // p(v|z) = a / S_z
-    row.vmi += pzv * (Log2Area(a) - log_at - log2_p_[z]);
+    row.vmi -= pzv * log2_p_[z];  // −Σ p(z|v) log p(z); Assemble subtracts H(Z|v)
     row.i3 += pzv * m_.i2[z];
     row.vq1 += pvz * (m_.i1[z] - lo_[0]) * inv_range_[0];
     row.vq2 += pvz * (m_.i2[z] - lo_[1]) * inv_range_[1];
@@ -190,7 +205,7 @@ ViewpointMeasures ViewpointEvaluator::Assemble(const std::vector<Row>& rows) con
     if (s.total <= 0) continue;
     out.p[v] = s.total / m_.total_area;
     out.i2[v] = m_.entropy_triangles_bits - s.entropy_bits;
-    out.vmi[v] = rows[v].vmi;
+    out.vmi[v] = rows[v].vmi - s.entropy_bits;  // VMI = −H(Z|v) − Σ_z p(z|v) log p(z)
     out.i3[v] = rows[v].i3;
     out.vq1[v] = rows[v].vq1;
     out.vq2[v] = rows[v].vq2;

@@ -46,7 +46,11 @@ class PolygonalAccumulator {
  public:
   // alpha: Tsallis entropic index, finite, > 0 and ≠ 1.
   PolygonalAccumulator(size_t num_triangles, double alpha);
-  // Adds one view's row. Results are bitwise reproducible for a fixed order of views.
+  // Precomputes log2 a and a^α of every entry into the row (thread-safe; optional): lets the
+  // expensive part of AddView run in parallel, in the threads that render.
+  void Prepare(ViewHits& hits) const;
+  // Adds one view's row. Results are bitwise reproducible for a fixed order of views, and the
+  // same whether or not the row was prepared.
   void AddView(const ViewHits& hits);
   // Computes the measures and releases the accumulators.
   PolygonalMeasures Finish();
@@ -58,7 +62,7 @@ class PolygonalAccumulator {
   std::vector<Sums> sums_;
   std::vector<ViewStats> views_;
   std::vector<double> pow_table_;  // k^α for small integer areas k
-  std::vector<double> log_scratch_;
+  std::vector<double> log_scratch_, pow_scratch_;
   double alpha_;
 };
 

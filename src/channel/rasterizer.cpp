@@ -91,8 +91,7 @@ inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area
           depth[i] = depth_here;
           items[i] = id;
           if (buf.analytic) {
-            buf.gradient[2 * (j * buf.width + i)] = grad_x;
-            buf.gradient[2 * (j * buf.width + i) + 1] = grad_y;
+            buf.surface[j * buf.width + i] = {depth_here, grad_x, grad_y};
           }
         }
       }
@@ -223,7 +222,7 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
   buf.inv_depth.assign(n, 0.0f);
   buf.analytic = options_.area.mode == AreaMode::kAnalytic;
   if (buf.analytic) {
-    buf.gradient.assign(2 * n, 0.0f);
+    buf.surface.resize(n);  // valid only where items[] is set: never read elsewhere, not cleared
     buf.coverage.assign(mesh_.triangles.size(), 0);
   }
   Project(cam);
@@ -297,9 +296,8 @@ void Rasterizer::MeasureAnalytic(const ItemBuffer& buf, std::vector<uint32_t>& w
   const auto& tris = mesh_.triangles;
   const int64_t w_fixed = int64_t{buf.width} * kSub, h_fixed = int64_t{buf.height} * kSub;
   // Screen-space barycentric sample points: the centroid and three points towards the vertices.
-  static constexpr double kSamples[4][3] = {
-      {1.0 / 3, 1.0 / 3, 1.0 / 3}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6},
-      {1.0 / 6, 1.0 / 6, 2.0 / 3}};
+  static constexpr double kSamples[3][3] = {
+      {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}};
   for (uint32_t t = 0; t < tris.size(); ++t) {
     const uint32_t pixels = won[t];
     won[t] = 0;
@@ -350,13 +348,16 @@ void Rasterizer::MeasureAnalytic(const ItemBuffer& buf, std::vector<uint32_t>& w
         }
         // The visible surface's plane, extended from the pixel centre to the sample point; the
         // tolerance absorbs the curvature between neighbouring triangles of one surface.
-        const double gx = buf.gradient[2 * p], gy = buf.gradient[2 * p + 1];
-        const double surface = buf.inv_depth[p] + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
+        const ItemBuffer::Surface& f = buf.surface[p];
+        const double gx = f.grad_x, gy = f.grad_y;
+        const double surface = f.inv_z + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
         const double own = b[0] * iz[0] + b[1] * iz[1] + b[2] * iz[2];
         const double tolerance = 1e-5 * surface + 0.5 * (std::fabs(gx) + std::fabs(gy));
         if (own >= surface - tolerance) ++visible;
       }
-      fraction = tested > 0 ? double(visible) / tested : 0.0;
+      static constexpr double kShare[4][4] = {
+          {0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0.5, 1, 0}, {0, 1.0 / 3, 2.0 / 3, 1}};
+      fraction = kShare[tested][visible];
     }
     if (fraction > 0) {
       hits.ids.push_back(t);

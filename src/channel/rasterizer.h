@@ -61,7 +61,10 @@ struct ItemBuffer {
   // Analytic mode only: the visible surface's screen-space gradient of 1/z per pixel, and per
   // triangle the number of pixel centres inside it whatever their depth.
   bool analytic = false;
-  std::vector<float> gradient;  // interleaved d(1/z)/dx, d(1/z)/dy per pixel
+  struct Surface {
+    float inv_z, grad_x, grad_y;  // 1/z at the pixel centre and d(1/z)/d(pixel x, y)
+  };
+  std::vector<Surface> surface;  // meaningful only where items[p] != kEmpty
   std::vector<uint32_t> coverage;
 };
 
@@ -73,11 +76,11 @@ class Rasterizer {
   // Analytic areas (SPEC.md §3) of the view just rendered into `buffer`: per triangle, its exact
   // projected area in pixels clipped to the image, times its visible fraction — pixels won over
   // pixel centres covered when it covers at least kCoveredMin centres, otherwise the share of
-  // four screen-space sample points that pass a depth test against the visible surface's plane.
+  // three screen-space sample points that pass a depth test against the visible surface's plane.
   // `won` holds each triangle's pixel count (reset to zero here). Triangles that cross the near
   // plane or leave the guard band keep their pixel count.
   void MeasureAnalytic(const ItemBuffer& buffer, std::vector<uint32_t>& won, ViewHits& hits) const;
-  static constexpr uint32_t kCoveredMin = 4;
+  static constexpr uint32_t kCoveredMin = 1;
 
  private:
   struct Projected {  // a vertex in fixed-point screen space (1/256 pixel units)
