@@ -1,12 +1,14 @@
 // terrainfo channel: DEM in, the visibility channel and its information measures out.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "channel/agreement.h"
 #include "channel/channel.h"
 #include "channel/rasterizer.h"
 #include "cli/commands.h"
@@ -71,6 +73,15 @@ json SummaryJson(const ChannelArgs& args, const DemResult& dem, const ViewSet& v
   j["resolution"] = args.resolution_px;
   j["nonzeros"] = m.nonzeros;
   j["pixels_per_visible_triangle"] = r.pixels_per_visible_triangle;
+  if (const auto e = EstimateAgreement(raster.area, r.pixels_per_visible_triangle)) {
+    j["estimated_agreement"] = {
+        {"spearman_i1", e->spearman[0]},
+        {"spearman_i2", e->spearman[1]},
+        {"spearman_i3", e->spearman[2]},
+        {"outside_study", e->outside_study},
+        {"basis", "convergence study (docs/convergence.md) at this area mode and "
+                  "pixels_per_visible_triangle; measure it with terrainfo converge"}};
+  }
   j["total_area_pixels"] = m.total_area;
   j["mutual_information_bits"] = Num(m.mutual_information_bits);
   j["entropy_views_bits"] = Num(m.entropy_views_bits);
@@ -88,6 +99,24 @@ json SummaryJson(const ChannelArgs& args, const DemResult& dem, const ViewSet& v
   j["seconds_pass1"] = r.seconds_pass1;
   j["seconds_pass2"] = r.seconds_pass2;
   return j;
+}
+
+// A warning when the study predicts that this run's measures are not converged (issue 3).
+std::vector<std::string> AgreementWarnings(const AreaSpec& area, const ChannelResult& r) {
+  const auto e = EstimateAgreement(area, r.pixels_per_visible_triangle);
+  if (!e) return {};
+  if (std::min({e->spearman[0], e->spearman[1], e->spearman[2]}) >= kAgreementTarget) return {};
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "%s: %.3g pixels per visible triangle%s; estimated agreement with converged "
+                "measures: Spearman I1 %.3f, I2 %.3f, I3 %.3f (target %.2f, docs/convergence.md). "
+                "%s, or measure it with terrainfo converge",
+                area.Name().c_str(), r.pixels_per_visible_triangle,
+                e->outside_study ? " (outside the convergence study's range)" : "",
+                e->spearman[0], e->spearman[1], e->spearman[2], kAgreementTarget,
+                area.mode == AreaMode::kAnalytic ? "Raise --resolution"
+                                                 : "Use --area analytic or raise --resolution");
+  return {text};
 }
 
 void WriteDemRasters(OutputDir& out, const DemResult& dem, const PolygonalMeasures& m) {
@@ -157,6 +186,8 @@ int RunChannelJob(const ChannelArgs& args) {
     throw InputError(args.dem + ": no view of " + views.spec +
                      " sees any triangle (check --cull and the view set)");
   }
+  const std::vector<std::string> warnings = AgreementWarnings(raster.area, result);
+  for (const std::string& w : warnings) Warn(w);
 
   t0 = std::chrono::steady_clock::now();
   WritePolygonalCsv(out.File("polygonal.csv").string(), m);
@@ -170,6 +201,7 @@ int RunChannelJob(const ChannelArgs& args) {
   WriteVtp(out.File("polygonal.vtp").string(), dem.mesh, face_fields, vertex_fields);
   WriteDemRasters(out, dem, m);
   json summary = SummaryJson(args, dem, views, result, raster, seconds_import);
+  summary["warnings"] = warnings;
   summary["seconds_write"] = Since(t0);
   summary["seconds"] = Since(t_start);
   summary["outputs"] = {"summary.json", "polygonal.csv", "viewpoints.csv", "polygonal.ply",

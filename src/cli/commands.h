@@ -16,7 +16,7 @@ struct ChannelArgs {
   std::string views = "hemisphere:642";
   int resolution_px = 640;
   std::string cull = "back";
-  std::string area = "pixels";  // area mode: pixels, analytic, supersample:K
+  std::string area = "analytic";  // area mode: pixels, analytic, supersample:K (docs/convergence.md)
   double alpha = 0.6;
   double distance_factor = 3.0;
   double near_m = 1e-3;

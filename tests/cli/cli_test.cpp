@@ -447,7 +447,8 @@ void CheckViewpointsCsv(const Csv& csv, const json& summary, bool hemisphere) {
   EXPECT_REL(hv, summary.at("entropy_views_bits").get<double>(), 1e-9);
 }
 
-void CheckSummaryKeys(const json& s, const fs::path& dem, size_t valid_cells, int resolution) {
+void CheckSummaryKeys(const json& s, const fs::path& dem, size_t valid_cells, int resolution,
+                      const std::string& area_mode = "analytic") {
   for (const char* key : {"views", "triangles", "seen_triangles", "mutual_information_bits",
                           "entropy_views_bits", "entropy_triangles_bits", "resolution", "seconds",
                           "area_mode", "pixels_per_visible_triangle", "input", "frame"}) {
@@ -457,9 +458,9 @@ void CheckSummaryKeys(const json& s, const fs::path& dem, size_t valid_cells, in
   EXPECT_EQ(s.at("input").at("valid_cells").get<size_t>(), valid_cells);
   EXPECT_EQ(s.at("input").at("dem").get<std::string>(), fs::absolute(dem).string());
   EXPECT_EQ(s.at("resolution").get<int>(), resolution);
-  EXPECT_EQ(s.at("area_mode").get<std::string>(), "pixels");
+  EXPECT_EQ(s.at("area_mode").get<std::string>(), area_mode);  // default analytic (docs/convergence.md)
   EXPECT_GE(s.at("seconds").get<double>(), 0.0);
-  EXPECT_GE(s.at("pixels_per_visible_triangle").get<double>(), 1.0);  // integer pixel counts
+  EXPECT_GT(s.at("pixels_per_visible_triangle").get<double>(), 0.0);
   EXPECT_GT(s.at("views").get<size_t>(), 0u);
   EXPECT_LE(s.at("seen_triangles").get<size_t>(), s.at("triangles").get<size_t>());
 }
@@ -743,15 +744,20 @@ TEST(CliChannel, GeographicDemUsesLocalEnuAndKeepsGeoreferencing) {
   // Eastern views only, from the nadir up to 35° (12 of sphere:42): the nadir view sees only back
   // faces (dropped), and slopes facing west stay unseen, so every NaN path is exercised.
   auto args = ChannelArgs(dem_path, out, "cap:42:-90:35:0:120");
+  // Pixel counting at this resolution leaves triangles unseen (analytic areas see them all): the
+  // unseen and half-seen cell rules are what this test checks.
+  args.insert(args.end(), {"--area", "pixels"});
   args.push_back("-q");
   const test::CliResult r = test::RunCli(args);
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  EXPECT_EQ(r.stderr_text, "");
+  EXPECT_EQ(r.stderr_text.find("error"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("warning: pixels:"), std::string::npos)
+      << "pixel counting this coarse must warn with its estimated agreement";
   EXPECT_TRUE(Stamp(dem_path) == before) << "input DEM modified";
   CheckFolder(tmp.path(), out, "wgs84.tif");
 
   const json s = ReadSummary(out);
-  CheckSummaryKeys(s, dem_path, dem.ValidCells(), 128);
+  CheckSummaryKeys(s, dem_path, dem.ValidCells(), 128, "pixels");
   EXPECT_TRUE(s.at("input").at("geographic").get<bool>());
   EXPECT_TRUE(s.at("frame").at("local_enu").get<bool>());
   EXPECT_EQ(s.at("input").at("crs_name").get<std::string>(), "EPSG:4326");
@@ -827,7 +833,10 @@ TEST(CliDemo, BundledSampleRunsAndPrintsItsOutputFolder) {
   const test::CliResult r = test::RunCli(
       {"demo", "--out", out.string(), "--views", "hemisphere:42", "--resolution", "160", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  EXPECT_EQ(r.stderr_text, "");
+  // --quiet silences progress; what remains are warnings (here: the estimated agreement at this
+  // low resolution), one "warning: " line each.
+  std::istringstream lines(r.stderr_text);
+  for (std::string line; std::getline(lines, line);) EXPECT_EQ(line.rfind("warning: ", 0), 0u) << line;
   const std::string first_line = r.stdout_text.substr(0, r.stdout_text.find('\n'));
   EXPECT_NE(first_line.find(out.string()), std::string::npos) << r.stdout_text;
   for (const auto& f : kOutputs) {
