@@ -9,30 +9,30 @@ namespace terrainfo {
 namespace {
 
 struct StudyPoint {
-  double pixels_per_visible_triangle;
+  double x;  // pixels per visible triangle (pixel counting) or image side in pixels (analytic)
   double spearman[3];
 };
 
 // Lower envelope of the study's measurements (docs/convergence.md, `bash
-// tests/bench/convergence_study.sh`), per area mode, sorted by pixels per visible triangle: at
-// each studied point the worst terrain's Spearman for I1, I2, I3.
+// tests/bench/convergence_study.sh`), per area mode, sorted by x: at each studied point the worst
+// terrain's Spearman for I1, I2, I3.
 #include "channel/agreement_table.inc"
 
 std::optional<AgreementEstimate> Interpolate(std::span<const StudyPoint> table, double x) {
   if (table.empty() || !(x > 0)) return std::nullopt;
   AgreementEstimate e;
-  if (x <= table.front().pixels_per_visible_triangle || x >= table.back().pixels_per_visible_triangle) {
-    const StudyPoint& p = x <= table.front().pixels_per_visible_triangle ? table.front() : table.back();
+  if (x <= table.front().x || x >= table.back().x) {
+    const StudyPoint& p = x <= table.front().x ? table.front() : table.back();
     std::copy(p.spearman, p.spearman + 3, e.spearman);
-    e.outside_study = x < table.front().pixels_per_visible_triangle ||
-                      x > table.back().pixels_per_visible_triangle;
+    e.outside_study = x < table.front().x ||
+                      x > table.back().x;
     return e;
   }
   size_t k = 1;
-  while (table[k].pixels_per_visible_triangle < x) ++k;
+  while (table[k].x < x) ++k;
   const StudyPoint &a = table[k - 1], &b = table[k];
-  const double t = std::log(x / a.pixels_per_visible_triangle) /
-                   std::log(b.pixels_per_visible_triangle / a.pixels_per_visible_triangle);
+  const double t = std::log(x / a.x) /
+                   std::log(b.x / a.x);
   for (int m = 0; m < 3; ++m) e.spearman[m] = a.spearman[m] + t * (b.spearman[m] - a.spearman[m]);
   return e;
 }
@@ -40,13 +40,13 @@ std::optional<AgreementEstimate> Interpolate(std::span<const StudyPoint> table, 
 }  // namespace
 
 std::optional<AgreementEstimate> EstimateAgreement(const AreaSpec& area,
-                                                   double pixels_per_visible_triangle) {
+                                                   double pixels_per_visible_triangle,
+                                                   int resolution_px) {
   switch (area.mode) {
-    case AreaMode::kAnalytic: return Interpolate(kAnalyticStudy, pixels_per_visible_triangle);
+    case AreaMode::kAnalytic: return Interpolate(kAnalyticStudy, resolution_px);
     case AreaMode::kPixels: return Interpolate(kPixelStudy, pixels_per_visible_triangle);
     case AreaMode::kSupersample:
-      return Interpolate(kPixelStudy,
-                         pixels_per_visible_triangle * area.factor * area.factor);
+      return Interpolate(kPixelStudy, pixels_per_visible_triangle * area.factor * area.factor);
   }
   return std::nullopt;
 }

@@ -64,7 +64,8 @@ void SparseChannelStore::Overflow() {
 uint8_t* SparseChannelStore::Reserve(size_t bytes, Row& row) {
   if (chunks_.empty() || chunk_used_.back() + bytes > chunk_size_.back()) {
     const size_t size = std::max(kChunkBytes, bytes);
-    chunks_.push_back(std::make_unique<uint8_t[]>(size));
+    // Default-initialised (not zeroed): untouched pages of a chunk cost no memory.
+    chunks_.push_back(std::unique_ptr<uint8_t[]>(new uint8_t[size]));
     chunk_used_.push_back(0);
     chunk_size_.push_back(size);
   }
@@ -80,7 +81,8 @@ bool SparseChannelStore::Append(const ViewHits& hits) {
   row.total = hits.total;
   row.unit = hits.unit;
   row.encoding = ChooseEncoding(hits);
-  const size_t worst = hits.size() * (10 + 8);
+  // At most 5 bytes per id varint, then 5 (varint), 4 (float) or 8 (double) per area.
+  const size_t worst = hits.size() * (5 + (row.encoding == 0 ? 5 : row.encoding == 1 ? 4 : 8));
   uint8_t* start = Reserve(worst, row);
   uint8_t* p = start;
   int64_t previous = 0;

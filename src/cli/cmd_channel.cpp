@@ -73,14 +73,19 @@ json SummaryJson(const ChannelArgs& args, const DemResult& dem, const ViewSet& v
   j["resolution"] = args.resolution_px;
   j["nonzeros"] = m.nonzeros;
   j["pixels_per_visible_triangle"] = r.pixels_per_visible_triangle;
-  if (const auto e = EstimateAgreement(raster.area, r.pixels_per_visible_triangle)) {
+  if (const auto e =
+          EstimateAgreement(raster.area, r.pixels_per_visible_triangle, args.resolution_px)) {
     j["estimated_agreement"] = {
         {"spearman_i1", e->spearman[0]},
         {"spearman_i2", e->spearman[1]},
         {"spearman_i3", e->spearman[2]},
         {"outside_study", e->outside_study},
-        {"basis", "convergence study (docs/convergence.md) at this area mode and "
-                  "pixels_per_visible_triangle; measure it with terrainfo converge"}};
+        {"basis", raster.area.mode == AreaMode::kAnalytic
+                      ? "convergence study (docs/convergence.md): lowest agreement of analytic "
+                        "areas at this resolution; measure it with terrainfo converge"
+                      : "convergence study (docs/convergence.md): lowest agreement of pixel "
+                        "counting at this pixels_per_visible_triangle; measure it with "
+                        "terrainfo converge"}};
   }
   j["total_area_pixels"] = m.total_area;
   j["mutual_information_bits"] = Num(m.mutual_information_bits);
@@ -102,16 +107,17 @@ json SummaryJson(const ChannelArgs& args, const DemResult& dem, const ViewSet& v
 }
 
 // A warning when the study predicts that this run's measures are not converged (issue 3).
-std::vector<std::string> AgreementWarnings(const AreaSpec& area, const ChannelResult& r) {
-  const auto e = EstimateAgreement(area, r.pixels_per_visible_triangle);
+std::vector<std::string> AgreementWarnings(const AreaSpec& area, const ChannelResult& r,
+                                           int resolution_px) {
+  const auto e = EstimateAgreement(area, r.pixels_per_visible_triangle, resolution_px);
   if (!e) return {};
   if (std::min({e->spearman[0], e->spearman[1], e->spearman[2]}) >= kAgreementTarget) return {};
-  char text[400];
+  char text[480];
   std::snprintf(text, sizeof text,
-                "%s: %.3g pixels per visible triangle%s; estimated agreement with converged "
-                "measures: Spearman I1 %.3f, I2 %.3f, I3 %.3f (target %.2f, docs/convergence.md). "
-                "%s, or measure it with terrainfo converge",
-                area.Name().c_str(), r.pixels_per_visible_triangle,
+                "%s at %d px, %.3g pixels per visible triangle%s; estimated agreement with "
+                "converged measures: Spearman I1 %.3f, I2 %.3f, I3 %.3f (target %.2f, "
+                "docs/convergence.md). %s, or measure it with terrainfo converge",
+                area.Name().c_str(), resolution_px, r.pixels_per_visible_triangle,
                 e->outside_study ? " (outside the convergence study's range)" : "",
                 e->spearman[0], e->spearman[1], e->spearman[2], kAgreementTarget,
                 area.mode == AreaMode::kAnalytic ? "Raise --resolution"
@@ -186,7 +192,8 @@ int RunChannelJob(const ChannelArgs& args) {
     throw InputError(args.dem + ": no view of " + views.spec +
                      " sees any triangle (check --cull and the view set)");
   }
-  const std::vector<std::string> warnings = AgreementWarnings(raster.area, result);
+  const std::vector<std::string> warnings =
+      AgreementWarnings(raster.area, result, args.resolution_px);
   for (const std::string& w : warnings) Warn(w);
 
   t0 = std::chrono::steady_clock::now();

@@ -702,7 +702,14 @@ TEST(CliChannel, ProjectedDemWritesConsistentOutputs) {
   args.push_back("--quiet");
   const test::CliResult r = test::RunCli(args);
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  EXPECT_EQ(r.stderr_text, "") << "--quiet must keep stderr empty on success";
+  // --quiet keeps stderr free of progress; at 128 px (below the convergence study's 160 px) the
+  // estimated-agreement warning is expected, and nothing else.
+  std::istringstream lines(r.stderr_text);
+  for (std::string line; std::getline(lines, line);) {
+    EXPECT_EQ(line.rfind("warning: analytic at 128 px", 0), 0u) << line;
+  }
+  const json warned = ReadSummary(out).at("warnings");
+  EXPECT_EQ(warned.size(), r.stderr_text.empty() ? 0u : 1u);
   EXPECT_TRUE(Stamp(dem_path) == before) << "input DEM modified";
   CheckFolder(tmp.path(), out, "utm.tif");
 
@@ -751,7 +758,7 @@ TEST(CliChannel, GeographicDemUsesLocalEnuAndKeepsGeoreferencing) {
   const test::CliResult r = test::RunCli(args);
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_EQ(r.stderr_text.find("error"), std::string::npos) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("warning: pixels:"), std::string::npos)
+  EXPECT_NE(r.stderr_text.find("warning: pixels at 128 px"), std::string::npos)
       << "pixel counting this coarse must warn with its estimated agreement";
   EXPECT_TRUE(Stamp(dem_path) == before) << "input DEM modified";
   CheckFolder(tmp.path(), out, "wgs84.tif");
