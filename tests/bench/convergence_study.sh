@@ -5,7 +5,7 @@
 # 1M and 4M triangles, hemisphere:642, resolutions 160–2560, pixels and analytic. The reference is
 # pixel counting at 4×2560 = 10240 px (supersample:4 at 2560 px); for 4M triangles that is still
 # only ~2 pixels per visible triangle, so there the reference is analytic at 2560 px
-# (self-convergence). About 25 minutes on 2 cores.
+# (self-convergence). About 20 minutes on 2 cores (18 min 55 s measured).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD=${BUILD:-build}
