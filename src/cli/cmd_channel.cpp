@@ -152,6 +152,16 @@ size_t StoreBudget(long long store_mb) {
                                : size_t{1} << 30;
 }
 
+ChannelOptions MakeChannelOptions(int threads, double alpha, bool quiet, long long store_mb) {
+  ChannelOptions options;
+  options.threads = threads;
+  options.alpha = alpha;
+  options.quiet = quiet;
+  options.store_budget_bytes = StoreBudget(store_mb);
+  options.Check();
+  return options;
+}
+
 int RunChannelJob(const ChannelArgs& args) {
   const auto t_start = std::chrono::steady_clock::now();
   // Every input is validated before any output exists.
@@ -164,12 +174,8 @@ int RunChannelJob(const ChannelArgs& args) {
   view_options.distance_factor = args.distance_factor;
   view_options.resolution_px = args.resolution_px;
   view_options.Check();
-  ChannelOptions channel_options;
-  channel_options.threads = args.threads;
-  channel_options.alpha = args.alpha;
-  channel_options.quiet = args.quiet;
-  channel_options.store_budget_bytes = StoreBudget(args.store_mb);
-  channel_options.Check();
+  const ChannelOptions channel_options =
+      MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
   if (args.out.empty()) throw InputError("--out: an output folder is required");
 
   auto t0 = std::chrono::steady_clock::now();

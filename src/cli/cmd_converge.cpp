@@ -278,12 +278,8 @@ int RunConverge(const ConvergeArgs& args) {
   view_options.distance_factor = args.distance_factor;
   view_options.resolution_px = resolutions.back();
   view_options.Check();
-  ChannelOptions channel_options;
-  channel_options.threads = args.threads;
-  channel_options.alpha = args.alpha;
-  channel_options.quiet = args.quiet;
-  channel_options.store_budget_bytes = StoreBudget(args.store_mb);
-  channel_options.Check();
+  const ChannelOptions channel_options =
+      MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
   if (args.out.empty()) throw InputError("--out: an output folder is required");
 
   auto t0 = std::chrono::steady_clock::now();

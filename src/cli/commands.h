@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include "channel/channel.h"
+
 namespace terrainfo::cli {
 
 using Action = std::function<int()>;
@@ -36,6 +38,10 @@ void AddConvergeCommand(CLI::App& app, Action& action);
 // The sparse-store budget of --store-mb: -1 = a quarter of the physical memory, otherwise MiB
 // (0 = always re-render); below -1 is an InputError.
 size_t StoreBudget(long long store_mb);
+
+// The channel options shared by channel and converge, checked (--store-mb, then --threads and
+// --alpha: InputError naming the first wrong one).
+ChannelOptions MakeChannelOptions(int threads, double alpha, bool quiet, long long store_mb);
 
 // Runs the whole channel job and writes its outputs; returns the process exit code.
 int RunChannelJob(const ChannelArgs& args);
