@@ -31,8 +31,10 @@ terrainfo_test(channel_test channel/rasterizer_test.cpp channel/measures_test.cp
   channel/sparse_store_test.cpp channel/area_modes_test.cpp channel/area_code_test.cpp
   LIBS terrainfo_channel terrainfo_viewsets terrainfo_terrain terrainfo_testutil)
 terrainfo_test(cli_test cli/cli_test.cpp cli/cli_errors_test.cpp cli/converge_test.cpp cli/views_cli_test.cpp cli/mesh_cli_test.cpp cli/bestviews_cli_test.cpp
+  cli/colmap_real_test.cpp
   LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json PkgConfig::OIIO)
 add_dependencies(cli_test terrainfo)
+target_compile_definitions(cli_test PRIVATE TERRAINFO_CMAKE_COMMAND="${CMAKE_COMMAND}")  # cmake -E tar
 terrainfo_test(select_test select/best_views_test.cpp select/merged_views_test.cpp
   select/channel_file_test.cpp
   LIBS terrainfo_select terrainfo_channel terrainfo_testutil)

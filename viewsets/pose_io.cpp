@@ -76,13 +76,21 @@ PoseSet ReadColmap(const fs::path& path) {
 }
 
 PoseSet ReadBundler(const fs::path& path, const PoseReadOptions& o) {
-  // Bundler's own layout keeps bundle/bundle.out beside list.txt in the parent folder.
+  // Bundler's own layout keeps bundle/bundle.out beside list.txt in the parent folder;
+  // `colmap model_converter --output_type Bundler --output_path P` writes P.bundle.out and
+  // P.list.txt.
   std::error_code ec;
-  fs::path list = path.parent_path() / "list.txt";
+  fs::path list;
+  const std::string file = path.filename().string();
+  const std::string suffix = ".bundle.out";
+  if (file.size() > suffix.size() && file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    list = path.parent_path() / (file.substr(0, file.size() - suffix.size()) + ".list.txt");
+  }
+  if (list.empty() || !fs::exists(list, ec)) list = path.parent_path() / "list.txt";
   if (!fs::exists(list, ec)) list = path.parent_path().parent_path() / "list.txt";
   if (!fs::exists(list, ec)) {
-    ThrowInput(path.string(), "no list.txt beside it or in its parent folder; expected Bundler's "
-                              "image list");
+    ThrowInput(path.string(), "no list.txt beside it or in its parent folder (nor PREFIX.list.txt "
+                              "beside PREFIX.bundle.out); expected Bundler's image list");
   }
   const fs::path base = list.parent_path();
   const ImageSizeLookup size = [&](const std::string& image) -> std::optional<std::array<int, 2>> {
