@@ -80,7 +80,7 @@ void RawMesh::AddPolygon(const uint32_t* v, const uint32_t* uv, size_t n, uint32
 }
 
 void RawMesh::Warning(const std::string& message) {
-  Warn(message);
+  if (print_warnings_) Warn(message);
   warnings.push_back(message);
 }
 
@@ -404,7 +404,7 @@ ImportedMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   using namespace mesh_import;
   options.Check();
   const MeshFormat format = FormatOf(path);
-  RawMesh raw(path, options.max_triangles);
+  RawMesh raw(path, options.max_triangles, options.print_warnings);
   switch (format) {
     case MeshFormat::kObj: ReadObj(raw, options); break;
     case MeshFormat::kPly: ReadPly(raw, options); break;

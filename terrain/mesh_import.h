@@ -34,6 +34,7 @@ struct MeshImportOptions {
                                         // it (default: InputError; it is never used silently)
   bool repair = false;                  // orient consistently with CGAL (see the contract above)
   uint64_t max_triangles = 2'147'483'647;  // refuse more triangles than this (32-bit triangle ids)
+  bool print_warnings = true;           // false: warnings only in ImportedMesh::warnings (a re-read)
   void Check() const;                   // throws InputError naming the wrong field
 };
 

@@ -18,8 +18,8 @@ constexpr uint32_t kNone = ImportedMesh::kNone;
 // A file as read: positions in double (world: file coordinates plus any origin the file records),
 // polygons already fanned into triangles.
 struct RawMesh {
-  explicit RawMesh(std::string file, uint64_t max_triangles)
-      : path(std::move(file)), max_triangles_(max_triangles) {}
+  explicit RawMesh(std::string file, uint64_t max_triangles, bool print_warnings = true)
+      : path(std::move(file)), print_warnings_(print_warnings), max_triangles_(max_triangles) {}
 
   std::string path;                          // as given, for messages
   std::string format_detail;
@@ -42,6 +42,7 @@ struct RawMesh {
   void Warning(const std::string& message);
 
  private:
+  bool print_warnings_ = true;
   uint64_t max_triangles_;
 };
 

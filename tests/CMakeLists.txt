@@ -49,7 +49,7 @@ target_compile_definitions(enhance_cli_test PRIVATE TERRAINFO_SOURCE_DIR="${PROJ
 
 # terrainfo report (docs/report.md): decimation and embedded data, the command end to end, and the
 # report of the sample in headless Chromium (skipped, exit 77, without Chromium or playwright-core).
-terrainfo_test(report_test report/decimate_test.cpp report/report_files_test.cpp
+terrainfo_test(report_test report/decimate_test.cpp report/report_files_test.cpp report/base_colours_test.cpp
   LIBS terrainfo_report terrainfo_testutil)
 terrainfo_test(report_cli_test report/report_cli_test.cpp
   LIBS terrainfo_report terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json)

@@ -1,6 +1,7 @@
 #pragma once
 // Shared fixtures for the tests: temporary folders, small rasters written with GDAL, meshes.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ class TempDir {
 void WriteRaster(const std::string& path, int width, int height, const std::vector<float>& values,
                  const std::array<double, 6>& geotransform, int epsg, bool has_nodata = false,
                  double nodata = -9999.0, const std::string& driver = "GTiff");
+
+// Writes an 8-bit RGB GeoTIFF (an orthophoto): pixel (x, y) gets colour(x, y); epsg as above.
+void WriteRgbRaster(const std::string& path, int width, int height,
+                    const std::function<std::array<uint8_t, 3>(int x, int y)>& colour,
+                    const std::array<double, 6>& geotransform, int epsg);
 
 // A synthetic terrain mesh: a width×height grid of unit cells (cell_m metres) with heights from a
 // smooth multi-frequency function (hills and valleys that occlude one another), two triangles per

@@ -1,7 +1,12 @@
 // OpenImageIO reading and writing of 8-bit texture images (texture/image_io.h).
 #include "texture/image_io.h"
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include <filesystem>
 
@@ -48,6 +53,32 @@ void WritePng(const std::string& path, const Image8& image) {
       !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close()) {
     throw IoError(path + ": cannot write the PNG (" + out->geterror() + ")");
   }
+}
+
+void WriteJpeg(const std::string& path, const Image8& image, int quality) {
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw IoError(path + ": cannot create a JPEG writer");
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
+  spec.attribute("Compression", "jpeg:" + std::to_string(quality));
+  if (!out->open(path, spec) ||
+      !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close()) {
+    throw IoError(path + ": cannot write the JPEG (" + out->geterror() + ")");
+  }
+}
+
+Image8 DownsampleToFit(const Image8& in, int max_side) {
+  if (std::max(in.width, in.height) <= max_side) return in;
+  const double s = static_cast<double>(max_side) / std::max(in.width, in.height);
+  const int w = std::max(1, static_cast<int>(std::lround(in.width * s)));
+  const int h = std::max(1, static_cast<int>(std::lround(in.height * s)));
+  const OIIO::ImageSpec spec(in.width, in.height, in.channels, OIIO::TypeDesc::UINT8);
+  const OIIO::ImageBuf buf(spec, const_cast<uint8_t*>(in.pixels.data()));
+  OIIO::ImageBuf small(OIIO::ImageSpec(w, h, in.channels, OIIO::TypeDesc::UINT8));
+  if (!OIIO::ImageBufAlgo::resize(small, buf)) throw Error("downsampling an image failed: " + small.geterror());
+  Image8 out{w, h, in.channels, std::vector<uint8_t>(static_cast<size_t>(w) * static_cast<size_t>(h) *
+                                                      static_cast<size_t>(in.channels))};
+  small.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, out.pixels.data());
+  return out;
 }
 
 }  // namespace terrainfo

@@ -14,5 +14,11 @@ Image8 ReadImage(const std::string& path);
 
 // Writes an 8-bit PNG (any channel count 1 to 4). IoError on failure.
 void WritePng(const std::string& path, const Image8& image);
+// Writes an 8-bit JPEG (1 or 3 channels) at `quality` (1 to 100). IoError on failure.
+void WriteJpeg(const std::string& path, const Image8& image, int quality = 90);
+
+// The image scaled down (OpenImageIO's filtered resize) so that its longer side is at most
+// max_side, keeping the aspect ratio; a copy when it already fits.
+Image8 DownsampleToFit(const Image8& image, int max_side);
 
 }  // namespace terrainfo

@@ -57,13 +57,6 @@ double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 struct Checked {
   BlendMode mode;
   bool smooth;
@@ -302,7 +295,7 @@ Source LoadFromChannelFolder(const EnhanceArgs& a) {
   const fs::path sj = dir / "summary.json";
   if (!fs::is_directory(dir)) ThrowInput(dir.string(), "channel folder not found");
   if (!fs::exists(sj)) ThrowInput(sj.string(), "not found; expected the output folder of terrainfo channel");
-  json summary = json::parse(ReadText(sj), nullptr, false);
+  json summary = json::parse(ReadFileBytes(sj.string()), nullptr, false);
   if (summary.is_discarded() || !summary.is_object()) ThrowInput(sj.string(), "is not valid JSON");
   Source s;
   s.input = LoadInput(InputOfChannelFolder(dir, summary));

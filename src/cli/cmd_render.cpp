@@ -55,13 +55,6 @@ struct RenderArgs {
   std::string out;
 };
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::vector<double> ParseNumbers(const std::string& text, size_t n, const std::string& option) {
   std::vector<double> v;
   std::stringstream ss(text);
@@ -103,7 +96,7 @@ json ReadSummary(const fs::path& dir, const std::string& what) {
   const fs::path sj = dir / "summary.json";
   if (!fs::is_directory(dir)) ThrowInput(dir.string(), what + " folder not found");
   if (!fs::exists(sj)) ThrowInput(sj.string(), "not found; expected the output folder of terrainfo " + what);
-  json s = json::parse(ReadText(sj), nullptr, false);
+  json s = json::parse(ReadFileBytes(sj.string()), nullptr, false);
   if (s.is_discarded() || !s.is_object()) ThrowInput(sj.string(), "is not valid JSON");
   return s;
 }

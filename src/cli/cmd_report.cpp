@@ -2,6 +2,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
+#include <memory>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,12 +18,17 @@
 #include "core/error.h"
 #include "core/output_dir.h"
 #include "core/text.h"
+#include "report/base_colours.h"
 #include "report/decimate.h"
 #include "report/report_files.h"
 #include "terrain/dem.h"
 #include "terrain/export.h"
 #include "terrain/mesh_import.h"
+#include "terrain/orthophoto.h"
+#include "texture/image_io.h"
+#include "texture/obscurance.h"
 #include "texture/shading.h"
+#include "viewsets/raycast.h"
 
 namespace terrainfo::cli {
 
@@ -191,18 +199,23 @@ std::vector<double> Hillshade(const DemResult& dem, std::vector<uint8_t>& valid)
 }
 
 // For DEM inputs: the hillshade and the I1-I3 greys (power 4) as PNG rasters.
-json WriteDemImages(OutputDir& out, const json& summary, const PolygonalTable& t, bool quiet) {
-  if (!summary.contains("input") || !summary["input"].contains("dem")) return nullptr;
+// The channel's DEM, re-read (nullopt for a mesh input, or when the DEM is gone: warned).
+std::optional<DemResult> ReadChannelDem(const json& summary, size_t triangles, bool quiet) {
+  if (!summary.contains("input") || !summary["input"].contains("dem")) return std::nullopt;
   const std::string path = summary["input"]["dem"].get<std::string>();
   if (!fs::exists(path)) {
     if (!quiet) std::fprintf(stderr, "terrainfo report: warning: %s: DEM no longer there; no rasters\n", path.c_str());
-    return nullptr;
+    return std::nullopt;
   }
-  const DemResult dem = ImportDem(path);
-  if (dem.mesh.NumTriangles() != t.i1.size()) {
+  DemResult dem = ImportDem(path);
+  if (dem.mesh.NumTriangles() != triangles) {
     throw InputError(path + ": the DEM gives " + std::to_string(dem.mesh.NumTriangles()) +
-                     " triangles, the channel " + std::to_string(t.i1.size()) + " (was it changed?)");
+                     " triangles, the channel " + std::to_string(triangles) + " (was it changed?)");
   }
+  return dem;
+}
+
+json WriteDemImages(OutputDir& out, const DemResult& dem, const PolygonalTable& t) {
   fs::create_directories(out.File("img/hillshade.png").parent_path());
   std::vector<uint8_t> valid;
   const std::vector<double> shade = Hillshade(dem, valid);
@@ -241,6 +254,173 @@ json CopyRenders(OutputDir& out, const std::string& dir, const json& summary) {
   return renders;
 }
 
+// The model's own colours per triangle (docs/report.md, "Original texture"): a mesh input's
+// textures, vertex colours or materials, or a DEM's orthophoto (--texture, else the one the channel
+// or enhance run draped). `source` says which; nullopt when the model has none.
+struct BaseColours {
+  std::array<std::vector<double>, 3> rgb;
+  json source;
+  std::vector<std::unique_ptr<Image8>> images;  // the textures (stable addresses for `sources`)
+  ColourSources sources;
+  bool textured = false;  // some triangles have a texture image
+};
+std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& channel, const json& enhance,
+                                           const std::optional<DemResult>& dem, const Mesh& mesh) {
+  const json& input = channel.contains("input") ? channel["input"] : json::object();
+  if (input.contains("mesh") && input["mesh"].is_string()) {
+    const std::string path = input["mesh"].get<std::string>();
+    if (!fs::exists(path)) {
+      if (!a.quiet) std::fprintf(stderr, "terrainfo report: warning: %s: model no longer there; no texture\n", path.c_str());
+      return std::nullopt;
+    }
+    MeshImportOptions mo;
+    mo.allow_missing_textures = true;  // the channel run accepted it; the report only shows it
+    mo.allow_outside_textures = true;
+    mo.print_warnings = false;  // the channel run printed them
+    const ImportedMesh im = ImportMesh(path, mo);
+    if (im.mesh.NumTriangles() != mesh.NumTriangles()) {
+      throw InputError(path + ": the model gives " + std::to_string(im.mesh.NumTriangles()) + " triangles, the channel " +
+                       std::to_string(mesh.NumTriangles()) + " (was it changed?)");
+    }
+    BaseColours b;
+    ColourSources& src = b.sources;
+    src.uvs = im.uvs;
+    src.triangle_uvs = im.triangle_uvs;
+    src.triangle_material = im.triangle_material;
+    src.vertex_colors = im.vertex_colors;
+    json textures = json::array();
+    std::map<std::string, const Image8*> read;  // the same file for several materials is read once
+    for (const MeshMaterial& mat : im.materials) {
+      const Image8* image = nullptr;
+      if (mat.texture_found && !im.triangle_uvs.empty()) {
+        auto [it, fresh] = read.try_emplace(mat.texture_path, nullptr);
+        if (fresh) {
+          b.images.push_back(std::make_unique<Image8>(ReadImage(mat.texture_path)));
+          it->second = b.images.back().get();
+          textures.push_back(mat.texture_path);
+        }
+        image = it->second;
+      }
+      src.material_images.push_back(image);
+      src.material_kd.push_back(mat.diffuse);
+      src.material_has_kd.push_back(mat.defined);
+    }
+    if (textures.empty() && im.vertex_colors.empty() && im.materials.empty()) return std::nullopt;
+    const char* kind = !textures.empty() ? "textures" : !im.vertex_colors.empty() ? "vertex colours" : "materials";
+    b.rgb = TriangleColours(mesh, src);
+    b.source = {{"kind", kind}, {"model", path}, {"textures", textures}};
+    b.textured = !textures.empty();
+    return b;
+  }
+  if (!dem) return std::nullopt;
+  std::string ortho = a.texture;
+  if (ortho.empty() && input.contains("texture") && input["texture"].contains("path")) {
+    ortho = input["texture"]["path"].get<std::string>();
+  }
+  if (ortho.empty() && enhance.is_object() && enhance.contains("orthophoto") &&
+      enhance["orthophoto"].contains("source")) {
+    ortho = enhance["orthophoto"]["source"].get<std::string>();
+  }
+  if (ortho.empty()) return std::nullopt;
+  if (!fs::exists(ortho)) {
+    if (a.texture.empty()) {  // named by a run, not by the user: warn and show the tint
+      if (!a.quiet) std::fprintf(stderr, "terrainfo report: warning: %s: orthophoto no longer there; no texture\n", ortho.c_str());
+      return std::nullopt;
+    }
+    throw InputError("--texture " + ortho + ": no such file");
+  }
+  OrthoOptions oo;
+  oo.max_texture_side = 4096;  // per-triangle means need no more than the DEM's own resolution
+  DrapedTexture d = DrapeOrthophoto(ortho, dem->grid, oo);
+  BaseColours b;
+  ColourSources& src = b.sources;
+  DemUvs(dem->grid, mesh.NumTriangles(), src.uvs, src.triangle_uvs);
+  src.triangle_material.assign(mesh.NumTriangles(), 0);
+  b.images.push_back(std::make_unique<Image8>(std::move(d.image)));
+  src.material_images.push_back(b.images.back().get());
+  src.material_kd.push_back({1, 1, 1});
+  src.material_has_kd.push_back(false);
+  b.rgb = TriangleColours(mesh, src);
+  b.source = {{"kind", "orthophoto"}, {"orthophoto", fs::absolute(ortho).string()}, {"coverage", d.coverage}};
+  b.textured = true;
+  return b;
+}
+
+// The viewer's textures: each image scaled to at most 4096 texels a side, written into img/ (JPEG,
+// or PNG when it has alpha) and embedded in data.js as the file's bytes (a file:// page cannot hand
+// its own image files to WebGL; a data: URL it can).
+json WriteViewerTextures(OutputDir& out, const std::vector<const Image8*>& images, std::vector<report::Buffer>& buffers) {
+  json list = json::array();
+  for (size_t k = 0; k < images.size(); ++k) {
+    const Image8 small = DownsampleToFit(*images[k], 4096);
+    const bool png = small.HasAlpha();
+    const std::string file = "img/texture_" + std::to_string(k) + (png ? ".png" : ".jpg");
+    fs::create_directories(out.File(file).parent_path());
+    if (png) {
+      WritePng(out.File(file).string(), small);
+    } else {
+      WriteJpeg(out.File(file).string(), small, 90);
+    }
+    const std::string bytes = ReadFileBytes(out.File(file).string());
+    const std::string name = "texture_" + std::to_string(k);
+    buffers.push_back(report::Uint8Buffer(name, std::vector<uint8_t>(bytes.begin(), bytes.end())));
+    list.push_back({{"buffer", name}, {"mime", png ? "image/png" : "image/jpeg"}, {"file", file},
+                    {"width", small.width}, {"height", small.height},
+                    {"source_width", images[k]->width}, {"source_height", images[k]->height}});
+  }
+  return list;
+}
+
+// Obscurances W of every triangle (1 = open) by ray casting, with enhance's settings when its
+// blend used obscurances (the viewer's blend then matches enhanced.* within the budget), else
+// --obscurance-*.
+struct Obscurances {
+  std::vector<double> w;
+  json info;
+};
+std::optional<Obscurances> ComputeReportObscurance(const ReportArgs& a, const json& enhance, const Mesh& mesh) {
+  ObscuranceOptions oo;
+  oo.rays = a.obscurance_rays;
+  oo.max_distance_fraction = a.obscurance_distance;
+  oo.threads = a.threads;
+  const bool from_enhance = enhance.is_object() && enhance.value("measure", std::string()) == "obscurance" &&
+                            enhance.contains("obscurance");
+  if (from_enhance) {
+    oo.rays = enhance["obscurance"].value("rays_per_triangle", oo.rays);
+    oo.max_distance_fraction = enhance["obscurance"].value("max_distance_fraction", oo.max_distance_fraction);
+  }
+  if (oo.rays == 0) return std::nullopt;
+  oo.Check();
+  const auto t0 = std::chrono::steady_clock::now();
+  const RayCaster caster(mesh);
+  ObscuranceResult r = ComputeObscurance(mesh, oo, [&caster](const Vec3d& o, const Vec3d& d, double t_max) {
+    const auto hit = caster.Cast(o, d, 0.0);
+    return hit && hit->t <= t_max ? std::optional<double>(hit->t) : std::nullopt;
+  });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!a.quiet) {
+    std::fprintf(stderr, "terrainfo report: obscurances of %zu triangles (%d rays each) in %.1f s\n",
+                 mesh.NumTriangles(), oo.rays, seconds);
+  }
+  return Obscurances{std::move(r.obscurance),
+                     {{"rays_per_triangle", oo.rays}, {"max_distance_fraction", oo.max_distance_fraction},
+                      {"max_distance_m", r.max_distance_m}, {"settings_from", from_enhance ? "enhance" : "report"},
+                      {"seconds", seconds}}};
+}
+
+// Per-vertex RGBA (sRGB 8-bit; alpha 0 where the model has no colour) of per-triangle colours.
+std::vector<uint8_t> VertexRgba(const Mesh& mesh, const std::vector<double>& r, const std::vector<double>& g,
+                                const std::vector<double>& b) {
+  const std::vector<double> vr = VertexValues(mesh, r), vg = VertexValues(mesh, g), vb = VertexValues(mesh, b);
+  std::vector<uint8_t> out(mesh.NumVertices() * 4, 0);
+  auto byte = [](double x) { return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); };
+  for (size_t k = 0; k < mesh.NumVertices(); ++k) {
+    if (!std::isfinite(vr[k]) || !std::isfinite(vg[k]) || !std::isfinite(vb[k])) continue;
+    out[4 * k] = byte(vr[k]), out[4 * k + 1] = byte(vg[k]), out[4 * k + 2] = byte(vb[k]), out[4 * k + 3] = 255;
+  }
+  return out;
+}
+
 json FileLinks(const std::string& dir, const json& summary) {
   json links = json::array();
   if (!summary.contains("outputs")) return links;
@@ -267,7 +447,9 @@ int RunReport(const ReportArgs& a) {
 
   const std::string ply = (fs::path(a.channel) / "polygonal.ply").string();
   if (!fs::exists(ply)) throw InputError("--channel " + a.channel + ": no polygonal.ply (expected a terrainfo channel output folder)");
-  const Mesh mesh = ImportMesh(ply).mesh;
+  MeshImportOptions quiet_import;
+  quiet_import.print_warnings = false;  // the channel run printed them
+  const Mesh mesh = ImportMesh(ply, quiet_import).mesh;
   const PolygonalTable table = ReadPolygonalCsv((fs::path(a.channel) / "polygonal.csv").string(), mesh.NumTriangles());
   std::vector<float> centres;
   const json viewpoints = ReadViewpoints(fs::path(a.channel) / "viewpoints.csv", mesh.frame.origin, centres);
@@ -275,13 +457,37 @@ int RunReport(const ReportArgs& a) {
   if (!best.is_null() && !best["compare"].get<bool>()) CheckSameChannel(a.bestviews, bestviews, best, channel, viewpoints);
   const report::WebAssets web = report::FindWebAssets();
 
-  const DecimateResult d = DecimateForViewer(mesh, {table.i1, table.i2, table.i3}, dopt);
+  const std::optional<DemResult> dem = ReadChannelDem(channel, mesh.NumTriangles(), a.quiet);
+  const std::optional<BaseColours> colours = ReadBaseColours(a, channel, enhance, dem, mesh);
+  // Fields carried through decimation: I1-I3, then r, g, b.
+  std::vector<std::vector<double>> fields = {table.i1, table.i2, table.i3};
+  const size_t colour_field = fields.size();
+  if (colours) fields.insert(fields.end(), colours->rgb.begin(), colours->rgb.end());
+  const DecimateResult d = DecimateForViewer(mesh, fields, dopt);
+  // Obscurances of the geometry the viewer draws (the model itself within the budget), so that
+  // their cost is bounded by --max-triangles.
+  const std::optional<Obscurances> obscurance = ComputeReportObscurance(a, enhance, d.mesh);
+  // Within the budget a textured model keeps its UVs and shows its real textures; decimated, it
+  // shows each triangle's mean colour per vertex (docs/report.md, "Original texture").
+  std::optional<TexturedViewerMesh> split;
+  if (colours && colours->textured && !d.decimated) split = SplitForTextures(mesh, colours->sources);
+  // Per viewer vertex: the d.mesh vertex it shows.
+  auto per_vertex = [&split](auto values, size_t width) {
+    if (!split) return values;
+    decltype(values) out;
+    out.reserve(split->source_vertex.size() * width);
+    for (uint32_t v : split->source_vertex) {
+      for (size_t c = 0; c < width; ++c) out.push_back(values[v * width + c]);
+    }
+    return out;
+  };
   std::vector<float> positions;
   positions.reserve(d.mesh.NumVertices() * 3);
   for (const Vec3f& v : d.mesh.vertices) positions.insert(positions.end(), {v.x, v.y, v.z});
+  positions = per_vertex(positions, 3);
   std::vector<uint32_t> indices;
   indices.reserve(d.mesh.NumTriangles() * 3);
-  for (const auto& t : d.mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  for (const auto& t : split ? split->triangles : d.mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
 
   OutputDir out(a.out);
   json meta;
@@ -303,16 +509,49 @@ int RunReport(const ReportArgs& a) {
                   {"cell_size_m", d.cell_size_m}, {"max_triangles", a.max_triangles}};
   meta["histograms"] = {{"i1", Histogram(table.i1, 40)}, {"i2", Histogram(table.i2, 40)},
                         {"i3", Histogram(table.i3, 40)}, {"p", Histogram(table.p, 40)}};
-  meta["dem_images"] = WriteDemImages(out, channel, table, a.quiet);
+  meta["dem_images"] = dem ? WriteDemImages(out, *dem, table) : json();
+  meta["base_colours"] = colours ? colours->source : json();
+  meta["obscurance"] = obscurance ? obscurance->info : json();
   meta["libraries"] = web.libraries_found;
+  std::vector<report::Buffer> buffers = {
+      report::Float32Buffer("positions", positions), report::Uint32Buffer("indices", indices),
+      report::Float32Buffer("s_i1", per_vertex(VertexScale(d.mesh, d.face_fields[0]), 1)),
+      report::Float32Buffer("s_i2", per_vertex(VertexScale(d.mesh, d.face_fields[1]), 1)),
+      report::Float32Buffer("s_i3", per_vertex(VertexScale(d.mesh, d.face_fields[2]), 1)),
+      report::Float32Buffer("viewpoints", centres)};
+  if (obscurance) {
+    std::vector<double> inv(obscurance->w.size());  // 1 − W, scaled like the measures: bright = open
+    for (size_t z = 0; z < inv.size(); ++z) inv[z] = 1.0 - obscurance->w[z];
+    buffers.push_back(report::Float32Buffer("s_obscurance", per_vertex(VertexScale(d.mesh, inv), 1)));
+  }
+  if (colours && split) {
+    // Colours averaged over each viewer vertex's own triangles, so that a vertex split between a
+    // textured and a plain material takes the plain one's colour only.
+    Mesh vm;
+    for (uint32_t v : split->source_vertex) vm.vertices.push_back(d.mesh.vertices[v]);
+    vm.triangles = split->triangles;
+    std::array<std::vector<double>, 3> rgb;
+    for (size_t c = 0; c < 3; ++c) {
+      for (uint32_t z : split->source_triangle) rgb[c].push_back(d.face_fields[colour_field + c][z]);
+    }
+    buffers.push_back(report::Uint8Buffer("base_rgba", VertexRgba(vm, rgb[0], rgb[1], rgb[2])));
+  } else if (colours) {
+    buffers.push_back(report::Uint8Buffer("base_rgba", VertexRgba(d.mesh, d.face_fields[colour_field],
+                                                                  d.face_fields[colour_field + 1],
+                                                                  d.face_fields[colour_field + 2])));
+  }
+  if (split) {
+    std::vector<float> uv;
+    uv.reserve(split->uvs.size() * 2);
+    for (const auto& t : split->uvs) uv.insert(uv.end(), {t[0], t[1]});
+    buffers.push_back(report::Float32Buffer("uv", uv));
+    buffers.push_back(report::Uint8Buffer("textured", split->textured));
+    json groups = json::array();
+    for (const auto& g : split->groups) groups.push_back({g.first_triangle, g.count, g.texture});
+    meta["textured_mesh"] = {{"groups", groups}, {"textures", WriteViewerTextures(out, split->images, buffers)}};
+  }
   const std::string meta_text = meta.dump(-1, ' ', false, json::error_handler_t::replace);
-  WriteTextFile(out.File("data.js").string(),
-                report::DataScript(meta_text, {report::Float32Buffer("positions", positions),
-                                               report::Uint32Buffer("indices", indices),
-                                               report::Float32Buffer("s_i1", VertexScale(d.mesh, d.face_fields[0])),
-                                               report::Float32Buffer("s_i2", VertexScale(d.mesh, d.face_fields[1])),
-                                               report::Float32Buffer("s_i3", VertexScale(d.mesh, d.face_fields[2])),
-                                               report::Float32Buffer("viewpoints", centres)}));
+  WriteTextFile(out.File("data.js").string(), report::DataScript(meta_text, buffers));
   for (const char* f : {"index.html", "viewer.js", "report.css"}) CopyInto(out, web.dir / f, f);
   if (web.libraries_found) {
     for (const auto& [src, name] : web.library_files) CopyInto(out, src, name);
@@ -341,13 +580,24 @@ void AddReportCommand(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "report",
       "Write an offline HTML report (REPORT/index.html, opens from disk with no server): run summary,\n"
-      "a WebGL viewer (texture, I1, I2, I3, enhanced blend; viewpoints; best views as frusta),\n"
-      "the best-view gallery and gain/coverage chart, histograms and, for DEMs, the measure rasters\n"
-      "beside a hillshade. Meshes over --max-triangles are decimated for the viewer (docs/report.md).");
+      "a WebGL viewer (texture, I1, I2, I3, obscurance, enhanced blend; viewpoints; best views as\n"
+      "frusta), the best-view gallery and gain/coverage chart, histograms and, for DEMs, the measure\n"
+      "rasters beside a hillshade. Meshes over --max-triangles are decimated for the viewer (docs/report.md).");
   cmd->add_option("--channel", a->channel, "Folder written by terrainfo channel")->required();
   cmd->add_option("--enhance", a->enhance, "Folder written by terrainfo enhance (optional)");
   cmd->add_option("--bestviews", a->bestviews, "Folder written by terrainfo bestviews (optional)");
   cmd->add_option("--max-triangles", a->max_triangles, "Triangle budget of the viewer")->capture_default_str();
+  cmd->add_option("--texture", a->texture,
+                  "DEM inputs: orthophoto shown as the original texture (default: the one the channel or "
+                  "enhance run draped)");
+  cmd->add_option("--obscurance-rays", a->obscurance_rays,
+                  "Obscurance in the viewer: rays per triangle (0 = none; enhance's settings when its "
+                  "measure was obscurance)")
+      ->capture_default_str();
+  cmd->add_option("--obscurance-distance", a->obscurance_distance,
+                  "Obscurance: d_max as a fraction of the bounding radius")
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Worker threads for the obscurances (0 = all cores)")->capture_default_str();
   cmd->add_option("--out", a->out, "Report folder (created; written only on success)")->required();
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &action] { action = [a] { return RunReport(*a); }; });

@@ -53,6 +53,10 @@ struct ReportArgs {
   std::string enhance;    // --enhance DIR (optional)
   std::string bestviews;  // --bestviews DIR (optional)
   size_t max_triangles = 500'000;  // the viewer's triangle budget (larger meshes are decimated)
+  std::string texture;    // --texture ORTHO: the orthophoto of a DEM input (else the runs' own)
+  int obscurance_rays = 32;            // --obscurance-rays (0: no obscurance in the viewer)
+  double obscurance_distance = 0.25;   // --obscurance-distance (fraction of the bounding radius)
+  int threads = 0;
   bool quiet = false;
   std::string out;
 };

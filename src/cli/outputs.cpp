@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <limits>
 #include <memory>
 #include <string_view>
@@ -166,6 +167,15 @@ void WriteTextFile(const std::string& path, const std::string& text) {
   ChunkedFile f(path);
   f.buffer() = text;
   f.Close();
+}
+
+std::string ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw IoError(path + ": read failed");
+  return ss.str();
 }
 
 }  // namespace terrainfo::cli

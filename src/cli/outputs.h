@@ -31,5 +31,7 @@ PolygonalTable ReadPolygonalCsv(const std::string& path, size_t expected_triangl
 
 // Writes `text` to `path`, throwing IoError on failure.
 void WriteTextFile(const std::string& path, const std::string& text);
+// The whole file's bytes; IoError when it cannot be opened or read.
+std::string ReadFileBytes(const std::string& path);
 
 }  // namespace terrainfo::cli

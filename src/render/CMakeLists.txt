@@ -4,4 +4,5 @@ add_library(terrainfo_render renderer.cpp)
 target_include_directories(terrainfo_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(terrainfo_render
   PUBLIC terrainfo_core
+  PRIVATE terrainfo_texture
   PRIVATE PkgConfig::OSMESA PkgConfig::OIIO terrainfo_warnings)

@@ -6,8 +6,6 @@
 #include <GL/glext.h>
 #include <malloc.h>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,6 +20,7 @@
 #include "core/error.h"
 #include "render/render_internal.h"
 #include "render/renderer.h"
+#include "texture/image_io.h"
 
 namespace terrainfo {
 
@@ -221,16 +220,8 @@ Image8 UploadableImage(const Image8& in, int max_side, const std::string& what, 
     src = &img;
   }
   if (std::max(src->width, src->height) <= max_side) return src == &in ? in : img;
-  const double s = static_cast<double>(max_side) / std::max(src->width, src->height);
-  const int w = std::max(1, static_cast<int>(std::lround(src->width * s)));
-  const int h = std::max(1, static_cast<int>(std::lround(src->height * s)));
-  const OIIO::ImageSpec spec(src->width, src->height, src->channels, OIIO::TypeDesc::UINT8);
-  const OIIO::ImageBuf buf(spec, const_cast<uint8_t*>(src->pixels.data()));
-  OIIO::ImageBuf small(OIIO::ImageSpec(w, h, src->channels, OIIO::TypeDesc::UINT8));
-  if (!OIIO::ImageBufAlgo::resize(small, buf)) throw Error("render: downsampling " + what + " failed");
-  Image8 out{w, h, src->channels, std::vector<uint8_t>(static_cast<size_t>(w) * static_cast<size_t>(h) *
-                                                       static_cast<size_t>(src->channels))};
-  small.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, out.pixels.data());
+  Image8 out = DownsampleToFit(*src, max_side);
+  const int w = out.width, h = out.height;
   notes.push_back(what + " is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
                   ", above the renderer's texture limit of " + std::to_string(max_side) +
                   ": rendered from a " + std::to_string(w) + "x" + std::to_string(h) + " copy");

@@ -1,6 +1,6 @@
 # terrainfo_report: what `terrainfo report` writes besides its HTML (docs/report.md): decimation for
 # the viewer and the embedded data files. The web side (viewer, npm libraries) lives in web/.
-add_library(terrainfo_report decimate.cpp report_files.cpp)
+add_library(terrainfo_report base_colours.cpp decimate.cpp report_files.cpp)
 target_include_directories(terrainfo_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(terrainfo_report PUBLIC terrainfo_core PRIVATE terrainfo_warnings)
 set(TERRAINFO_REPORT_WEB_DIR "${CMAKE_CURRENT_SOURCE_DIR}/web" CACHE PATH

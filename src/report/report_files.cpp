@@ -69,6 +69,7 @@ Buffer Float32Buffer(const std::string& name, const std::vector<float>& values) 
 Buffer Uint32Buffer(const std::string& name, const std::vector<uint32_t>& values) {
   return MakeBuffer(name, "u32", values);
 }
+Buffer Uint8Buffer(const std::string& name, const std::vector<uint8_t>& values) { return {name, "u8", values}; }
 
 std::string DataScript(const std::string& meta_json, const std::vector<Buffer>& buffers) {
   std::string s = "// Written by terrainfo report (docs/report.md): the viewer's data.\n";

@@ -17,14 +17,15 @@ std::string Base64(const void* data, size_t size);
 // The inverse (for tests); throws InputError on a character outside the alphabet.
 std::vector<uint8_t> Base64Decode(const std::string& text);
 
-// One named little-endian buffer: Float32 or Uint32 values.
+// One named little-endian buffer: Float32, Uint32 or Uint8 values.
 struct Buffer {
   std::string name;
-  std::string type;  // "f32" or "u32"
+  std::string type;  // "f32", "u32" or "u8"
   std::vector<uint8_t> bytes;
 };
 Buffer Float32Buffer(const std::string& name, const std::vector<float>& values);
 Buffer Uint32Buffer(const std::string& name, const std::vector<uint32_t>& values);
+Buffer Uint8Buffer(const std::string& name, const std::vector<uint8_t>& values);
 
 // data.js text: `meta_json` (a JSON object's text) and the buffers, as described above.
 std::string DataScript(const std::string& meta_json, const std::vector<Buffer>& buffers);

@@ -122,19 +122,7 @@ TEST(CliEnhance, RunsTheChannelItselfAndEveryMode) {
 }
 
 void WriteOrthoRgb(const std::string& path, int w, int h, const std::array<double, 6>& gt, int epsg) {
-  GDALAllRegister();
-  GDALDataset* ds = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(path.c_str(), w, h, 3, GDT_Byte, nullptr);
-  std::array<double, 6> g = gt;
-  ds->SetGeoTransform(g.data());
-  OGRSpatialReference srs;
-  srs.importFromEPSG(epsg);
-  char* wkt = nullptr;
-  srs.exportToWkt(&wkt);
-  ds->SetProjection(wkt);
-  CPLFree(wkt);
-  std::vector<uint8_t> px(static_cast<size_t>(w) * h, 120);
-  for (int b = 1; b <= 3; ++b) EXPECT_EQ(ds->GetRasterBand(b)->RasterIO(GF_Write, 0, 0, w, h, px.data(), w, h, GDT_Byte, 0, 0, nullptr), CE_None);
-  GDALClose(ds);
+  test::WriteRgbRaster(path, w, h, [](int, int) { return std::array<uint8_t, 3>{120, 120, 120}; }, gt, epsg);
 }
 
 TEST(CliEnhance, DemWithAReprojectedOrthophotoAndObscurances) {

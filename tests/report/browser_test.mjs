@@ -43,6 +43,8 @@ try {
   console.log(`page ready after ${loadS.toFixed(2)} s; first frame drawn ${((timings.first_frame || 0) / 1000).toFixed(2)} s ` +
               `after navigation; timings (ms since navigation): ${JSON.stringify(timings)}`);
   await page.waitForFunction(() => window.terrainfoViewer.galleryReady || !window.terrainfoViewer.setMode, null, { timeout: 60000 });
+  // Texture images (data: URLs) decode asynchronously.
+  await page.waitForFunction(() => !window.terrainfoViewer.setMode || window.terrainfoViewer.texturesReady, null, { timeout: 60000 });
   check(await page.evaluate(() => document.querySelectorAll('#gallery img').length ===
         window.terrainfoViewer.frustumCount()), 'gallery holds one render per best view');
   check(errors.length === 0, 'no console errors' + (errors.length ? ': ' + errors.join(' | ') : ''));
@@ -68,6 +70,23 @@ try {
   await page.evaluate(() => window.terrainfoViewer.setMode('i2'));
   const b = await pixels();
   check(b.hash !== a.hash, 'switching the measure to I2 changes the pixels');
+  // Obscurance and the model's own texture, when the report has them (the sample's does).
+  if (await page.evaluate(() => window.terrainfoViewer.hasObscurance())) {
+    await page.evaluate(() => window.terrainfoViewer.setMode('obscurance'));
+    const o = await pixels();
+    check(o.hash !== a.hash && o.hash !== b.hash, 'switching to obscurance changes the pixels');
+  } else {
+    console.log('note: this report has no obscurance (terrainfo report --obscurance-rays 0)');
+  }
+  if (await page.evaluate(() => window.terrainfoViewer.hasTexture())) {
+    await page.evaluate(() => { window.terrainfoViewer.setMode('original'); window.terrainfoViewer.setTexture(false); });
+    const tint = await pixels();
+    await page.evaluate(() => window.terrainfoViewer.setTexture(true));
+    const tex = await pixels();
+    check(tex.hash === a.hash && tint.hash !== a.hash, 'the original mode draws the model\'s own texture (not the height tint)');
+  } else {
+    console.log('note: this model has no texture of its own (height tint)');
+  }
 
   const n = await page.evaluate(() => window.terrainfoViewer.frustumCount());
   check(n > 0, `best views shown as frusta (${n})`);

@@ -3,6 +3,7 @@
 // budget, and bad inputs (exit 3, one line, nothing written).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -116,6 +117,144 @@ TEST_F(ReportCli, FolderContentsAndBuffers) {
   EXPECT_EQ(counted, channel["seen_triangles"].get<uint64_t>());
 }
 
+// The DEM's orthophoto as its real texture: one texture image, UVs that follow the positions, the
+// same bytes embedded as written into img/; obscurances in [0, 1]; and without rays, none.
+TEST_F(ReportCli, OrthophotoTextureAndObscurance) {
+  // A constant-colour orthophoto reaching 50 m beyond the DEM on every side.
+  const std::string ortho = tmp_->File("ortho.tif");
+  test::WriteRgbRaster(ortho, 40, 35, [](int, int) { return std::array<uint8_t, 3>{200, 100, 50}; },
+                       {502290.0, 10.0, 0.0, 5203460.0, 0.0, -10.0}, 32633);
+  const std::string out = tmp_->File("tex_report");
+  const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--texture", ortho, "--out", out, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const json data = ReadData(out);
+  const json& meta = data["meta"];
+  EXPECT_EQ(meta["base_colours"]["kind"], "orthophoto");
+  ASSERT_TRUE(meta.contains("textured_mesh"));
+  const json& tm = meta["textured_mesh"];
+  ASSERT_EQ(tm["textures"].size(), 1u);
+  ASSERT_EQ(tm["groups"].size(), 1u);  // every triangle of a DEM has the orthophoto
+  const size_t triangles = meta["mesh"]["triangles"].get<size_t>();
+  EXPECT_EQ(tm["groups"][0], json::array({0, triangles, 0}));
+  const std::string file = tm["textures"][0]["file"].get<std::string>();
+  const auto embedded = Decode<uint8_t>(data, tm["textures"][0]["buffer"].get<std::string>());
+  EXPECT_EQ(std::string(embedded.begin(), embedded.end()), ReadFile(fs::path(out) / file));
+
+  const auto pos = Decode<float>(data, "positions");
+  const auto uv = Decode<float>(data, "uv");
+  const auto rgba = Decode<uint8_t>(data, "base_rgba");
+  const auto textured = Decode<uint8_t>(data, "textured");
+  const size_t nv = pos.size() / 3;
+  ASSERT_EQ(uv.size(), 2 * nv);
+  ASSERT_EQ(rgba.size(), 4 * nv);
+  ASSERT_EQ(textured.size(), nv);
+  // A DEM's UVs are one per grid corner: no vertex is split, and u, v follow x, y.
+  EXPECT_EQ(nv, 31u * 26u);
+  float xlo = 1e30f, xhi = -1e30f, ylo = 1e30f, yhi = -1e30f;
+  for (size_t k = 0; k < nv; ++k) {
+    xlo = std::min(xlo, pos[3 * k]), xhi = std::max(xhi, pos[3 * k]);
+    ylo = std::min(ylo, pos[3 * k + 1]), yhi = std::max(yhi, pos[3 * k + 1]);
+  }
+  for (size_t k = 0; k < nv; ++k) {
+    EXPECT_NEAR(uv[2 * k], (pos[3 * k] - xlo) / (xhi - xlo), 1e-4) << k;
+    EXPECT_NEAR(uv[2 * k + 1], (pos[3 * k + 1] - ylo) / (yhi - ylo), 1e-4) << k;
+    EXPECT_EQ(textured[k], 1);
+    // Every triangle's mean colour is the orthophoto's one colour.
+    EXPECT_EQ(rgba[4 * k], 200);
+    EXPECT_EQ(rgba[4 * k + 1], 100);
+    EXPECT_EQ(rgba[4 * k + 2], 50);
+    EXPECT_EQ(rgba[4 * k + 3], 255);
+  }
+  EXPECT_EQ(meta["obscurance"]["rays_per_triangle"], 32);
+  const auto obs = Decode<float>(data, "s_obscurance");
+  ASSERT_EQ(obs.size(), nv);
+  float lo = 1, hi = 0;
+  for (float v : obs) {
+    ASSERT_TRUE(v >= 0 && v <= 1);
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  EXPECT_LT(lo, hi);  // hills and valleys: not one value
+
+  const std::string none = tmp_->File("no_obscurance");
+  ASSERT_EQ(test::RunCli({"report", "--channel", tmp_->File("ch"), "--obscurance-rays", "0", "--out", none, "-q"}).exit_code, 0);
+  const json plain = ReadData(none);
+  EXPECT_FALSE(plain["buffers"].contains("s_obscurance"));
+  EXPECT_TRUE(plain["meta"]["obscurance"].is_null());
+  EXPECT_TRUE(plain["meta"]["base_colours"].is_null());  // no orthophoto in ch's runs
+  EXPECT_FALSE(plain["buffers"].contains("base_rgba"));
+
+  // Decimated, the texture travels as per-vertex colours only.
+  const std::string small = tmp_->File("tex_small");
+  ASSERT_EQ(test::RunCli({"report", "--channel", tmp_->File("ch"), "--texture", ortho, "--max-triangles", "300",
+                          "--out", small, "-q"}).exit_code, 0);
+  const json dec = ReadData(small);
+  EXPECT_TRUE(dec["meta"]["mesh"]["decimated"].get<bool>());
+  EXPECT_FALSE(dec["meta"].contains("textured_mesh"));
+  const auto drgba = Decode<uint8_t>(dec, "base_rgba");
+  ASSERT_EQ(drgba.size(), 4 * dec["meta"]["mesh"]["viewer_vertices"].get<size_t>());
+  for (size_t k = 0; k < drgba.size(); k += 4) {
+    EXPECT_EQ(drgba[k], 200);
+    EXPECT_EQ(drgba[k + 3], 255);
+  }
+}
+
+// A mesh with a textured material (a quad) and a plain one (Kd): the viewer gets the texture with
+// the OBJ's UVs, the plain triangle its Kd as vertex colour, shared vertices split between them.
+TEST_F(ReportCli, MeshTexturesAndMaterials) {
+  test::TempDir dir;
+  test::WriteText(dir.path() / "tex.ppm", "P3\n2 2\n255\n255 0 0  0 255 0\n0 0 255  255 255 255\n");
+  test::WriteText(dir.path() / "m.mtl", "newmtl photo\nKd 1 1 1\nmap_Kd tex.ppm\nnewmtl rock\nKd 0.2 0.4 0.6\n");
+  test::WriteText(dir.path() / "m.obj",
+                  "mtllib m.mtl\n"
+                  "v 0 0 0\nv 10 0 0\nv 10 10 1\nv 0 10 1\nv 5 15 4\n"
+                  "vt 0.25 0.25\nvt 0.75 0.25\nvt 0.75 0.75\nvt 0.25 0.75\n"
+                  "usemtl photo\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"
+                  "usemtl rock\nf 4 3 5\n");
+  const auto ch = test::RunCli({"channel", "--mesh", (dir.path() / "m.obj").string(), "--views", "sphere:12",
+                                "--resolution", "32", "--cull", "none", "--out", dir.File("ch"), "-q"});
+  ASSERT_EQ(ch.exit_code, 0) << ch.stderr_text;
+  const auto r = test::RunCli({"report", "--channel", dir.File("ch"), "--out", dir.File("rep"), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const json data = ReadData(dir.File("rep"));
+  const json& meta = data["meta"];
+  EXPECT_EQ(meta["base_colours"]["kind"], "textures");
+  const json& tm = meta["textured_mesh"];
+  ASSERT_EQ(tm["textures"].size(), 1u);
+  EXPECT_EQ(tm["textures"][0]["width"], 2);
+  EXPECT_EQ(tm["groups"], json::parse("[[0, 2, 0], [2, 1, -1]]"));
+  const auto pos = Decode<float>(data, "positions");
+  const auto uv = Decode<float>(data, "uv");
+  const auto idx = Decode<uint32_t>(data, "indices");
+  const auto textured = Decode<uint8_t>(data, "textured");
+  const auto rgba = Decode<uint8_t>(data, "base_rgba");
+  // Vertices 3 and 4 (1-based) serve both materials: 4 textured + 3 plain viewer vertices.
+  ASSERT_EQ(pos.size(), 3u * 7u);
+  ASSERT_EQ(idx.size(), 9u);
+  const float obj_uv[4][2] = {{0.25f, 0.25f}, {0.75f, 0.25f}, {0.75f, 0.75f}, {0.25f, 0.75f}};
+  const float obj_xy[5][2] = {{0, 0}, {10, 0}, {10, 10}, {0, 10}, {5, 15}};
+  for (size_t c = 0; c < 9; ++c) {
+    const uint32_t v = idx[c];
+    // The position's OBJ vertex (relative to the frame origin: compare differences to vertex 1).
+    const float x = pos[3 * v] - pos[3 * idx[0]], y = pos[3 * v + 1] - pos[3 * idx[0] + 1];
+    int obj = -1;
+    for (int k = 0; k < 5; ++k) {
+      if (std::abs(x - obj_xy[k][0]) < 1e-4 && std::abs(y - obj_xy[k][1]) < 1e-4) obj = k;
+    }
+    ASSERT_GE(obj, 0) << c;
+    if (c < 6) {  // the textured quad: the OBJ's vt of that vertex (vt k for v k)
+      EXPECT_EQ(textured[v], 1);
+      EXPECT_FLOAT_EQ(uv[2 * v], obj_uv[obj][0]) << c;
+      EXPECT_FLOAT_EQ(uv[2 * v + 1], obj_uv[obj][1]) << c;
+    } else {  // the rock triangle: Kd 0.2 0.4 0.6
+      EXPECT_EQ(textured[v], 0);
+      EXPECT_EQ(rgba[4 * v], 51);
+      EXPECT_EQ(rgba[4 * v + 1], 102);
+      EXPECT_EQ(rgba[4 * v + 2], 153);
+      EXPECT_EQ(rgba[4 * v + 3], 255);
+    }
+  }
+}
+
 TEST_F(ReportCli, DecimatesOverBudget) {
   const std::string out = tmp_->File("small");
   const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--max-triangles", "300", "--out", out, "-q"});
@@ -151,6 +290,8 @@ TEST_F(ReportCli, BadInputsWriteNothing) {
       {{"--channel", bad.File("broken")}, "polygonal.csv"},
       {{"--channel", tmp_->File("ch"), "--bestviews", tmp_->File("en")}, "field command"},
       {{"--channel", tmp_->File("ch"), "--max-triangles", "0"}, "max_triangles"},
+      {{"--channel", tmp_->File("ch"), "--texture", bad.File("none.tif")}, "--texture"},
+      {{"--channel", tmp_->File("ch"), "--obscurance-rays", "-1"}, "obscurance"},
       {{"--channel", tmp_->File("cap"), "--bestviews", tmp_->File("bv")}, "viewpoints.csv"}};
   for (const auto& [args, message] : cases) {
     std::vector<std::string> full = {"report"};

@@ -11,6 +11,7 @@
     const bin = atob(b.base64);
     const bytes = new Uint8Array(bin.length);
     for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    if (b.type === 'u8') return bytes;
     return b.type === 'u32' ? new Uint32Array(bytes.buffer) : new Float32Array(bytes.buffer);
   }
   const esc = (t) => String(t).replace(/[&<>"']/g, (c) => '&#' + c.charCodeAt(0) + ';');
@@ -62,6 +63,15 @@
     mark('start');
     const pos = decode('positions'), idx = decode('indices');
     const s = { i1: decode('s_i1'), i2: decode('s_i2'), i3: decode('s_i3') };
+    if (D.buffers.s_obscurance) s.obscurance = decode('s_obscurance');
+    // The model's own colours per vertex (sRGB bytes, alpha 0 = none), docs/report.md.
+    const rgba = D.buffers.base_rgba ? decode('base_rgba') : null;
+    let render = () => {};  // set once the camera exists
+    const obsOption = document.querySelector('#mode option[value="obscurance"]');
+    if (s.obscurance) { obsOption.disabled = false; obsOption.textContent = 'obscurance'; }
+    const srgbToLinear = (c) => (c <= 0.04045 ? c / 12.92 : Math.pow((c + 0.055) / 1.055, 2.4));
+    const lut = new Float32Array(256).map((_, k) => srgbToLinear(k / 255));
+    let useTexture = !!rgba;
     const nv = pos.length / 3;
     const geom = new THREE.BufferGeometry();
     geom.setAttribute('position', new THREE.BufferAttribute(pos, 3));
@@ -71,7 +81,39 @@
     geom.computeBoundingSphere();
     const colors = new Float32Array(nv * 3);
     geom.setAttribute('color', new THREE.BufferAttribute(colors, 3));
-    const model = new THREE.Mesh(geom, new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide }));
+    // A textured model within the viewer's budget keeps its UVs: one material per texture image
+    // (data: URLs, which WebGL accepts from a file:// page), the rest with per-vertex colours.
+    const tm = meta.textured_mesh;
+    const texturedVertex = tm ? decode('textured') : null;
+    const plain = new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide });
+    const maps = [];
+    let material = plain;
+    api.texturesReady = !tm;
+    if (tm) {
+      geom.setAttribute('uv', new THREE.BufferAttribute(decode('uv'), 2));
+      let pending = tm.textures.length;
+      const loader = new THREE.TextureLoader();
+      const texMaterials = tm.textures.map((t) => {
+        const tex = loader.load('data:' + t.mime + ';base64,' + D.buffers[t.buffer].base64, () => {
+          if (--pending === 0) api.texturesReady = true;
+          render();
+        });
+        tex.colorSpace = THREE.SRGBColorSpace;
+        tex.anisotropy = 4;
+        maps.push(tex);
+        return new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide, map: tex });
+      });
+      material = texMaterials.concat([plain]);
+      for (const [first, count, t] of tm.groups) geom.addGroup(3 * first, 3 * count, t < 0 ? tm.textures.length : t);
+      if (!pending) api.texturesReady = true;
+    }
+    let mapsOn = !!tm;
+    function setMaps(on) {
+      if (!tm || on === mapsOn) return;
+      mapsOn = on;
+      material.forEach((m, k) => { if (k < maps.length) { m.map = on ? maps[k] : null; m.needsUpdate = true; } });
+    }
+    const model = new THREE.Mesh(geom, material);
     scene.add(model);
     scene.add(new THREE.AmbientLight(0xffffff, 0.9));
     const sun = new THREE.DirectionalLight(0xffffff, 2.2);
@@ -80,22 +122,33 @@
     const centre = geom.boundingSphere.center.clone(), radius = geom.boundingSphere.radius;
     geom.computeBoundingBox();
     const zlo = geom.boundingBox.min.z, zhi = geom.boundingBox.max.z;
-    $('mesh-note').textContent = 'Viewer: ' + meta.mesh.viewer_triangles + ' triangles' +
+    const bc = meta.base_colours;
+    $('mesh-note').textContent = (bc ? 'Original texture: ' + (bc.kind === 'orthophoto' ? 'the orthophoto ' + bc.orthophoto
+      : 'the model\'s ' + bc.kind) + (tm ? ' (' + tm.textures.length + ' image' + (tm.textures.length > 1 ? 's' : '') +
+      ', at most 4096 texels a side). ' : ', as vertex colours (each triangle\'s mean colour). ') : 'The model has no texture: a height tint. ') +
+      (meta.obscurance ? 'Obscurance: ' + meta.obscurance.rays_per_triangle + ' rays per triangle, d_max ' +
+       meta.obscurance.max_distance_m.toPrecision(4) + ' m. ' : '') +
+      'Viewer: ' + meta.mesh.viewer_triangles + ' triangles' +
       (meta.mesh.decimated ? ' (decimated by vertex clustering from ' + meta.mesh.triangles +
        ', cell ' + meta.mesh.cell_size_m.toPrecision(3) + ' m; the full-resolution files are linked below)'
                            : ' (full resolution)') + '.';
 
-    // Base colour: a hypsometric tint (the DEM has no texture of its own), shaded by the light.
+    // Base colour: the model's own texture (as vertex colours, made linear for three.js), else a
+    // hypsometric tint; both shaded by the light.
     function base(k) {
+      if (mapsOn && texturedVertex[k]) return [1, 1, 1];  // the texture map gives the colour
+      if (useTexture && rgba[4 * k + 3]) return [lut[rgba[4 * k]], lut[rgba[4 * k + 1]], lut[rgba[4 * k + 2]]];
       const t = zhi > zlo ? (pos[3 * k + 2] - zlo) / (zhi - zlo) : 0.5;
       return [0.45 + 0.4 * t, 0.6 + 0.25 * t, 0.35 + 0.55 * t];
     }
     const e = meta.enhance || {};
     if (e.power) $('power').value = e.power;
     if (e.weight !== undefined) $('weight').value = e.weight;
+    // The enhanced blend with enhance's measure (obscurance included when it was that).
     const enhanceMeasure = (e.measure && s[e.measure]) ? e.measure : 'i2';
     function paint() {
       const mode = $('mode').value, power = Number($('power').value), w = Number($('weight').value);
+      setMaps(useTexture && (mode === 'original' || mode === 'enhanced'));
       $('power-value').textContent = power; $('weight-value').textContent = w;
       $('weight-label').style.opacity = mode === 'enhanced' ? 1 : 0.4;
       for (let k = 0; k < nv; ++k) {
@@ -183,7 +236,7 @@
       camera.updateProjectionMatrix();
       render();
     }
-    function render() { renderer.render(scene, camera); }
+    render = () => renderer.render(scene, camera);
     function setCamera(apex) {
       const d = apex.clone().sub(target);
       orbit.target = target.clone();
@@ -266,6 +319,10 @@
 
     Object.assign(api, {
       setMode(m) { $('mode').value = m; paint(); },
+      setTexture(on) { useTexture = on && !!rgba; paint(); },
+      hasTexture: () => !!rgba,
+      hasTextureMaps: () => !!tm,
+      hasObscurance: () => !!s.obscurance,
       overview, reset, jump, render,
       frustumCount: () => frusta.length,
       frustumScreenPoint(i) {
