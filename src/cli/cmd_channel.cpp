@@ -258,13 +258,14 @@ int RunChannelJob(const ChannelArgs& given) {
   WritePolygonalCsv(out.File("polygonal.csv").string(), m);
   WriteViewpointsCsv(out.File("viewpoints.csv").string(), views.cameras, mesh.frame,
                      result.viewpoints);
+  WriteCamerasJson(out.File("cameras.json").string(), views.cameras, mesh.frame.origin);
   const std::vector<FaceField> face_fields = {{"i1", m.i1}, {"i2", m.i2}, {"i3", m.i3}};
   const std::vector<FaceField> vertex_fields = {{"i1", VertexValues(mesh, m.i1)},
                                                 {"i2", VertexValues(mesh, m.i2)},
                                                 {"i3", VertexValues(mesh, m.i3)}};
   WritePly(out.File("polygonal.ply").string(), mesh, face_fields, vertex_fields);
   WriteVtp(out.File("polygonal.vtp").string(), mesh, face_fields, vertex_fields);
-  std::vector<std::string> outputs = {"summary.json", "polygonal.csv", "viewpoints.csv",
+  std::vector<std::string> outputs = {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json",
                                       "polygonal.ply", "polygonal.vtp"};
   if (input.dem) {  // the rasters lie on the DEM's grid: DEM input only
     WriteDemRasters(out, *input.dem, m);
@@ -338,7 +339,7 @@ void AddChannelCommand(CLI::App& app, Action& action) {
       "Compute the visibility channel between a view set and a DEM (--dem) or a mesh (--mesh)\n"
       "and write the polygonal information I1, I2, I3 (and Tsallis variants) per triangle and\n"
       "the viewpoint measures (VMI, I2, I3, VQ1-3) per view. Outputs in --out: summary.json,\n"
-      "polygonal.csv, viewpoints.csv, polygonal.ply, polygonal.vtp, and for a DEM also i1.tif,\n"
+      "polygonal.csv, viewpoints.csv, cameras.json, polygonal.ply, polygonal.vtp, and for a DEM also i1.tif,\n"
       "i2.tif, i3.tif, i2_grey.png (docs/cli.md).");
   AddInputOptions(*cmd, args->input);
   cmd->add_option("--texture", args->texture,

@@ -41,7 +41,7 @@ int RunDemo(ChannelArgs args) {
   if (rc == kExitOk) {
     const fs::path out = fs::absolute(args.out);
     std::printf("terrainfo demo: outputs written to %s\n", out.c_str());
-    for (const char* f : {"summary.json", "polygonal.csv", "viewpoints.csv", "polygonal.ply",
+    for (const char* f : {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json", "polygonal.ply",
                           "polygonal.vtp", "i1.tif", "i2.tif", "i3.tif", "i2_grey.png"}) {
       std::printf("  %s\n", (out / f).c_str());
     }

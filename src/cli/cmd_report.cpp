@@ -346,25 +346,37 @@ std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& chan
   return b;
 }
 
-// The viewer's textures: each image scaled to at most 4096 texels a side, written into img/ (JPEG,
-// or PNG when it has alpha) and embedded in data.js as the file's bytes (a file:// page cannot hand
-// its own image files to WebGL; a data: URL it can).
+// An image with alpha composited over mid-grey, without its alpha channel (WebGL would draw
+// transparent texels black: the orthophoto's no-data at the edge of its coverage).
+Image8 OverGrey(const Image8& in) {
+  const int c = in.channels, out_c = c == 2 ? 1 : 3;
+  Image8 out{in.width, in.height, out_c, std::vector<uint8_t>(in.NumPixels() * static_cast<size_t>(out_c))};
+  for (size_t k = 0; k < in.NumPixels(); ++k) {
+    const uint8_t* p = in.pixels.data() + k * static_cast<size_t>(c);
+    const double a = p[c - 1] / 255.0;
+    for (int q = 0; q < out_c; ++q) {
+      out.pixels[k * static_cast<size_t>(out_c) + static_cast<size_t>(q)] =
+          static_cast<uint8_t>(std::lround(a * p[q] + (1 - a) * 128));
+    }
+  }
+  return out;
+}
+
+// The viewer's textures: each image scaled to at most 4096 texels a side, written into img/ as
+// JPEG (alpha composited over grey) and embedded in data.js as the file's bytes (a file:// page
+// cannot hand its own image files to WebGL; a data: URL it can).
 json WriteViewerTextures(OutputDir& out, const std::vector<const Image8*>& images, std::vector<report::Buffer>& buffers) {
   json list = json::array();
   for (size_t k = 0; k < images.size(); ++k) {
-    const Image8 small = DownsampleToFit(*images[k], 4096);
-    const bool png = small.HasAlpha();
-    const std::string file = "img/texture_" + std::to_string(k) + (png ? ".png" : ".jpg");
+    Image8 small = DownsampleToFit(*images[k], 4096);
+    if (small.HasAlpha()) small = OverGrey(small);
+    const std::string file = "img/texture_" + std::to_string(k) + ".jpg";
     fs::create_directories(out.File(file).parent_path());
-    if (png) {
-      WritePng(out.File(file).string(), small);
-    } else {
-      WriteJpeg(out.File(file).string(), small, 90);
-    }
+    WriteJpeg(out.File(file).string(), small, 90);
     const std::string bytes = ReadFileBytes(out.File(file).string());
     const std::string name = "texture_" + std::to_string(k);
     buffers.push_back(report::Uint8Buffer(name, std::vector<uint8_t>(bytes.begin(), bytes.end())));
-    list.push_back({{"buffer", name}, {"mime", png ? "image/png" : "image/jpeg"}, {"file", file},
+    list.push_back({{"buffer", name}, {"mime", "image/jpeg"}, {"file", file},
                     {"width", small.width}, {"height", small.height},
                     {"source_width", images[k]->width}, {"source_height", images[k]->height}});
   }
@@ -421,6 +433,37 @@ std::vector<uint8_t> VertexRgba(const Mesh& mesh, const std::vector<double>& r, 
   return out;
 }
 
+// The channel's cameras (cameras.json, in viewpoints.csv's order), centres relative to the frame
+// origin like the viewer's positions: the best views' frusta and jumps use the real poses. Null
+// for a channel folder written before cameras.json existed (the viewer then aims at the centre).
+json ReadCameras(const fs::path& path, const Vec3d& origin, const json& viewpoints) {
+  if (!fs::exists(path)) return nullptr;
+  json cams;
+  try {
+    cams = json::parse(ReadFileBytes(path.string()));
+  } catch (const json::exception& e) {
+    throw InputError(path.string() + ": not valid JSON (" + e.what() + ")");
+  }
+  const size_t n = viewpoints["names"].size();
+  if (!cams.is_array() || cams.size() != n) {
+    throw InputError(path.string() + ": expected an array of " + std::to_string(n) +
+                     " cameras (one per line of viewpoints.csv)");
+  }
+  json out = json::array();
+  for (size_t k = 0; k < n; ++k) {
+    const json& c = cams[k];
+    for (const char* f : {"center", "R", "fx", "fy", "cx", "cy", "width", "height"}) {
+      if (!c.contains(f)) throw InputError(path.string() + ": camera " + std::to_string(k) + ": no field " + f);
+    }
+    const double o[3] = {origin.x, origin.y, origin.z};
+    json centre = json::array();
+    for (size_t i = 0; i < 3; ++i) centre.push_back(c["center"][i].get<double>() - o[i]);
+    out.push_back({{"center", centre}, {"R", c["R"]}, {"fx", c["fx"]}, {"fy", c["fy"]}, {"cx", c["cx"]},
+                   {"cy", c["cy"]}, {"width", c["width"]}, {"height", c["height"]}});
+  }
+  return out;
+}
+
 json FileLinks(const std::string& dir, const json& summary) {
   json links = json::array();
   if (!summary.contains("outputs")) return links;
@@ -470,7 +513,11 @@ int RunReport(const ReportArgs& a) {
   // Within the budget a textured model keeps its UVs and shows its real textures; decimated, it
   // shows each triangle's mean colour per vertex (docs/report.md, "Original texture").
   std::optional<TexturedViewerMesh> split;
-  if (colours && colours->textured && !d.decimated) split = SplitForTextures(mesh, colours->sources);
+  if (colours && colours->textured && !d.decimated) {
+    std::vector<bool> coloured(mesh.NumTriangles());
+    for (size_t z = 0; z < coloured.size(); ++z) coloured[z] = std::isfinite(colours->rgb[0][z]);
+    split = SplitForTextures(mesh, colours->sources, coloured);
+  }
   // Per viewer vertex: the d.mesh vertex it shows.
   auto per_vertex = [&split](auto values, size_t width) {
     if (!split) return values;
@@ -503,6 +550,7 @@ int RunReport(const ReportArgs& a) {
     meta["bestviews"]["renders"] = CopyRenders(out, a.bestviews, bestviews);
   }
   meta["viewpoints"] = viewpoints;
+  meta["cameras"] = ReadCameras(fs::path(a.channel) / "cameras.json", mesh.frame.origin, viewpoints);
   meta["mesh"] = {{"triangles", mesh.NumTriangles()}, {"vertices", mesh.NumVertices()},
                   {"viewer_triangles", d.mesh.NumTriangles()}, {"viewer_vertices", d.mesh.NumVertices()},
                   {"decimated", d.decimated}, {"decimation", d.decimated ? "vertex clustering" : "none"},

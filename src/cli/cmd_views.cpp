@@ -80,18 +80,6 @@ struct ViewsArgs {
 
 json Vec(const Vec3d& v) { return json::array({v.x, v.y, v.z}); }
 
-json CameraJson(const Camera& c, const Vec3d& origin) {
-  json r = json::array();
-  for (double x : c.cam_from_world) r.push_back(x);
-  return {{"name", c.name},          {"center", Vec(c.center + origin)},
-          {"R", r},                  {"fx", c.fx},
-          {"fy", c.fy},              {"cx", c.cx},
-          {"cy", c.cy},              {"width", c.width},
-          {"height", c.height},      {"k1", c.distortion.k1},
-          {"k2", c.distortion.k2},   {"k3", c.distortion.k3},
-          {"p1", c.distortion.p1},   {"p2", c.distortion.p2}};
-}
-
 // Depth at which a frustum is drawn: where the optical axis meets the terrain, else a tenth of
 // the extent of the set (camera centres and terrain).
 double FrustumDepth(const Camera& c, const RayCaster* caster, double fallback) {
@@ -213,13 +201,7 @@ int RunViews(const ViewsArgs& a) {
   const std::string frame_text =
       has_terrain ? frame.Describe() : "pose file frame: " + loaded.pose_frame.Describe();
   OutputDir out(a.out);
-  json cameras = json::array();
-  for (const Camera& c : cams) cameras.push_back(CameraJson(c, frame.origin));
-  std::string cameras_text = "[\n";  // one camera per line
-  for (size_t i = 0; i < cameras.size(); ++i) {
-    cameras_text += " " + cameras[i].dump() + (i + 1 < cameras.size() ? ",\n" : "\n");
-  }
-  WriteTextFile(out.File("cameras.json").string(), cameras_text + "]\n");
+  WriteCamerasJson(out.File("cameras.json").string(), cams, frame.origin);
   WriteTextFile(out.File("frusta.ply").string(), FrustaPly(cams, depth, frame.origin, frame_text));
   std::vector<std::string> outputs = {"summary.json", "cameras.json", "frusta.ply"};
   if (caster) {

@@ -1,5 +1,7 @@
 #include "cli/outputs.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -167,6 +169,24 @@ void WriteTextFile(const std::string& path, const std::string& text) {
   ChunkedFile f(path);
   f.buffer() = text;
   f.Close();
+}
+
+void WriteCamerasJson(const std::string& path, const std::vector<Camera>& cameras, const Vec3d& origin) {
+  using json = nlohmann::json;
+  std::string text = "[\n";  // one camera per line
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const Camera& c = cameras[i];
+    const Vec3d centre = c.center + origin;
+    json r = json::array();
+    for (double x : c.cam_from_world) r.push_back(x);
+    const json j = {{"name", c.name}, {"center", {centre.x, centre.y, centre.z}}, {"R", r},
+                    {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width},
+                    {"height", c.height}, {"k1", c.distortion.k1}, {"k2", c.distortion.k2},
+                    {"k3", c.distortion.k3}, {"p1", c.distortion.p1}, {"p2", c.distortion.p2}};
+    // Names from pose files need not be UTF-8: invalid bytes become U+FFFD.
+    text += " " + j.dump(-1, ' ', false, json::error_handler_t::replace) + (i + 1 < cameras.size() ? ",\n" : "\n");
+  }
+  WriteTextFile(path, text + "]\n");
 }
 
 std::string ReadFileBytes(const std::string& path) {

@@ -82,7 +82,7 @@ std::array<std::vector<double>, 3> TriangleColours(const Mesh& mesh, const Colou
   return out;
 }
 
-TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& s) {
+TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& s, const std::vector<bool>& coloured) {
   TexturedViewerMesh out;
   const size_t n = mesh.NumTriangles();
   // Texture of each triangle (-1: none), images numbered in order of first use.
@@ -93,7 +93,7 @@ TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& s) {
     const Image8* image = m != ColourSources::kNone && m < s.material_images.size() ? s.material_images[m] : nullptr;
     const bool has_uvs = z < s.triangle_uvs.size() && s.triangle_uvs[z][0] != ColourSources::kNone &&
                          s.triangle_uvs[z][1] != ColourSources::kNone && s.triangle_uvs[z][2] != ColourSources::kNone;
-    if (!image || !has_uvs) continue;
+    if (!image || !has_uvs || (z < coloured.size() && !coloured[z])) continue;
     auto [it, fresh] = index.try_emplace(image, static_cast<int>(out.images.size()));
     if (fresh) out.images.push_back(image);
     tex[z] = it->second;

@@ -55,6 +55,9 @@ struct TexturedViewerMesh {
   std::vector<Group> groups;                       // in increasing texture order, -1 last
   std::vector<const Image8*> images;               // the distinct images, as indexed by groups
 };
-TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& sources);
+// `coloured` (optional, per triangle): false keeps a triangle out of the textured groups (e.g. one
+// entirely on an orthophoto's no-data, which the viewer then shows with the tint).
+TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& sources,
+                                    const std::vector<bool>& coloured = {});
 
 }  // namespace terrainfo

@@ -37,9 +37,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr float kInputNodata = -9999.0f;
 constexpr double kOutputNodata = -9999.0;
 
-const std::vector<std::string> kOutputs = {"i1.tif",         "i2.tif",        "i2_grey.png",
-                                           "i3.tif",         "polygonal.csv", "polygonal.ply",
-                                           "polygonal.vtp",  "summary.json",  "viewpoints.csv"};
+const std::vector<std::string> kOutputs = {"cameras.json",  "i1.tif",        "i2.tif",
+                                           "i2_grey.png",   "i3.tif",        "polygonal.csv",
+                                           "polygonal.ply", "polygonal.vtp", "summary.json",
+                                           "viewpoints.csv"};
 
 // ---- Small readers ----------------------------------------------------------------------------
 

@@ -145,6 +145,10 @@ TEST(ViewsCli, ChannelRendersPhotosAtTheirAspectRatio) {
   EXPECT_EQ(s.at("views"), 1);
   EXPECT_EQ(s.at("resolution"), 640);
   EXPECT_GT(s.at("seen_triangles").get<int>(), 100);
+  // The channel's cameras.json: the cameras it used, as terrainfo views writes them.
+  const auto v = test::RunCli({"views", "--dem", f.dem, "--views", f.poses, "--out", f.tmp.File("v"), "--quiet"});
+  ASSERT_EQ(v.exit_code, 0) << v.stderr_text;
+  EXPECT_EQ(Read(fs::path(f.out) / "cameras.json"), Read(fs::path(f.tmp.File("v")) / "cameras.json"));
   const auto d = test::RunCli({"channel", "--dem", f.dem, "--views", "csv:" + f.poses, "--out",
                                f.tmp.File("o2"), "--quiet"});
   ASSERT_EQ(d.exit_code, 0) << d.stderr_text;

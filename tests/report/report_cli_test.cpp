@@ -111,6 +111,20 @@ TEST_F(ReportCli, FolderContentsAndBuffers) {
   EXPECT_NEAR(xhi - xlo, 300, 1.0);
   const auto vp = Decode<float>(data, "viewpoints");
   EXPECT_EQ(vp.size(), 3 * meta["viewpoints"]["names"].size());
+  // The channel's cameras.json, in view order, centres in the viewer's frame (that of the
+  // viewpoints and positions: the same origin subtracted).
+  const json cams = json::parse(ReadFile(fs::path(tmp_->File("ch")) / "cameras.json"));
+  ASSERT_EQ(meta["cameras"].size(), cams.size());
+  ASSERT_EQ(cams.size(), meta["viewpoints"]["names"].size());
+  for (size_t k = 0; k < cams.size(); ++k) {
+    EXPECT_EQ(meta["cameras"][k]["R"], cams[k]["R"]);
+    EXPECT_EQ(meta["cameras"][k]["fy"], cams[k]["fy"]);
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(meta["cameras"][k]["center"][i].get<double>(), vp[3 * k + i], 1e-2);
+      EXPECT_NEAR(cams[k]["center"][i].get<double>() - meta["cameras"][k]["center"][i].get<double>(),
+                  cams[0]["center"][i].get<double>() - meta["cameras"][0]["center"][i].get<double>(), 1e-6);
+    }
+  }
   EXPECT_EQ(meta["histograms"]["i2"]["counts"].size(), 40u);
   uint64_t counted = 0;
   for (const auto& c : meta["histograms"]["i2"]["counts"]) counted += c.get<uint64_t>();

@@ -202,15 +202,31 @@
     const best = meta.bestviews && !meta.bestviews.compare ? meta.bestviews.sets[0].views : [];
     const frustumGroup = new THREE.Group();
     scene.add(frustumGroup);
+    // With the channel's cameras.json: the real pose (axis R row 3, image corners through the
+    // intrinsics, so photo frusta are right); without it, aimed at the centre.
+    const cams = meta.cameras;
     best.forEach((b, i) => {
       const apex = new THREE.Vector3(vp[3 * b.view], vp[3 * b.view + 1], vp[3 * b.view + 2]);
-      const dir = target.clone().sub(apex).normalize();
-      const len = 0.25 * apex.distanceTo(target), half = len * Math.tan(halfFov);
-      const up = Math.abs(dir.z) > 0.99 ? new THREE.Vector3(0, 1, 0) : new THREE.Vector3(0, 0, 1);
-      const right = dir.clone().cross(up).normalize(), up2 = right.clone().cross(dir).normalize();
-      const c0 = apex.clone().addScaledVector(dir, len);
-      const corners = [[1, 1], [-1, 1], [-1, -1], [1, -1]].map(([a, q]) =>
-        c0.clone().addScaledVector(right, a * half).addScaledVector(up2, q * half));
+      const cam = cams ? cams[b.view] : null;
+      let dir, corners, c0;
+      const len = 0.25 * apex.distanceTo(target);
+      if (cam) {
+        const R = cam.R;  // row-major world -> camera: world = Rᵀ·camera
+        const toWorld = (x, y, z) => new THREE.Vector3(R[0] * x + R[3] * y + R[6] * z, R[1] * x + R[4] * y + R[7] * z,
+                                                       R[2] * x + R[5] * y + R[8] * z);
+        dir = toWorld(0, 0, 1).normalize();
+        c0 = apex.clone().addScaledVector(dir, len);
+        corners = [[0, 0], [cam.width, 0], [cam.width, cam.height], [0, cam.height]].map(([u, v]) =>
+          apex.clone().addScaledVector(toWorld((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1), len));
+      } else {
+        dir = target.clone().sub(apex).normalize();
+        const half = len * Math.tan(halfFov);
+        const up = Math.abs(dir.z) > 0.99 ? new THREE.Vector3(0, 1, 0) : new THREE.Vector3(0, 0, 1);
+        const right = dir.clone().cross(up).normalize(), up2 = right.clone().cross(dir).normalize();
+        c0 = apex.clone().addScaledVector(dir, len);
+        corners = [[1, 1], [-1, 1], [-1, -1], [1, -1]].map(([a, q]) =>
+          c0.clone().addScaledVector(right, a * half).addScaledVector(up2, q * half));
+      }
       const p = [apex, ...corners];
       const g = new THREE.BufferGeometry().setFromPoints(p);
       g.setIndex([0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 1, 1, 2, 3, 1, 3, 4]);
@@ -219,7 +235,11 @@
       mesh.userData.index = i;
       const lines = new THREE.LineSegments(new THREE.EdgesGeometry(g), new THREE.LineBasicMaterial({ color: colour }));
       frustumGroup.add(mesh, lines);
-      frusta.push({ mesh, lines, apex, centroid: apex.clone().lerp(c0, 0.6), view: b });
+      // The jump looks along the axis, at the point nearest the model's centre, with the
+      // photo's vertical field of view.
+      const aim = apex.clone().addScaledVector(dir, Math.max(1e-6 * len, target.clone().sub(apex).dot(dir)));
+      const fov = cam ? 2 * Math.atan(cam.height / 2 / cam.fy) * 180 / Math.PI : 2 * halfFov * 180 / Math.PI;
+      frusta.push({ mesh, lines, apex, aim, fov, centroid: apex.clone().lerp(c0, 0.6), view: b });
     });
 
     // Camera and a small orbit control (drag: rotate about the target, wheel: zoom).
@@ -237,18 +257,18 @@
       render();
     }
     render = () => renderer.render(scene, camera);
-    function setCamera(apex) {
-      const d = apex.clone().sub(target);
-      orbit.target = target.clone();
+    function setCamera(f) {
+      const d = f.apex.clone().sub(f.aim);
+      orbit.target = f.aim.clone();
       orbit.dist = d.length();
       orbit.az = Math.atan2(d.y, d.x);
       orbit.el = Math.asin(Math.max(-1, Math.min(1, d.z / orbit.dist)));
-      camera.fov = 2 * halfFov * 180 / Math.PI;
+      camera.fov = f.fov;
       place();
     }
     // At a view's camera its own frustum would fill the picture: hide it until the camera moves.
     function showFrusta(except) { frusta.forEach((f, k) => { f.mesh.visible = f.lines.visible = k !== except; }); }
-    function jump(i) { showFrusta(i); setCamera(frusta[i].apex); }
+    function jump(i) { showFrusta(i); setCamera(frusta[i]); }
     let drag = null, moved = false;
     canvas.addEventListener('pointerdown', (ev) => { drag = [ev.clientX, ev.clientY]; moved = false; });
     window.addEventListener('pointerup', (ev) => {
@@ -303,7 +323,7 @@
     frusta.forEach((f, i) => {
       // terrainfo bestviews' own offscreen render when there is one, else this viewer's.
       const own = (meta.bestviews.renders || {})[String(f.view.rank)];
-      if (!own) setCamera(f.apex);
+      if (!own) setCamera(f);
       const fig = document.createElement('figure');
       fig.innerHTML = '<img alt="view ' + esc(f.view.name) + '" src="' + (own ? esc(own) : canvas.toDataURL('image/png')) + '"><figcaption>#' +
         f.view.rank + ' ' + esc(f.view.name) + '<br>gain ' + fmt(f.view.gain) + ', coverage ' + fmt(f.view.coverage) + '</figcaption>';
