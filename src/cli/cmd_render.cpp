@@ -354,7 +354,7 @@ void AddRenderCommand(CLI::App& app, Action& action) {
   cmd->add_option("--target", a->target, "Free camera target X,Y,Z (CRS coordinates, metres)");
   cmd->add_option("--up", a->up, "Free camera up hint X,Y,Z")->capture_default_str();
   cmd->add_option("--fov", a->fov_deg, "Free camera vertical field of view, degrees")->capture_default_str();
-  cmd->add_option("--size", a->size, "Image size WxH (free camera: default 1024x768; views: long side)");
+  cmd->add_option("--size", a->size, "Image size WxH (free camera: default 1024x768; named views: long side max(W, H), the photo's aspect kept)");
   cmd->add_option("--view-sphere", a->view_sphere, "Draw the viewpoints of --channel coloured by vmi, i2, i3, vq1, vq2 or vq3");
   cmd->add_option("--background", a->background, "Background colour R,G,B (0..255)")->capture_default_str();
   cmd->add_flag("--legend", a->legend, "Draw a colour bar (thermal or grey, 1 at the top) at the right edge");
