@@ -15,6 +15,7 @@ option(TERRAINFO_BUILD_TESTS "Build the unit tests" ON)
 option(TERRAINFO_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(TERRAINFO_CLANG_TIDY "Run clang-tidy while compiling" OFF)
 option(TERRAINFO_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+option(TERRAINFO_MPI "Run channel and bestviews across MPI ranks (Open MPI; docs/mpi.md)" OFF)
 
 # Warnings apply to our own targets only (through this interface target), never to system headers.
 add_library(terrainfo_warnings INTERFACE)
@@ -51,6 +52,9 @@ find_package(CGAL REQUIRED)
 find_package(VTK REQUIRED COMPONENTS IOXML CommonCore CommonDataModel CommonMisc)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
+if(TERRAINFO_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 set(TERRAINFO_SAMPLES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/samples")
 
@@ -63,6 +67,9 @@ add_subdirectory(src/select)
 add_subdirectory(texture)
 add_subdirectory(src/render)  # offscreen renders with OSMesa (docs/render.md)
 add_subdirectory(src/report)  # the HTML report's decimation and data files (docs/report.md)
+if(TERRAINFO_MPI)
+  add_subdirectory(src/mpi)  # channel and bestviews across MPI ranks (docs/mpi.md)
+endif()
 add_subdirectory(src/cli)
 add_subdirectory(samples)  # the synthetic survey generator
 

@@ -6,6 +6,10 @@
 #                        a Release build, then an ASan+UBSan build
 #   bash setup.sh deps   only install the Debian packages
 #   bash setup.sh build  install and build (Release, in build/)
+#
+#   TERRAINFO_MPI=1 bash setup.sh build|demo|test   also install Open MPI and build with
+#                        -DTERRAINFO_MPI=ON: `mpirun -np K terrainfo channel|bestviews`
+#                        (docs/mpi.md). Without it Open MPI is neither installed nor used.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -25,6 +29,12 @@ PACKAGES=(
 # Only for `setup.sh test`: the browser test of the HTML report (docs/report.md) drives Chromium.
 TEST_PACKAGES=(chromium)
 JOBS=$(nproc 2>/dev/null || echo 2)
+# Only when asked (TERRAINFO_MPI=1): Open MPI for the distributed channel and bestviews.
+MPI_PACKAGES=() MPI_CMAKE=()
+if [ "${TERRAINFO_MPI:-0}" = 1 ]; then
+  MPI_PACKAGES=(libopenmpi-dev openmpi-bin)
+  MPI_CMAKE=(-DTERRAINFO_MPI=ON)
+fi
 
 install_deps() {  # install_deps [extra packages...]
   local missing=() wanted=("${PACKAGES[@]}" "$@")
@@ -63,18 +73,20 @@ run_tests() {  # run_tests DIR
 }
 
 case "${1:-build}" in
-  deps) install_deps ;;
-  build) install_deps; web_deps; build build -DCMAKE_BUILD_TYPE=Release ;;
+  deps) install_deps "${MPI_PACKAGES[@]}" ;;
+  build) install_deps "${MPI_PACKAGES[@]}"; web_deps; build build -DCMAKE_BUILD_TYPE=Release "${MPI_CMAKE[@]}" ;;
   demo)
-    install_deps
+    install_deps "${MPI_PACKAGES[@]}"
     web_deps
-    build build -DCMAKE_BUILD_TYPE=Release -DTERRAINFO_BUILD_TESTS=OFF
+    build build -DCMAKE_BUILD_TYPE=Release -DTERRAINFO_BUILD_TESTS=OFF "${MPI_CMAKE[@]}"
     ./build/src/cli/terrainfo demo --out terrainfo-demo
     ;;
   test)
-    install_deps "${TEST_PACKAGES[@]}"
+    install_deps "${TEST_PACKAGES[@]}" "${MPI_PACKAGES[@]}"
     web_deps
-    build build -DCMAKE_BUILD_TYPE=Release
+    # With TERRAINFO_MPI=1 the Release build runs the MPI test (tests/mpi); the sanitizer build
+    # below never links MPI (Open MPI's own allocations would trip LeakSanitizer).
+    build build -DCMAKE_BUILD_TYPE=Release "${MPI_CMAKE[@]}"
     run_tests build
     echo "setup: test suite under AddressSanitizer + UndefinedBehaviorSanitizer"
     build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTERRAINFO_SANITIZE=ON \

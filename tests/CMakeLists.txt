@@ -70,6 +70,19 @@ terrainfo_test(render_cli_test cli/render_cli_test.cpp
   LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json PkgConfig::OIIO)
 add_dependencies(render_cli_test terrainfo)
 
+# channel and bestviews across MPI ranks (docs/mpi.md): mpirun -np 1, 2, 3 against the single-process
+# run on the sample DEM. A build without MPI reports the test as skipped (exit 77).
+if(TERRAINFO_MPI)
+  add_test(NAME mpi_equal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_equal_test.sh
+    $<TARGET_FILE:terrainfo> ${MPIEXEC_EXECUTABLE} ${TERRAINFO_SAMPLES_DIR}/jacksboro_fault_dem.tif
+    ${CMAKE_CURRENT_BINARY_DIR}/mpi_equal)
+  set_tests_properties(mpi_equal PROPERTIES TIMEOUT 900)
+else()
+  add_test(NAME mpi_equal COMMAND sh -c
+    "echo 'mpi_equal skipped: this build has no MPI (configure with -DTERRAINFO_MPI=ON, docs/mpi.md)'; exit 77")
+  set_tests_properties(mpi_equal PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 if(TERRAINFO_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -290,7 +290,10 @@ void SparseChannel::GetRow(size_t v, ViewHits& out) const {
   }
 }
 
-ChannelFile ReadChannelFile(const std::string& path) {
+ChannelFile ReadChannelFile(const std::string& path) { return ReadChannelFileRows(path, {}, {}); }
+
+ChannelFile ReadChannelFileRows(const std::string& path, const std::function<bool(size_t)>& keep,
+                                const ChannelRowVisitor& visit) {
   const std::vector<uint8_t> data = ReadAll(path);
   Cursor c(path, data);
   ChannelFile file;
@@ -299,14 +302,32 @@ ChannelFile ReadChannelFile(const std::string& path) {
   SparseChannel& ch = file.channel;
   ch.num_triangles = file.header.num_triangles;
   // Reserve from the file size: a row costs at least 2 bytes per nonzero.
-  ch.ids.reserve(data.size() / 3);
-  ch.areas.reserve(data.size() / 3);
+  if (!keep) {
+    ch.ids.reserve(data.size() / 3);
+    ch.areas.reserve(data.size() / 3);
+  }
+  SparseChannel skipped;  // a row that is not kept, read (and verified) alone
+  skipped.num_triangles = ch.num_triangles;
+  ViewHits row;
+  uint64_t all_nonzeros = 0;
   for (uint64_t v = 0; v < file.header.num_views; ++v) {
     if (c.left() >= sizeof kEndMagic && std::memcmp(c.at(c.pos()), kEndMagic, sizeof kEndMagic) == 0) {
       ThrowInput(path, "truncated: " + std::to_string(v) + " of " +
                            std::to_string(file.header.num_views) + " view rows");
     }
-    ReadRow(path, c, v, ch);
+    SparseChannel& into = !keep || keep(v) ? ch : skipped;
+    if (&into == &skipped) {
+      skipped.ids.clear();
+      skipped.areas.clear();
+      skipped.totals.clear();
+      skipped.row_begin.assign(1, 0);
+    }
+    ReadRow(path, c, v, into);
+    all_nonzeros += into.RowSize(into.NumViews() - 1);
+    if (visit) {
+      into.GetRow(into.NumViews() - 1, row);
+      visit(file.header, v, row);
+    }
   }
   c.Need(sizeof kEndMagic + 12, "the footer");
   const size_t footer = c.pos();
@@ -316,7 +337,7 @@ ChannelFile ReadChannelFile(const std::string& path) {
   c.Skip(sizeof kEndMagic, "the footer");
   const uint64_t nonzeros = c.Raw<uint64_t>("the footer");
   const uint32_t crc = c.Raw<uint32_t>("the footer");
-  if (Crc32(c.at(footer), sizeof kEndMagic + 8) != crc || nonzeros != ch.NumNonzeros()) {
+  if (Crc32(c.at(footer), sizeof kEndMagic + 8) != crc || nonzeros != all_nonzeros) {
     ThrowInput(path, "corrupt: the footer does not match the rows");
   }
   if (c.left() != 0) ThrowInput(path, "corrupt: " + std::to_string(c.left()) + " bytes after the footer");

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,14 @@ struct ChannelFile {
 // Reads and verifies a whole channel file. InputError "PATH: what is wrong" for a file that is not
 // a channel file, has another version, is truncated or corrupt (checksum), or holds ids out of range.
 ChannelFile ReadChannelFile(const std::string& path);
+
+// The same reading and checks, but `channel` keeps only the rows v with keep(v) (in view order;
+// its NumViews() is then their number; no `keep`: all rows), and every row, kept or not, is shown
+// to visit(header, v, row) in view order as it is read (no `visit`: none). For distributed
+// bestviews (docs/mpi.md): each rank keeps its own views and still sees every row once.
+using ChannelRowVisitor = std::function<void(const ChannelFileHeader&, size_t, const ViewHits&)>;
+ChannelFile ReadChannelFileRows(const std::string& path, const std::function<bool(size_t)>& keep,
+                                const ChannelRowVisitor& visit);
 
 // Throws InputError "PATH: ..." when the file was written for another mesh (triangle count or
 // fingerprint differ).

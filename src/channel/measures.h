@@ -54,11 +54,19 @@ class PolygonalAccumulator {
   void AddView(const ViewHits& hits);
   // Computes the measures and releases the accumulators.
   PolygonalMeasures Finish();
+  // For distributed runs (src/mpi, docs/mpi.md): the six sums of every triangle as one array of
+  // 6·|Z| doubles (S, L, P, Q, R, U per triangle), to be reduced across processes, and the
+  // per-view statistics in AddView order, which the caller replaces by the whole view set's (in
+  // view order) before Finish().
+  double* RawSums() { return sums_.empty() ? nullptr : &sums_.front().s; }
+  size_t NumRawSums() const { return sums_.size() * 6; }
+  std::vector<ViewStats>& MutableViews() { return views_; }
 
  private:
   struct Sums {
     double s, l, p, q, r, u;
   };
+  static_assert(sizeof(Sums) == 6 * sizeof(double), "RawSums() views the sums as doubles");
   std::vector<Sums> sums_;
   std::vector<ViewStats> views_;
   std::vector<double> pow_table_;  // k^α for small integer areas k

@@ -7,3 +7,7 @@ target_link_libraries(terrainfo PRIVATE terrainfo_core terrainfo_terrain terrain
   terrainfo_channel terrainfo_select terrainfo_texture terrainfo_report terrainfo_render CLI11::CLI11 nlohmann_json::nlohmann_json terrainfo_warnings)
 target_compile_definitions(terrainfo PRIVATE TERRAINFO_VERSION="${PROJECT_VERSION}"
   TERRAINFO_SAMPLES_DIR="${TERRAINFO_SAMPLES_DIR}")
+if(TERRAINFO_MPI)
+  target_sources(terrainfo PRIVATE mpi_jobs.cpp)
+  target_link_libraries(terrainfo PRIVATE terrainfo_mpi)  # defines TERRAINFO_WITH_MPI (docs/mpi.md)
+endif()

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 #include <thread>
@@ -34,6 +35,10 @@
 #include "viewsets/georef.h"
 #include "viewsets/load_views.h"
 #include "viewsets/poses.h"
+#ifdef TERRAINFO_WITH_MPI
+#include "mpi/best_views_mpi.h"
+#include "mpi/session.h"
+#endif
 
 namespace terrainfo::cli {
 
@@ -76,10 +81,12 @@ struct LoadedChannel {
   std::vector<std::string> names;
 };
 
-LoadedChannel LoadChannel(const std::string& given) {
+// `read`: how the file is read (across MPI ranks: each rank keeps its own rows, docs/mpi.md).
+LoadedChannel LoadChannel(const std::string& given,
+                          const std::function<ChannelFile(const std::string&)>& read = ReadChannelFile) {
   LoadedChannel c;
   c.path = ChannelPath(given);
-  c.file = ReadChannelFile(c.path);
+  c.file = read(c.path);
   c.meta = json::parse(c.file.header.metadata_json, nullptr, false);
   if (c.meta.is_discarded() || !c.meta.contains("cameras") ||
       c.meta["cameras"].size() != c.file.header.num_views) {
@@ -476,20 +483,64 @@ int RunBestviews(const BestviewsArgs& a) {
     throw InputError("--tour-stop " + FormatDouble(a.tour_stop) + ": expected a fraction in [0, 1)");
   }
   if (a.out.empty()) throw InputError("--out: an output folder is required");
+#ifdef TERRAINFO_WITH_MPI
+  // Across MPI ranks (docs/mpi.md): the selection is distributed; --compare, --chapter5 and
+  // --candidates need the whole channel in one process.
+  if (mpi::Size() > 1 && (!a.compare.empty() || a.chapter5 || !a.candidates.empty())) {
+    throw InputError("--compare, --chapter5 and --candidates run in one process: start them "
+                     "without mpirun (docs/mpi.md)");
+  }
+  const bool distributed = mpi::Active() && a.compare.empty() && !a.chapter5 && a.candidates.empty();
+  const bool quiet = a.quiet || mpi::Rank() != 0;
+  mpi::DistributedChannel dist;
+#else
+  const bool distributed = false;
+  const bool quiet = a.quiet;
+#endif
   if (!a.compare.empty()) return RunCompare(a, o);
   const auto t_start = std::chrono::steady_clock::now();
+#ifdef TERRAINFO_WITH_MPI
+  const LoadedChannel c = !distributed ? LoadChannel(a.channel) : LoadChannel(a.channel, [&](const std::string& path) {
+    dist = mpi::ReadDistributedChannel(path);
+    ChannelFile header_only;  // the rows stay in `dist`, each rank with its own
+    header_only.header = dist.file.header;
+    header_only.file_bytes = dist.file.file_bytes;
+    header_only.channel.num_triangles = dist.file.channel.num_triangles;
+    return header_only;
+  });
+#else
   const LoadedChannel c = LoadChannel(a.channel);
+#endif
   const double seconds_read = Since(t_start);
   const JobInput input = LoadTerrain(c, a.input);
   const Mesh& mesh = input.mesh();
-  OutputDir out(a.out);
+  // Across MPI ranks rank 0 creates the output folder after the selection: a rank failing in it
+  // leaves nothing behind.
+  std::optional<OutputDir> staged;
+  if (!distributed) staged.emplace(a.out);
 
   auto t0 = std::chrono::steady_clock::now();
   const SparseChannel& ch = c.file.channel;
+  size_t views_in_channel = ch.NumViews(), nonzeros = ch.NumNonzeros();
+#ifdef TERRAINFO_WITH_MPI
+  const ChannelTriangleStats stats = distributed ? std::move(dist.stats) : ComputeTriangleStats(ch);
+  const std::vector<double> importance = ScaledImportance(stats, o.score);
+  const BestViewsResult r = distributed ? mpi::SelectBestViewsDistributed(dist, stats, importance, o)
+                                        : SelectBestViews(ch, stats, importance, o);
+  if (distributed) views_in_channel = dist.num_views, nonzeros = dist.nonzeros;
+#else
   const ChannelTriangleStats stats = ComputeTriangleStats(ch);
   const std::vector<double> importance = ScaledImportance(stats, o.score);
   const BestViewsResult r = SelectBestViews(ch, stats, importance, o);
+#endif
   const double seconds_select = Since(t0);
+  if (!staged) {
+#ifdef TERRAINFO_WITH_MPI
+    if (mpi::Rank() != 0) return kExitOk;  // rank 0 writes the outputs
+#endif
+    staged.emplace(a.out);
+  }
+  OutputDir& out = *staged;
 
   WriteTextFile(out.File("bestviews.csv").string(), StepsCsv(r.steps, c.names));
   std::vector<std::string> outputs = {"summary.json", "bestviews.csv", "bestviews.svg", "bestviews.png"};
@@ -518,14 +569,17 @@ int RunBestviews(const BestviewsArgs& a) {
                   {"criterion", o.criterion.Name()},
                   {"n", o.max_views},
                   {"coverage_target", o.coverage_target},
-                  {"views_in_channel", ch.NumViews()},
+                  {"views_in_channel", views_in_channel},
                   {"triangles", ch.num_triangles},
                   {"seen_triangles", std::count(stats.seen.begin(), stats.seen.end(), 1)},
-                  {"nonzeros", ch.NumNonzeros()},
+                  {"nonzeros", nonzeros},
                   {"channel_file_bytes", c.file.file_bytes},
                   {"seconds_read", seconds_read},
                   {"seconds_select", seconds_select}};
   summary.update(StepsJson(r));
+#ifdef TERRAINFO_WITH_MPI
+  if (distributed) summary["mpi"] = {{"ranks", mpi::Size()}, {"rows", "view v on rank v mod ranks"}};
+#endif
   if (a.chapter5) WriteChapter5(out, c, stats, a, o, summary, outputs);
   if (!a.candidates.empty()) RunCandidates(out, c, input, a, o, summary, outputs);
   summary["renders"] = WriteRenders(out, c, mesh, stats, r, outputs);
@@ -533,7 +587,7 @@ int RunBestviews(const BestviewsArgs& a) {
   summary["seconds"] = Since(t_start);
   WriteTextFile(out.File("summary.json").string(), summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   out.Commit();
-  if (!a.quiet) {
+  if (!quiet) {
     std::fprintf(stderr, "terrainfo: %zu views selected (%s), coverage %.4f, %.2f s\n", r.steps.size(),
                  r.stop_reason.c_str(), r.steps.empty() ? r.initial_coverage : r.steps.back().coverage,
                  Since(t_start));

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "channel/agreement.h"
 #include "channel/channel.h"
@@ -27,6 +28,10 @@
 #include "texture/shading.h"
 #include "viewsets/poses.h"
 #include "viewsets/viewsets.h"
+#ifdef TERRAINFO_WITH_MPI
+#include "cli/mpi_jobs.h"
+#include "mpi/session.h"
+#endif
 
 namespace terrainfo::cli {
 
@@ -196,6 +201,13 @@ PolygonalTable ReadPolygonalFrom(const std::string& dir, const JobInput& input, 
 int RunChannelJob(const ChannelArgs& given) {
   ChannelArgs args = WithDefaultResolution(given);  // cmd_views.cpp: 640, or 1024 for photos
   const auto t_start = std::chrono::steady_clock::now();
+#ifdef TERRAINFO_WITH_MPI
+  // Under mpirun every rank runs this job; rank 0 alone prints and writes (docs/mpi.md).
+  const bool distributed = mpi::Active();
+  if (mpi::Rank() != 0) args.quiet = true;
+#else
+  const bool distributed = false;
+#endif
   // Every input is validated before any output exists.
   RasterOptions raster;
   raster.cull = ParseCullMode(args.cull);
@@ -205,6 +217,16 @@ int RunChannelJob(const ChannelArgs& given) {
   const ViewSourceOptions view_options = MakeViewSourceOptions(args);
   ChannelOptions channel_options =
       MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
+#ifdef TERRAINFO_WITH_MPI
+  if (args.mpi_accumulate != "rows" && args.mpi_accumulate != "sums") {
+    throw InputError("--mpi-accumulate " + args.mpi_accumulate + ": expected rows or sums");
+  }
+  // The automatic store budget (a quarter of the RAM) is shared by the ranks on a node.
+  if (distributed) {
+    const int node_ranks = mpi::RanksOnThisNode();
+    if (args.store_mb == -1) channel_options.store_budget_bytes /= static_cast<size_t>(node_ranks);
+  }
+#endif
   if (args.out.empty()) throw InputError("--out: an output folder is required");
 
   const JobInput input = LoadInput(args.input);
@@ -230,17 +252,32 @@ int RunChannelJob(const ChannelArgs& given) {
                  input.Describe().c_str(), views.cameras.size(), views.spec.c_str(),
                  args.resolution_px);
   }
-  OutputDir out(args.out);
+  // Across MPI ranks the output folder is created after the computation (mpi_jobs.h).
+  std::optional<OutputDir> staged;
+  if (!distributed) staged.emplace(args.out);
 
   const RasterEngine engine(mesh, raster);
   KeptChannel kept;  // --keep-channel: rows also streamed into channel.tfc (keep_channel.h)
-  const ChannelResult result =
-      args.keep_channel
-          ? ComputeChannelKeeping(views.cameras, mesh, engine, channel_options,
-                                  out.File("channel.tfc").string(),
-                                  ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster),
-                                  &kept)
-          : ComputeChannel(views.cameras, mesh.NumTriangles(), engine, channel_options);
+  json mpi_json;     // summary.json "mpi" (distributed runs)
+  const ChannelResult result = [&] {
+#ifdef TERRAINFO_WITH_MPI
+    if (distributed) {
+      return ComputeChannelAcrossRanks(
+          args, views.cameras, mesh, engine, channel_options,
+          args.keep_channel ? ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster)
+                            : std::string(),
+          staged, kept, mpi_json);
+    }
+#endif
+    return args.keep_channel
+               ? ComputeChannelKeeping(views.cameras, mesh, engine, channel_options,
+                                       staged->File("channel.tfc").string(),
+                                       ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster),
+                                       &kept)
+               : ComputeChannel(views.cameras, mesh.NumTriangles(), engine, channel_options);
+  }();
+  if (!staged) return kExitOk;  // an MPI rank other than 0: rank 0 writes the outputs
+  OutputDir& out = *staged;
   const PolygonalMeasures& m = result.polygonal;
   if (m.used_views == 0) {
     throw InputError(input.path + ": no view of " + views.spec +
@@ -283,6 +320,7 @@ int RunChannelJob(const ChannelArgs& given) {
                                {"bytes_per_nonzero", kept.nonzeros > 0 ? double(kept.row_bytes) / double(kept.nonzeros) : 0.0},
                                {"seconds_render", kept.seconds_render}};
   }
+  if (!mpi_json.is_null()) summary["mpi"] = mpi_json;
   summary["warnings"] = warnings;
   if (!args.texture.empty()) summary["input"]["texture"] = texture_json;
   summary["seconds_write"] = Since(t0);
@@ -354,6 +392,13 @@ void AddChannelCommand(CLI::App& app, Action& action) {
                   "Keep I1, I2, I3 (and the Tsallis variants) of an earlier channel run on the same "
                   "mesh (its output folder) and compute only the viewpoint measures on --views, e.g. "
                   "a flight set scored with a hemisphere's information");
+#ifdef TERRAINFO_WITH_MPI
+  cmd->add_option("--mpi-accumulate", args->mpi_accumulate,
+                  "Under mpirun: rows (rank 0 accumulates every view in view order: the "
+                  "single-process result, bit for bit) or sums (per-rank sums reduced in a fixed "
+                  "order: scales further, equal to about 1e-14 of each measure's range; docs/mpi.md)")
+      ->capture_default_str();
+#endif
   cmd->add_flag("--keep-channel", args->keep_channel,
                 "Also write channel.tfc, every view's row (triangle ids and areas), for terrainfo "
                 "bestviews (docs/bestviews.md)");

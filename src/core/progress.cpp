@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 
 namespace terrainfo {
@@ -49,7 +50,14 @@ void Progress::Print(bool final_line) {
   std::fflush(stderr);
 }
 
+namespace {
+std::atomic<bool> g_warnings_muted{false};
+}  // namespace
+
+void MuteWarnings(bool mute) { g_warnings_muted = mute; }
+
 void Warn(const std::string& message) {
+  if (g_warnings_muted) return;
   std::fprintf(stderr, "warning: %s\n", message.c_str());
   std::fflush(stderr);
 }

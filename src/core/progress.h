@@ -26,5 +26,8 @@ class Progress {
 
 // Warnings always reach stderr (even with --quiet): they change what a result means.
 void Warn(const std::string& message);
+// Distributed runs (docs/mpi.md): the ranks other than 0 mute their warnings, which rank 0 prints
+// once for the job.
+void MuteWarnings(bool mute);
 
 }  // namespace terrainfo

@@ -158,28 +158,40 @@ void BestViewsOptions::Check() const {
   }
 }
 
-ChannelTriangleStats ComputeTriangleStats(const SparseChannel& ch) {
-  ChannelTriangleStats s;
-  const size_t nz = ch.num_triangles;
-  s.sum.assign(nz, 0.0);
-  s.max.assign(nz, 0.0);
-  PolygonalAccumulator acc(nz, 0.6);  // α only affects the Tsallis fields, unused here
-  ViewHits row;
-  for (size_t v = 0; v < ch.NumViews(); ++v) {
-    ch.GetRow(v, row);
-    for (size_t k = 0; k < row.size(); ++k) {
-      s.sum[row.ids[k]] += row.areas[k];
-      s.max[row.ids[k]] = std::max(s.max[row.ids[k]], row.areas[k]);
-    }
-    acc.AddView(row);
+// α only affects the Tsallis fields, unused here.
+TriangleStatsBuilder::TriangleStatsBuilder(size_t nz) : accumulator_(nz, 0.6) {
+  stats_.sum.assign(nz, 0.0);
+  stats_.max.assign(nz, 0.0);
+}
+
+void TriangleStatsBuilder::AddRow(const ViewHits& row) {
+  ChannelTriangleStats& s = stats_;
+  for (size_t k = 0; k < row.size(); ++k) {
+    s.sum[row.ids[k]] += row.areas[k];
+    s.max[row.ids[k]] = std::max(s.max[row.ids[k]], row.areas[k]);
   }
-  PolygonalMeasures m = acc.Finish();
+  accumulator_.AddView(row);
+}
+
+ChannelTriangleStats TriangleStatsBuilder::Finish() {
+  ChannelTriangleStats s = std::move(stats_);
+  PolygonalMeasures m = accumulator_.Finish();
   s.i1 = std::move(m.i1);
   s.i2 = std::move(m.i2);
   s.i3 = std::move(m.i3);
   s.seen = std::move(m.seen);
   s.total_area = m.total_area;
   return s;
+}
+
+ChannelTriangleStats ComputeTriangleStats(const SparseChannel& ch) {
+  TriangleStatsBuilder builder(ch.num_triangles);
+  ViewHits row;
+  for (size_t v = 0; v < ch.NumViews(); ++v) {
+    ch.GetRow(v, row);
+    builder.AddRow(row);
+  }
+  return builder.Finish();
 }
 
 std::vector<double> ScaledImportance(const ChannelTriangleStats& s, ViewScore score) {

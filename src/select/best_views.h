@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "channel/channel_file.h"
+#include "channel/measures.h"
 #include "core/error.h"
 
 namespace terrainfo {
@@ -56,6 +57,19 @@ struct ChannelTriangleStats {
 
 // Computes S_z, m_z and I1–I3 from the channel (the project's one-pass accumulator).
 ChannelTriangleStats ComputeTriangleStats(const SparseChannel& channel);
+
+// The same statistics from rows given one at a time, in view order (rows as SparseChannel::GetRow
+// gives them): ComputeTriangleStats is this over every row, so both give the same bits.
+class TriangleStatsBuilder {
+ public:
+  explicit TriangleStatsBuilder(size_t num_triangles);
+  void AddRow(const ViewHits& row);
+  ChannelTriangleStats Finish();
+
+ private:
+  ChannelTriangleStats stats_;
+  PolygonalAccumulator accumulator_;
+};
 
 // I'k(z) of SPEC.md §5: I'1, I'2 = min–max scaled over seen triangles, I'3 = 1 − scaled I3;
 // a constant field scales to 0; unseen triangles get 0.

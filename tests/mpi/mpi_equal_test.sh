@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# mpi_equal_test.sh TERRAINFO MPIRUN DEM WORKDIR — `mpirun -np K terrainfo channel|bestviews` for
+# K = 1, 2, 3 against the single-process run on a small terrain (docs/mpi.md):
+#  - channel: polygonal.csv and viewpoints.csv within 1e-12 relative (they are in fact bitwise
+#    equal), channel.tfc byte for byte; --mpi-accumulate sums within 1e-12 of each column's scale;
+#  - bestviews: bestviews.csv and assignment.ply byte for byte;
+#  - a rank that fails aborts the job with its rank and message and leaves no output.
+set -euo pipefail
+terrainfo=$1 mpirun=$2 dem=$3 work=$4
+here=$(cd "$(dirname "$0")" && pwd)
+compare="python3 $here/compare_csv.py"
+rm -rf "$work" && mkdir -p "$work"
+# Open MPI refuses to start as root unless told (CI runs as root).
+if [ "$(id -u)" -eq 0 ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+export OMPI_MCA_rmaps_base_oversubscribe=1  # more ranks than cores on small machines
+opts=(--dem "$dem" --views hemisphere:42 --resolution 160 --threads 2 --quiet --keep-channel)
+best=(--n 12 --coverage 1 --criterion quality:0.9 --quiet)
+
+"$terrainfo" channel "${opts[@]}" --out "$work/single"
+"$terrainfo" bestviews --channel "$work/single" "${best[@]}" --out "$work/single_best"
+
+for k in 1 2 3; do
+  echo "== $k rank(s)"
+  "$mpirun" --oversubscribe -np "$k" "$terrainfo" channel "${opts[@]}" --out "$work/mpi$k"
+  $compare "$work/single/polygonal.csv" "$work/mpi$k/polygonal.csv" --rel 1e-12
+  $compare "$work/single/viewpoints.csv" "$work/mpi$k/viewpoints.csv" --rel 1e-12
+  cmp "$work/single/channel.tfc" "$work/mpi$k/channel.tfc"
+  grep -q "\"ranks\": $k" "$work/mpi$k/summary.json"
+  "$mpirun" --oversubscribe -np "$k" "$terrainfo" bestviews --channel "$work/mpi$k" "${best[@]}" \
+    --out "$work/best$k"
+  $compare "$work/single_best/bestviews.csv" "$work/best$k/bestviews.csv" --rel 0
+  cmp "$work/single_best/assignment.ply" "$work/best$k/assignment.ply"
+  echo "bestviews.csv and assignment.ply identical"
+done
+
+echo "== 2 ranks, --area pixels (rows of whole counts)"
+"$terrainfo" channel "${opts[@]}" --area pixels --out "$work/single_pixels"
+"$mpirun" --oversubscribe -np 2 "$terrainfo" channel "${opts[@]}" --area pixels --out "$work/pixels2"
+$compare "$work/single_pixels/polygonal.csv" "$work/pixels2/polygonal.csv" --rel 1e-12
+$compare "$work/single_pixels/viewpoints.csv" "$work/pixels2/viewpoints.csv" --rel 1e-12
+cmp "$work/single_pixels/channel.tfc" "$work/pixels2/channel.tfc"
+
+echo "== 3 ranks, --mpi-accumulate sums (per-rank sums, reduced in a fixed order)"
+"$mpirun" --oversubscribe -np 3 "$terrainfo" channel "${opts[@]}" --mpi-accumulate sums \
+  --out "$work/sums3"
+# Not bitwise: the additions run in another order, and a value near 0 (I2 of a triangle seen as
+# the whole set sees) keeps the rounding of its larger terms: 1e-12 of each column's largest value.
+$compare "$work/single/polygonal.csv" "$work/sums3/polygonal.csv" --rel 1e-12 --columnwise
+$compare "$work/single/viewpoints.csv" "$work/sums3/viewpoints.csv" --rel 1e-12 --columnwise
+cmp "$work/single/channel.tfc" "$work/sums3/channel.tfc"
+
+echo "== a failing rank"
+set +e
+TERRAINFO_MPI_TEST_FAIL_RANK=1 "$mpirun" --oversubscribe -np 2 "$terrainfo" channel "${opts[@]}" \
+  --out "$work/failed" 2> "$work/failed.stderr"
+rc=$?
+set -e
+cat "$work/failed.stderr"
+[ "$rc" -ne 0 ] || { echo "FAIL: the job succeeded"; exit 1; }
+grep -q "terrainfo: rank 1: error: " "$work/failed.stderr" || { echo "FAIL: no rank in the message"; exit 1; }
+[ ! -e "$work/failed" ] || { echo "FAIL: output left behind"; exit 1; }
+if ls -a "$work" | grep -q partial; then echo "FAIL: a staging folder was left behind"; exit 1; fi
+echo "PASS"
