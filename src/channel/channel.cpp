@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "channel/parallel_for.h"
 #include "channel/sparse_store.h"
 #include "core/error.h"
 #include "core/text.h"
@@ -89,30 +90,6 @@ void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
     q.draining = false;
     q.cv.notify_all();
   }
-}
-
-// Runs body(k, state) for k in [0, n) on `threads` threads, each with its own state from
-// make_state(); for work whose results need no ordering (pass 2). Rethrows the first exception.
-template <class MakeState, class Body>
-void ParallelFor(size_t n, int threads, MakeState make_state, Body body) {
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto run = [&] {
-    try {
-      auto state = make_state();
-      for (size_t k = next++; k < n; k = next++) body(k, state);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
-  run();
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 
 #include "channel/area_code.h"
 #include "channel/measures.h"
+#include "channel/parallel_for.h"
 #include "channel/sparse_store.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -176,29 +177,6 @@ void RenderClaimed(const std::vector<Camera>& cameras, const VisibilityEngine& e
   ClaimWorker(q, cameras, engine, counters, consume, prepare);
   for (auto& th : pool) th.join();
   if (q.error) std::rethrow_exception(q.error);
-}
-
-// body(k, state) for k in [0, n) on `threads` threads (pass 2: no order needed).
-template <class MakeState, class Body>
-void ParallelFor(size_t n, int threads, MakeState make_state, Body body) {
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto run = [&] {
-    try {
-      auto state = make_state();
-      for (size_t k = next++; k < n; k = next++) body(k, state);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
-  run();
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
 }
 
 // Rank 0's n doubles to every rank.
