@@ -218,8 +218,9 @@ int RunChannelJob(const ChannelArgs& given) {
   ChannelOptions channel_options =
       MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
 #ifdef TERRAINFO_WITH_MPI
-  if (args.mpi_accumulate != "rows" && args.mpi_accumulate != "sums") {
-    throw InputError("--mpi-accumulate " + args.mpi_accumulate + ": expected rows or sums");
+  if (args.mpi_accumulate != "owners" && args.mpi_accumulate != "rows" &&
+      args.mpi_accumulate != "sums") {
+    throw InputError("--mpi-accumulate " + args.mpi_accumulate + ": expected owners, rows or sums");
   }
   // The automatic store budget (a quarter of the RAM) is shared by the ranks on a node.
   if (distributed) {
@@ -394,10 +395,12 @@ void AddChannelCommand(CLI::App& app, Action& action) {
                   "a flight set scored with a hemisphere's information");
 #ifdef TERRAINFO_WITH_MPI
   cmd->add_option("--mpi-accumulate", args->mpi_accumulate,
-                  "Under mpirun: rows (rank 0 accumulates every view in view order: the "
-                  "single-process result, bit for bit) or sums (per-rank sums reduced in a fixed "
-                  "order: scales further, equal to about 1e-14 of each measure's range; docs/mpi.md)")
-      ->capture_default_str();
+                  "Under mpirun: owners (each rank owns a range of triangles and adds their part "
+                  "of every view in view order: the single-process result, bit for bit), rows "
+                  "(rank 0 accumulates every view in view order: bit for bit too, but serial on "
+                  "rank 0) or sums (per-rank sums reduced in a fixed order: equal to about 1e-14 "
+                  "of each measure's range; docs/mpi.md)")
+      ->default_val("owners");
 #endif
   cmd->add_flag("--keep-channel", args->keep_channel,
                 "Also write channel.tfc, every view's row (triangle ids and areas), for terrainfo "

@@ -31,7 +31,7 @@ struct ChannelArgs {
   bool keep_channel = false;  // channel --keep-channel: also write channel.tfc (docs/bestviews.md)
   std::string polygonal_from;  // channel --polygonal-from DIR: I1-I3 of an earlier run (docs/cli.md)
   std::string texture;  // channel/enhance --texture ORTHO: orthophoto draped on a DEM (docs/enhance.md)
-  std::string mpi_accumulate = "rows";  // channel --mpi-accumulate (MPI builds only, docs/mpi.md)
+  std::string mpi_accumulate = "owners";  // channel --mpi-accumulate (MPI builds only, docs/mpi.md)
   std::string out;
 };
 

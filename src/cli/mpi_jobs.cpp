@@ -16,11 +16,16 @@ ChannelResult ComputeChannelAcrossRanks(const ChannelArgs& args, const std::vect
                                         const std::string& metadata_json,
                                         std::optional<OutputDir>& out, KeptChannel& kept,
                                         nlohmann::json& mpi_json) {
-  if (args.mpi_accumulate != "rows" && args.mpi_accumulate != "sums") {
-    throw InputError("--mpi-accumulate " + args.mpi_accumulate + ": expected rows or sums");
+  mpi::Accumulation accumulation;
+  if (args.mpi_accumulate == "owners") {
+    accumulation = mpi::Accumulation::kOwners;
+  } else if (args.mpi_accumulate == "rows") {
+    accumulation = mpi::Accumulation::kRows;
+  } else if (args.mpi_accumulate == "sums") {
+    accumulation = mpi::Accumulation::kSums;
+  } else {
+    throw InputError("--mpi-accumulate " + args.mpi_accumulate + ": expected owners, rows or sums");
   }
-  const auto accumulation =
-      args.mpi_accumulate == "rows" ? mpi::Accumulation::kRows : mpi::Accumulation::kSums;
   const auto t0 = std::chrono::steady_clock::now();
   const bool root = mpi::Rank() == 0;
   mpi::DistributedChannelInfo info;
@@ -54,9 +59,13 @@ ChannelResult ComputeChannelAcrossRanks(const ChannelArgs& args, const std::vect
               {"views_per_rank", info.views_per_rank},
               {"distribution", "dynamic: views claimed one at a time from a shared counter"},
               {"accumulation", args.mpi_accumulate},
-              {"reduction", accumulation == mpi::Accumulation::kRows
-                                ? "rows sent to rank 0, accumulated in view order; sums broadcast"
-                                : "per-rank sums in double, fixed-order binomial tree; broadcast"},
+              {"reduction",
+               accumulation == mpi::Accumulation::kOwners
+                   ? "rows cut by triangle owner, each range accumulated in view order by its "
+                     "owner; ranges gathered"
+               : accumulation == mpi::Accumulation::kRows
+                   ? "rows sent to rank 0, accumulated in view order; sums broadcast"
+                   : "per-rank sums in double, fixed-order binomial tree; broadcast"},
               {"sums_bytes", info.reduce_bytes},
               {"seconds_reduce", info.seconds_reduce}};
   return result;

@@ -4,11 +4,11 @@
 // Pass 1: the ranks share the views dynamically — each rank's render threads claim the next
 // unrendered view from a counter on rank 0 (an MPI one-sided fetch-and-add), so a rank holding
 // slow views never leaves the others idle. The per-triangle sums are then combined in double in
-// a fixed order (Accumulation below) and broadcast, and every rank derives the same polygonal
+// a fixed order (Accumulation below) and shared, and every rank derives the same polygonal
 // measures. Pass 2: each rank evaluates the viewpoint measures of its own views (from its sparse
 // store, or by re-rendering them) in parallel; rank 0 gathers them.
 //
-// With Accumulation::kRows the outputs are bitwise those of ComputeChannel for any K.
+// With Accumulation::kRows or kOwners the outputs are bitwise those of ComputeChannel for any K.
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -19,18 +19,22 @@
 namespace terrainfo::mpi {
 
 // How pass 1 combines the ranks' views (docs/mpi.md):
-//  kRows (default): every rank sends its rendered, prepared rows to rank 0, which accumulates all
+//  kRows: every rank sends its rendered, prepared rows to rank 0, which accumulates all
 //    views in view order — bitwise the single-process sums; rank 0's accumulation and its
 //    incoming row traffic (28 bytes per nonzero) bound the scaling.
 //  kSums: every rank accumulates its own views; the 6·|Z| sums are reduced along a fixed binomial
 //    tree — |Z| × 6 × 8 bytes per rank whatever the views, but the order of additions differs
 //    from one process (≈1e-16 relative on the sums, more on measures that cancel).
-enum class Accumulation { kRows, kSums };
+//  kOwners (default): every rank owns a contiguous range of triangles; each rendered row is cut
+//    by owner and each slice sent to its owner, which adds its triangles' slices in view order —
+//    bitwise the single-process sums, with the accumulation and the traffic spread over the
+//    ranks; the ranges are then copied to every rank (|Z| × 6 × 8 bytes in all).
+enum class Accumulation { kRows, kSums, kOwners };
 
 struct DistributedChannelInfo {
   int ranks = 1;
   std::vector<size_t> views_per_rank;  // pass-1 views each rank rendered (rank 0 only)
-  double seconds_reduce = 0;           // the fixed-order reduction and broadcast of the sums
+  double seconds_reduce = 0;           // the reduction (or gather) and broadcast of the sums
   size_t reduce_bytes = 0;             // |Z| × 6 accumulators × 8 bytes
 };
 
@@ -50,7 +54,7 @@ class RowGather {
 ChannelResult ComputeChannelDistributed(const std::vector<Camera>& cameras, size_t num_triangles,
                                         const VisibilityEngine& engine,
                                         const ChannelOptions& options,
-                                        Accumulation accumulation = Accumulation::kRows,
+                                        Accumulation accumulation = Accumulation::kOwners,
                                         DistributedChannelInfo* info = nullptr,
                                         std::unique_ptr<RowGather>* gather = nullptr);
 

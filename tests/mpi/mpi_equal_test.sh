@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # mpi_equal_test.sh TERRAINFO MPIRUN DEM WORKDIR — `mpirun -np K terrainfo channel|bestviews` for
 # K = 1, 2, 3 against the single-process run on a small terrain (docs/mpi.md):
-#  - channel: polygonal.csv and viewpoints.csv within 1e-12 relative (they are in fact bitwise
-#    equal), channel.tfc byte for byte; --mpi-accumulate sums within 1e-12 of each column's scale;
+#  - channel, --mpi-accumulate owners (the default) and rows: polygonal.csv, viewpoints.csv and
+#    channel.tfc byte for byte (the exact modes); --mpi-accumulate sums within 1e-12 of each
+#    column's scale;
 #  - bestviews: bestviews.csv and assignment.ply byte for byte;
 #  - a rank that fails aborts the job with its rank and message and leaves no output.
 set -euo pipefail
@@ -22,12 +23,24 @@ best=(--n 12 --coverage 1 --criterion quality:0.9 --quiet)
 "$terrainfo" bestviews --channel "$work/single" "${best[@]}" --out "$work/single_best"
 
 for k in 1 2 3; do
-  echo "== $k rank(s)"
-  "$mpirun" --oversubscribe -np "$k" "$terrainfo" channel "${opts[@]}" --out "$work/mpi$k"
+  echo "== $k rank(s), --mpi-accumulate owners (each rank adds its triangles' slices in view order)"
+  "$mpirun" --oversubscribe -np "$k" "$terrainfo" channel "${opts[@]}" --mpi-accumulate owners \
+    --out "$work/mpi$k"
   $compare "$work/single/polygonal.csv" "$work/mpi$k/polygonal.csv" --rel 1e-12
   $compare "$work/single/viewpoints.csv" "$work/mpi$k/viewpoints.csv" --rel 1e-12
+  cmp "$work/single/polygonal.csv" "$work/mpi$k/polygonal.csv"
+  cmp "$work/single/viewpoints.csv" "$work/mpi$k/viewpoints.csv"
   cmp "$work/single/channel.tfc" "$work/mpi$k/channel.tfc"
   grep -q "\"ranks\": $k" "$work/mpi$k/summary.json"
+  grep -q '"accumulation": "owners"' "$work/mpi$k/summary.json"
+  echo "polygonal.csv, viewpoints.csv and channel.tfc identical"
+  echo "== $k rank(s), --mpi-accumulate rows (rank 0 adds every view in view order)"
+  "$mpirun" --oversubscribe -np "$k" "$terrainfo" channel "${opts[@]}" --mpi-accumulate rows \
+    --out "$work/rows$k"
+  cmp "$work/single/polygonal.csv" "$work/rows$k/polygonal.csv"
+  cmp "$work/single/viewpoints.csv" "$work/rows$k/viewpoints.csv"
+  cmp "$work/single/channel.tfc" "$work/rows$k/channel.tfc"
+  echo "polygonal.csv, viewpoints.csv and channel.tfc identical"
   "$mpirun" --oversubscribe -np "$k" "$terrainfo" bestviews --channel "$work/mpi$k" "${best[@]}" \
     --out "$work/best$k"
   $compare "$work/single_best/bestviews.csv" "$work/best$k/bestviews.csv" --rel 0
@@ -35,12 +48,17 @@ for k in 1 2 3; do
   echo "bestviews.csv and assignment.ply identical"
 done
 
-echo "== 2 ranks, --area pixels (rows of whole counts)"
+echo "== --area pixels (rows of whole counts, not sorted by triangle): 2 ranks, 3 ranks owners"
 "$terrainfo" channel "${opts[@]}" --area pixels --out "$work/single_pixels"
 "$mpirun" --oversubscribe -np 2 "$terrainfo" channel "${opts[@]}" --area pixels --out "$work/pixels2"
 $compare "$work/single_pixels/polygonal.csv" "$work/pixels2/polygonal.csv" --rel 1e-12
 $compare "$work/single_pixels/viewpoints.csv" "$work/pixels2/viewpoints.csv" --rel 1e-12
 cmp "$work/single_pixels/channel.tfc" "$work/pixels2/channel.tfc"
+"$mpirun" --oversubscribe -np 3 "$terrainfo" channel "${opts[@]}" --area pixels \
+  --mpi-accumulate owners --out "$work/pixels3"
+cmp "$work/single_pixels/polygonal.csv" "$work/pixels3/polygonal.csv"
+cmp "$work/single_pixels/viewpoints.csv" "$work/pixels3/viewpoints.csv"
+cmp "$work/single_pixels/channel.tfc" "$work/pixels3/channel.tfc"
 
 echo "== 3 ranks, --mpi-accumulate sums (per-rank sums, reduced in a fixed order)"
 "$mpirun" --oversubscribe -np 3 "$terrainfo" channel "${opts[@]}" --mpi-accumulate sums \
@@ -51,15 +69,17 @@ $compare "$work/single/polygonal.csv" "$work/sums3/polygonal.csv" --rel 1e-12 --
 $compare "$work/single/viewpoints.csv" "$work/sums3/viewpoints.csv" --rel 1e-12 --columnwise
 cmp "$work/single/channel.tfc" "$work/sums3/channel.tfc"
 
-echo "== a failing rank"
-set +e
-TERRAINFO_MPI_TEST_FAIL_RANK=1 "$mpirun" --oversubscribe -np 2 "$terrainfo" channel "${opts[@]}" \
-  --out "$work/failed" 2> "$work/failed.stderr"
-rc=$?
-set -e
-cat "$work/failed.stderr"
-[ "$rc" -ne 0 ] || { echo "FAIL: the job succeeded"; exit 1; }
-grep -q "terrainfo: rank 1: error: " "$work/failed.stderr" || { echo "FAIL: no rank in the message"; exit 1; }
-[ ! -e "$work/failed" ] || { echo "FAIL: output left behind"; exit 1; }
-if ls -a "$work" | grep -q partial; then echo "FAIL: a staging folder was left behind"; exit 1; fi
+for mode in owners rows; do
+  echo "== a failing rank (--mpi-accumulate $mode)"
+  set +e
+  TERRAINFO_MPI_TEST_FAIL_RANK=1 "$mpirun" --oversubscribe -np 2 "$terrainfo" channel "${opts[@]}" \
+    --mpi-accumulate "$mode" --out "$work/failed" 2> "$work/failed.stderr"
+  rc=$?
+  set -e
+  cat "$work/failed.stderr"
+  [ "$rc" -ne 0 ] || { echo "FAIL: the job succeeded"; exit 1; }
+  grep -q "terrainfo: rank 1: error: " "$work/failed.stderr" || { echo "FAIL: no rank in the message"; exit 1; }
+  [ ! -e "$work/failed" ] || { echo "FAIL: output left behind"; exit 1; }
+  if ls -a "$work" | grep -q partial; then echo "FAIL: a staging folder was left behind"; exit 1; fi
+done
 echo "PASS"
