@@ -33,6 +33,22 @@ std::array<double, 4> SampleBilinear(const Image8& image, double u, double v) {
   return out;
 }
 
+namespace {
+
+// The texture image triangle z is drawn with: its material's, when it has one and all three
+// corners have UVs; nullptr otherwise.
+const Image8* TextureOf(const ColourSources& s, size_t z) {
+  const uint32_t m = z < s.triangle_material.size() ? s.triangle_material[z] : ColourSources::kNone;
+  const Image8* image = m != ColourSources::kNone && m < s.material_images.size() ? s.material_images[m] : nullptr;
+  if (!image || image->width <= 0 || image->height <= 0 || z >= s.triangle_uvs.size()) return nullptr;
+  for (uint32_t uv : s.triangle_uvs[z]) {
+    if (uv == ColourSources::kNone) return nullptr;
+  }
+  return image;
+}
+
+}  // namespace
+
 std::array<std::vector<double>, 3> TriangleColours(const Mesh& mesh, const ColourSources& s) {
   const size_t n = mesh.NumTriangles();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -44,10 +60,7 @@ std::array<std::vector<double>, 3> TriangleColours(const Mesh& mesh, const Colou
   static const double kW[7] = {3, 3, 3, 8, 8, 8, 27};
   for (size_t z = 0; z < n; ++z) {
     const uint32_t m = z < s.triangle_material.size() ? s.triangle_material[z] : ColourSources::kNone;
-    const Image8* image = m != ColourSources::kNone && m < s.material_images.size() ? s.material_images[m] : nullptr;
-    const bool has_uvs = z < s.triangle_uvs.size() && s.triangle_uvs[z][0] != ColourSources::kNone &&
-                         s.triangle_uvs[z][1] != ColourSources::kNone && s.triangle_uvs[z][2] != ColourSources::kNone;
-    if (image && has_uvs && image->width > 0 && image->height > 0) {
+    if (const Image8* image = TextureOf(s, z)) {
       const auto& t = s.triangle_uvs[z];
       double num[3] = {0, 0, 0}, den = 0;
       for (int k = 0; k < 7; ++k) {
@@ -89,11 +102,8 @@ TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& s, co
   std::vector<int> tex(n, -1);
   std::map<const Image8*, int> index;
   for (size_t z = 0; z < n; ++z) {
-    const uint32_t m = z < s.triangle_material.size() ? s.triangle_material[z] : ColourSources::kNone;
-    const Image8* image = m != ColourSources::kNone && m < s.material_images.size() ? s.material_images[m] : nullptr;
-    const bool has_uvs = z < s.triangle_uvs.size() && s.triangle_uvs[z][0] != ColourSources::kNone &&
-                         s.triangle_uvs[z][1] != ColourSources::kNone && s.triangle_uvs[z][2] != ColourSources::kNone;
-    if (!image || !has_uvs || (z < coloured.size() && !coloured[z])) continue;
+    const Image8* image = TextureOf(s, z);
+    if (!image || (z < coloured.size() && !coloured[z])) continue;
     auto [it, fresh] = index.try_emplace(image, static_cast<int>(out.images.size()));
     if (fresh) out.images.push_back(image);
     tex[z] = it->second;
