@@ -77,7 +77,7 @@ inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area
   }
   for (int64_t j = j0; j <= j1; ++j) {
     T e[3] = {e_row[0], e_row[1], e_row[2]};
-    uint32_t* items = buf.items.data() + j * buf.width;
+    uint32_t* items = (buf.cover_only ? buf.own_items.data() : buf.items.data()) + j * buf.width;
     float* depth = buf.inv_depth.data() + j * buf.width;
     for (int64_t i = i0; i <= i1; ++i) {
       const bool inside = (e[0] > 0 || (e[0] == 0 && owns[0])) &&
@@ -221,12 +221,33 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
   const size_t n = static_cast<size_t>(cam.width) * cam.height;
   buf.items.assign(n, ItemBuffer::kEmpty);
   buf.inv_depth.assign(n, 0.0f);
+  buf.cover_only = false;
   buf.analytic = options_.area.mode == AreaMode::kAnalytic;
   if (buf.analytic) {
     buf.surface.resize(n);  // valid only where items[] is set: never read elsewhere, not cleared
     // All zero between views: MeasureAnalytic clears each entry as it reads it.
     if (buf.coverage.size() != mesh_.triangles.size()) buf.coverage.assign(mesh_.triangles.size(), 0);
   }
+  Draw(cam, buf);
+}
+
+void Rasterizer::Cover(const Camera& cam, ItemBuffer& buf) {
+  const size_t n = static_cast<size_t>(cam.width) * cam.height;
+  if (buf.width != cam.width || buf.height != cam.height || buf.items.size() != n) {
+    throw Error("rasterizer: Cover needs the items of a " + std::to_string(cam.width) + "x" +
+                std::to_string(cam.height) + " view");
+  }
+  buf.own_items.assign(n, ItemBuffer::kEmpty);
+  buf.inv_depth.assign(n, 0.0f);
+  buf.surface.resize(n);  // valid only where own_items[] is set
+  buf.analytic = true;
+  buf.cover_only = true;
+  if (buf.coverage.size() != mesh_.triangles.size()) buf.coverage.assign(mesh_.triangles.size(), 0);
+  Draw(cam, buf);
+  buf.cover_only = false;
+}
+
+void Rasterizer::Draw(const Camera& cam, ItemBuffer& buf) {
   Project(cam);
   const auto& tris = mesh_.triangles;
   for (uint32_t t = 0; t < tris.size(); ++t) {
@@ -357,7 +378,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     // centre; the tolerance absorbs the curvature between neighbouring triangles of one surface.
     double fraction;
     if (covered >= kCoveredMin) {
-      fraction = double(pixels) / double(covered);
+      fraction = double(std::min(pixels, covered)) / double(covered);  // (pixels <= covered)
     } else {
       // A triangle inside one pixel whose first sample passes is taken as wholly visible: its other
       // samples would be tested against the same pixel's plane.
@@ -464,14 +485,28 @@ namespace terrainfo {
 
 namespace {
 
-class RasterWorker : public EngineWorker {
+class ItemWorker : public EngineWorker {
  public:
-  RasterWorker(const Mesh& mesh, const RasterOptions& options)
-      : rasterizer_(mesh, options), area_(options.area), counts_(mesh.triangles.size(), 0) {}
+  ItemWorker(const Mesh& mesh, const RasterOptions& options, std::unique_ptr<ItemSource> source)
+      : rasterizer_(mesh, options), area_(options.area), source_(std::move(source)),
+        counts_(mesh.triangles.size(), 0) {}
   void Render(const Camera& camera, ViewHits& hits) override {
     if (area_.mode == AreaMode::kSupersample) return RenderTiles(camera, hits);
-    rasterizer_.Render(camera, buffer_);
+    Items(camera);
     if (area_.mode == AreaMode::kAnalytic) {
+      if (source_) {
+        // The source's items decide which centres a triangle won; the rasterizer's pass says at
+        // how many of its centres it is hidden (covered minus won there). Coverage becomes
+        // won + hidden, so a centre on an edge that the two engines give to different neighbours
+        // biases neither (won / covered with the rasterizer's coverage would lose it).
+        rasterizer_.Cover(camera, buffer_);
+        for (uint32_t id : buffer_.own_items) {
+          if (id != ItemBuffer::kEmpty) --buffer_.coverage[id];
+        }
+        for (uint32_t id : buffer_.items) {
+          if (id != ItemBuffer::kEmpty) ++buffer_.coverage[id];
+        }
+      }
       for (uint32_t id : buffer_.items) {
         if (id != ItemBuffer::kEmpty) ++counts_[id];
       }
@@ -482,13 +517,21 @@ class RasterWorker : public EngineWorker {
   }
 
  private:
+  void Items(const Camera& camera) {
+    if (source_) {
+      source_->RenderItems(camera, buffer_);
+    } else {
+      rasterizer_.Render(camera, buffer_);
+    }
+  }
+
   // supersample:K — pixel counts of the K×K tiles, in tile order, divided by K².
   void RenderTiles(const Camera& camera, ViewHits& hits) {
     hits.Clear();
     const int k = area_.factor;
     for (int ty = 0; ty < k; ++ty) {
       for (int tx = 0; tx < k; ++tx) {
-        rasterizer_.Render(TileCamera(camera, k, tx, ty), buffer_);
+        Items(TileCamera(camera, k, tx, ty));
         for (uint32_t id : buffer_.items) {
           if (id != ItemBuffer::kEmpty && counts_[id]++ == 0) hits.ids.push_back(id);
         }
@@ -506,6 +549,7 @@ class RasterWorker : public EngineWorker {
 
   Rasterizer rasterizer_;
   AreaSpec area_;
+  std::unique_ptr<ItemSource> source_;  // null: the rasterizer draws the items
   ItemBuffer buffer_;
   std::vector<uint32_t> counts_;
 };
@@ -545,7 +589,12 @@ RasterEngine::RasterEngine(const Mesh& mesh, const RasterOptions& options)
 }
 
 std::unique_ptr<EngineWorker> RasterEngine::NewWorker() const {
-  return std::make_unique<RasterWorker>(mesh_, options_);
+  return NewItemWorker(mesh_, options_, nullptr);
+}
+
+std::unique_ptr<EngineWorker> NewItemWorker(const Mesh& mesh, const RasterOptions& options,
+                                            std::unique_ptr<ItemSource> source) {
+  return std::make_unique<ItemWorker>(mesh, options, std::move(source));
 }
 
 }  // namespace terrainfo

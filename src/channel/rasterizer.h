@@ -68,6 +68,10 @@ struct ItemBuffer {
   // Per triangle; Render adds to it and Rasterizer::MeasureAnalytic reads and re-zeroes it, so a
   // buffer rendered in analytic mode must be measured before it is rendered again.
   std::vector<uint32_t> coverage;
+  // Set only during Rasterizer::Cover: items are given; drawing counts coverage and fills
+  // own_items (the rasterizer's own winners), inv_depth and surface.
+  bool cover_only = false;
+  std::vector<uint32_t> own_items;
 };
 
 class Rasterizer {
@@ -75,6 +79,10 @@ class Rasterizer {
   Rasterizer(const Mesh& mesh, const RasterOptions& options);
   // Renders the whole mesh as seen by `camera` into `buffer` (resized to the camera's image).
   void Render(const Camera& camera, ItemBuffer& buffer);
+  // For items another engine rendered into `buffer` (same camera): renders as Render does in
+  // analytic mode — coverage, inv_depth, surface — but into buffer.own_items, leaving the items
+  // as they are.
+  void Cover(const Camera& camera, ItemBuffer& buffer);
   // Analytic areas (SPEC.md §3) of the view just rendered into `buffer`: per triangle, its exact
   // projected area in pixels clipped to the image, times its visible fraction — pixels won over
   // pixel centres covered when it covers at least kCoveredMin centres, otherwise the share of
@@ -92,6 +100,7 @@ class Rasterizer {
     uint32_t flags;   // kBehind: in front of the near plane is false; kOutside: beyond guard band
   };
   void Project(const Camera& camera);
+  void Draw(const Camera& camera, ItemBuffer& buffer);  // every triangle, as buffer's flags say
   void DrawClipped(const Camera& camera, uint32_t tri, ItemBuffer& buffer) const;
 
   const Mesh& mesh_;
@@ -117,6 +126,24 @@ class RasterEngine : public VisibilityEngine {
   const Mesh& mesh_;
   RasterOptions options_;
 };
+
+// Where a non-raster engine's item buffers come from (the Embree and OSMesa engines).
+class ItemSource {
+ public:
+  virtual ~ItemSource() = default;
+  // Sets buffer.width, height and items (ItemBuffer::kEmpty where no triangle) for `camera`: the
+  // triangle seen through each pixel centre (i + 0.5, j + 0.5), nearest along the ray, beyond the
+  // near plane, with the culling of the RasterOptions the source was made for. Other fields of
+  // the buffer are the worker's.
+  virtual void RenderItems(const Camera& camera, ItemBuffer& buffer) = 0;
+};
+
+// A worker measuring the area modes on item buffers: those of `source`, or the rasterizer's own
+// when `source` is null (RasterEngine). pixels counts items; supersample:K counts the items of
+// K×K tile cameras; analytic measures on the items with the rasterizer's coverage and surfaces
+// (Rasterizer::Cover) — so analytic costs a rasterization pass whichever engine gives the items.
+std::unique_ptr<EngineWorker> NewItemWorker(const Mesh& mesh, const RasterOptions& options,
+                                            std::unique_ptr<ItemSource> source);
 
 // Counts the pixels of each triangle in an item buffer into `hits` (ids in order of first
 // appearance in row-major scan). `counts` is scratch of size |Z|, all zero on entry and on exit.

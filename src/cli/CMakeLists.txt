@@ -4,7 +4,7 @@ add_executable(terrainfo main.cpp cmd_channel.cpp cmd_converge.cpp cmd_demo.cpp 
   cmd_render.cpp)
 target_include_directories(terrainfo PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(terrainfo PRIVATE terrainfo_core terrainfo_terrain terrainfo_viewsets
-  terrainfo_channel terrainfo_select terrainfo_texture terrainfo_report terrainfo_render CLI11::CLI11 nlohmann_json::nlohmann_json terrainfo_warnings)
+  terrainfo_channel terrainfo_engines terrainfo_select terrainfo_texture terrainfo_report terrainfo_render CLI11::CLI11 nlohmann_json::nlohmann_json terrainfo_warnings)
 target_compile_definitions(terrainfo PRIVATE TERRAINFO_VERSION="${PROJECT_VERSION}"
   TERRAINFO_SAMPLES_DIR="${TERRAINFO_SAMPLES_DIR}")
 if(TERRAINFO_MPI)

@@ -20,6 +20,7 @@
 #include "core/output_dir.h"
 #include "core/progress.h"
 #include "core/text.h"
+#include "engines/engine_select.h"
 #include "cli/input.h"
 #include "cli/enhance.h"
 #include "cli/keep_channel.h"
@@ -48,7 +49,7 @@ double Since(std::chrono::steady_clock::time_point t0) {
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json SummaryJson(const ChannelArgs& args, const JobInput& input, const ViewSet& views,
-                 const ChannelResult& r, const RasterOptions& raster) {
+                 const ChannelResult& r, const RasterOptions& raster, const EngineChoice& engine) {
   const PolygonalMeasures& m = r.polygonal;
   const Frame& f = input.mesh().frame;
   json j;
@@ -67,7 +68,9 @@ json SummaryJson(const ChannelArgs& args, const JobInput& input, const ViewSet& 
   j["view_set"] = {{"spec", views.spec},
                    {"distance_factor", args.distance_factor},
                    {"bounding_sphere", {{"center", {c.x, c.y, c.z}}, {"radius", views.sphere.radius}}}};
-  j["engine"] = "raster";
+  j["engine"] = EngineKindName(engine.kind);
+  j["engine_requested"] = args.engine;
+  j["engine_reason"] = engine.reason;
   j["area_mode"] = raster.area.Name();
   j["cull"] = CullModeName(raster.cull);
   j["near_m"] = raster.near_m;
@@ -214,6 +217,7 @@ int RunChannelJob(const ChannelArgs& given) {
   raster.near_m = args.near_m;
   raster.area = ParseAreaSpec(args.area);
   raster.Check();
+  const EngineKind engine_kind = ParseEngineKind(args.engine);
   const ViewSourceOptions view_options = MakeViewSourceOptions(args);
   ChannelOptions channel_options =
       MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
@@ -257,7 +261,12 @@ int RunChannelJob(const ChannelArgs& given) {
   std::optional<OutputDir> staged;
   if (!distributed) staged.emplace(args.out);
 
-  const RasterEngine engine(mesh, raster);
+  const EngineChoice engine_choice = ChooseEngine(engine_kind, mesh, raster.area, views.cameras);
+  const std::unique_ptr<VisibilityEngine> engine_ptr = MakeEngine(engine_choice.kind, mesh, raster);
+  const VisibilityEngine& engine = *engine_ptr;
+  if (!args.quiet) {
+    std::fprintf(stderr, "terrainfo: engine %s (%s)\n", engine.Name(), engine_choice.reason.c_str());
+  }
   KeptChannel kept;  // --keep-channel: rows also streamed into channel.tfc (keep_channel.h)
   json mpi_json;     // summary.json "mpi" (distributed runs)
   const ChannelResult result = [&] {
@@ -309,7 +318,7 @@ int RunChannelJob(const ChannelArgs& given) {
     WriteDemRasters(out, *input.dem, m);
     outputs.insert(outputs.end(), {"i1.tif", "i2.tif", "i3.tif", "i2_grey.png"});
   }
-  json summary = SummaryJson(args, input, views, result, raster);
+  json summary = SummaryJson(args, input, views, result, raster, engine_choice);
   if (!args.polygonal_from.empty()) {
     // polygonal.* then hold the kept information; p and seen, and every viewpoint measure's
     // channel, are this run's.
@@ -354,6 +363,11 @@ void AddChannelOptions(CLI::App& cmd, ChannelArgs& a) {
                  "How a triangle's area in a view is measured: pixels (count of pixel centres), "
                  "supersample:K (pixel centres at K x resolution, in tiles), analytic (exact "
                  "projected area x visible fraction)")
+      ->capture_default_str();
+  cmd.add_option("--engine", a.engine,
+                 "Visibility engine: raster (Terrainfo's CPU rasterizer), embree (Embree ray "
+                 "casting), osmesa (OpenGL item buffer on Mesa's llvmpipe, the reference method), "
+                 "or auto (by mesh size and area mode; docs/engines.md)")
       ->capture_default_str();
   cmd.add_option("--cull", a.cull, "Face handling: back (back faces neither count nor occlude) or none")
       ->capture_default_str();

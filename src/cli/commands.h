@@ -22,6 +22,7 @@ struct ChannelArgs {
   std::string image_size;  // --image-size WxH for Bundler poses without readable images
   std::string cull = "back";
   std::string area = "analytic";  // area mode: pixels, analytic, supersample:K (docs/convergence.md)
+  std::string engine = "auto";    // auto, raster, embree, osmesa (docs/engines.md)
   double alpha = 0.6;
   double distance_factor = 3.0;
   double near_m = 1e-3;

@@ -1,0 +1,175 @@
+#include "engines/embree_engine.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace terrainfo {
+
+struct EmbreeEngine::State {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::atomic<long long> bytes{0};
+  std::string error;  // first error Embree reported
+  ~State() {
+    if (scene != nullptr) rtcReleaseScene(scene);
+    if (device != nullptr) rtcReleaseDevice(device);
+  }
+};
+
+namespace {
+
+void OnError(void* user, RTCError code, const char* message) {
+  auto* s = static_cast<EmbreeEngine::State*>(user);
+  if (s->error.empty()) {
+    s->error = "Embree error " + std::to_string(static_cast<int>(code)) + ": " +
+               (message != nullptr ? message : "");
+  }
+}
+
+bool OnMemory(void* user, ssize_t bytes, bool /*post*/) {
+  static_cast<EmbreeEngine::State*>(user)->bytes += bytes;
+  return true;
+}
+
+// Back-face culling (CullMode::kBack): a candidate hit on a triangle whose counter-clockwise
+// (front) side faces away from the ray — dot((v1 − v0) × (v2 − v0), direction) > 0 — is rejected
+// and the traversal goes on behind it, so culled triangles neither count nor occlude.
+void CullBackFaces(const RTCFilterFunctionNArguments* args) {
+  const Mesh& mesh = *static_cast<const Mesh*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    const auto& t = mesh.triangles[prim];
+    const Vec3f& a = mesh.vertices[t[0]];
+    const Vec3f& b = mesh.vertices[t[1]];
+    const Vec3f& c = mesh.vertices[t[2]];
+    const double ux = double(b.x) - a.x, uy = double(b.y) - a.y, uz = double(b.z) - a.z;
+    const double vx = double(c.x) - a.x, vy = double(c.y) - a.y, vz = double(c.z) - a.z;
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const double dot = nx * RTCRayN_dir_x(args->ray, args->N, i) +
+                       ny * RTCRayN_dir_y(args->ray, args->N, i) +
+                       nz * RTCRayN_dir_z(args->ray, args->N, i);
+    if (!(dot < 0)) args->valid[i] = 0;
+  }
+}
+
+constexpr int kTile = 4;  // 4×4 pixels per 16-ray packet
+
+class EmbreeSource : public ItemSource {
+ public:
+  explicit EmbreeSource(RTCScene scene, double near_m) : scene_(scene), near_(near_m) {}
+
+  void RenderItems(const Camera& cam, ItemBuffer& buf) override {
+    buf.width = cam.width;
+    buf.height = cam.height;
+    buf.items.assign(static_cast<size_t>(cam.width) * cam.height, ItemBuffer::kEmpty);
+    const auto& r = cam.cam_from_world;  // rows: camera axes in the world frame
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) int valid[16];
+    alignas(64) RTCRayHit16 rh;
+    for (int j0 = 0; j0 < cam.height; j0 += kTile) {
+      for (int i0 = 0; i0 < cam.width; i0 += kTile) {
+        for (int k = 0; k < 16; ++k) {
+          const int i = i0 + (k & 3), j = j0 + (k >> 2);
+          valid[k] = (i < cam.width && j < cam.height) ? -1 : 0;
+          // Camera-frame direction with z = 1, so the ray parameter is the camera-frame depth
+          // and tnear = near_m is the rasterizer's near plane.
+          const double x = (i + 0.5 - cam.cx) / cam.fx, y = (j + 0.5 - cam.cy) / cam.fy;
+          rh.ray.org_x[k] = static_cast<float>(cam.center.x);
+          rh.ray.org_y[k] = static_cast<float>(cam.center.y);
+          rh.ray.org_z[k] = static_cast<float>(cam.center.z);
+          rh.ray.dir_x[k] = static_cast<float>(r[0] * x + r[3] * y + r[6]);
+          rh.ray.dir_y[k] = static_cast<float>(r[1] * x + r[4] * y + r[7]);
+          rh.ray.dir_z[k] = static_cast<float>(r[2] * x + r[5] * y + r[8]);
+          rh.ray.tnear[k] = static_cast<float>(near_);
+          rh.ray.tfar[k] = INFINITY;
+          rh.ray.time[k] = 0;
+          rh.ray.mask[k] = 0xFFFFFFFFu;
+          rh.ray.id[k] = static_cast<unsigned>(k);
+          rh.ray.flags[k] = 0;
+          rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, scene_, &context, &rh);
+        for (int k = 0; k < 16; ++k) {
+          if (valid[k] == 0 || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+          const int i = i0 + (k & 3), j = j0 + (k >> 2);
+          buf.items[static_cast<size_t>(j) * cam.width + i] = rh.hit.primID[k];
+        }
+      }
+    }
+  }
+
+ private:
+  RTCScene scene_;
+  double near_;
+};
+
+}  // namespace
+
+EmbreeEngine::EmbreeEngine(const Mesh& mesh, const RasterOptions& options)
+    : mesh_(mesh), options_(options), state_(std::make_unique<State>()) {
+  options_.Check();
+  const auto t0 = std::chrono::steady_clock::now();
+  State& s = *state_;
+  s.device = rtcNewDevice("verbose=0");
+  if (s.device == nullptr) {
+    throw Error("embree engine: could not create an Embree device (error " +
+                std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
+  }
+  rtcSetDeviceErrorFunction(s.device, OnError, &s);
+  rtcSetDeviceMemoryMonitorFunction(s.device, OnMemory, &s);
+  s.scene = rtcNewScene(s.device);
+  // Compact BVH (20M triangles must fit a few GB) and robust, watertight traversal.
+  rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(s.scene, RTC_BUILD_QUALITY_MEDIUM);
+  RTCGeometry geom = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // Embree reads vertices with 16-byte loads: its own buffers are padded for that.
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                        mesh.vertices.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                             mesh.triangles.size()));
+  if (v == nullptr || idx == nullptr) {
+    rtcReleaseGeometry(geom);
+    throw Error("embree engine: " + (s.error.empty() ? std::string("buffer allocation failed") : s.error));
+  }
+  for (size_t k = 0; k < mesh.vertices.size(); ++k) {
+    v[3 * k] = mesh.vertices[k].x, v[3 * k + 1] = mesh.vertices[k].y, v[3 * k + 2] = mesh.vertices[k].z;
+  }
+  for (size_t k = 0; k < mesh.triangles.size(); ++k) {
+    for (int q = 0; q < 3; ++q) idx[3 * k + q] = mesh.triangles[k][q];
+  }
+  if (options_.cull == CullMode::kBack) {
+    rtcSetGeometryUserData(geom, const_cast<Mesh*>(&mesh_));
+    rtcSetGeometryIntersectFilterFunction(geom, CullBackFaces);
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(s.scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(s.scene);
+  if (!s.error.empty()) throw Error("embree engine: " + s.error);
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+EmbreeEngine::~EmbreeEngine() = default;
+
+size_t EmbreeEngine::BvhBytes() const {
+  return static_cast<size_t>(std::max<long long>(0, state_->bytes.load()));
+}
+
+std::unique_ptr<EngineWorker> EmbreeEngine::NewWorker() const {
+  return NewItemWorker(mesh_, options_, std::make_unique<EmbreeSource>(state_->scene, options_.near_m));
+}
+
+}  // namespace terrainfo

@@ -1,0 +1,44 @@
+#pragma once
+// The Embree engine (docs/engines.md): item buffers by ray casting, one primary ray per pixel
+// centre, traced in 4×4-pixel packets through an Embree 3 BVH built once per mesh and shared by
+// all workers. Costs O(pixels · log |Z|) per view instead of the rasterizer's O(|Z| + pixels),
+// so it wins on large meshes in the pixel-count modes.
+//
+// Contract: the rasterizer's (channel/rasterizer.h) up to floating point — the ray through pixel
+// centre (i + 0.5, j + 0.5) of Camera's pinhole model; hits nearer than RasterOptions::near_m
+// along the optical axis are ignored; CullMode::kBack ignores triangles whose counter-clockwise
+// side faces away from the ray (they neither count nor occlude). Equal-depth ties and pixel
+// centres exactly on a shared edge follow Embree's (watertight, robust-mode) intersection test
+// instead of the rasterizer's tie rules. Every area mode works (channel/rasterizer.h
+// NewItemWorker); analytic adds the rasterizer's coverage pass.
+#include <cstddef>
+#include <memory>
+
+#include "channel/engine.h"
+#include "channel/rasterizer.h"
+#include "core/mesh.h"
+
+namespace terrainfo {
+
+class EmbreeEngine : public VisibilityEngine {
+ public:
+  // Builds the BVH (Embree's own threads). Throws Error when Embree fails (message included).
+  EmbreeEngine(const Mesh& mesh, const RasterOptions& options);
+  ~EmbreeEngine() override;
+  EmbreeEngine(const EmbreeEngine&) = delete;
+  EmbreeEngine& operator=(const EmbreeEngine&) = delete;
+  std::unique_ptr<EngineWorker> NewWorker() const override;
+  const char* Name() const override { return "embree"; }
+  double BuildSeconds() const { return build_seconds_; }
+  size_t BvhBytes() const;  // bytes Embree holds now (its memory monitor)
+
+  struct State;  // Embree handles (embree_engine.cpp)
+
+ private:
+  const Mesh& mesh_;
+  RasterOptions options_;
+  std::unique_ptr<State> state_;
+  double build_seconds_ = 0;
+};
+
+}  // namespace terrainfo

@@ -1,0 +1,206 @@
+// The three visibility engines against each other (issue 7, docs/engines.md): per-view visible
+// pixel totals, the channel's measures in every area mode, hand-made scenes, and integer ids
+// beyond float precision on OSMesa.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "channel/channel.h"
+#include "channel/rasterizer.h"
+#include "core/error.h"
+#include "core/stats.h"
+#include "engines/embree_engine.h"
+#include "engines/engine_select.h"
+#include "engines/osmesa_engine.h"
+#include "test_util.h"
+#include "viewsets/viewsets.h"
+
+namespace terrainfo {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+bool HaveOsmesa() { return !OsmesaEngineUnavailable().has_value(); }
+
+#define SKIP_WITHOUT_OSMESA(kind)                                                        \
+  if ((kind) == EngineKind::kOsmesa && !HaveOsmesa()) {                                  \
+    GTEST_SKIP() << "no OSMesa core 4.5 context here: " << *OsmesaEngineUnavailable(); \
+  }
+
+ViewHits RenderWith(EngineKind kind, const Mesh& mesh, const Camera& cam, const RasterOptions& o) {
+  const auto engine = MakeEngine(kind, mesh, o);
+  ViewHits hits;
+  engine->NewWorker()->Render(cam, hits);
+  return hits;
+}
+
+double AreaOf(const ViewHits& hits, uint32_t id) {
+  for (size_t k = 0; k < hits.size(); ++k) {
+    if (hits.ids[k] == id) return hits.areas[k];
+  }
+  return 0.0;
+}
+
+ChannelResult RunChannelWith(EngineKind kind, const Mesh& mesh, const std::vector<Camera>& cams,
+                  const std::string& area) {
+  RasterOptions o;
+  o.area = ParseAreaSpec(area);
+  const auto engine = MakeEngine(kind, mesh, o);
+  ChannelOptions c;
+  c.threads = 2;
+  c.quiet = true;
+  return ComputeChannel(cams, mesh.NumTriangles(), *engine, c);
+}
+
+TEST(Engines, ParsesNamesAndChooses) {
+  for (EngineKind k : {EngineKind::kAuto, EngineKind::kRaster, EngineKind::kEmbree, EngineKind::kOsmesa}) {
+    EXPECT_EQ(ParseEngineKind(EngineKindName(k)), k);
+  }
+  EXPECT_THROW(ParseEngineKind("gpu"), InputError);
+  EXPECT_THROW(ParseEngineKind(""), InputError);
+  const Mesh small = test::SyntheticTerrain(20, 20);
+  EXPECT_EQ(ChooseEngine(EngineKind::kOsmesa, small, ParseAreaSpec("pixels"), {}).kind, EngineKind::kOsmesa);
+  EXPECT_EQ(ChooseEngine(EngineKind::kAuto, small, ParseAreaSpec("pixels"), {}).kind, EngineKind::kRaster);
+  EXPECT_EQ(ChooseEngine(EngineKind::kAuto, small, ParseAreaSpec("analytic"), {}).kind, EngineKind::kRaster);
+}
+
+class EachEngine : public ::testing::TestWithParam<EngineKind> {};
+
+// A camera 10 m above the origin looking straight down; the image spans [−1, 1]² m at z = 0.
+Camera Top(int px) {
+  return LookAtCamera("top", {0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 2 * std::atan(0.1) / kDeg, px, px);
+}
+
+TEST_P(EachEngine, SquareOfTwoTrianglesCountsItsPixelsAndCullsItsBack) {
+  SKIP_WITHOUT_OSMESA(GetParam());
+  // The square [−0.5, 0.5]² at z = 0, counter-clockwise from above: a quarter of the image,
+  // 64² of 128² pixels, split along its diagonal.
+  Mesh m;
+  m.vertices = {{-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0.5f, 0.5f, 0}, {-0.5f, 0.5f, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  RasterOptions o;
+  o.area = ParseAreaSpec("pixels");
+  const ViewHits from_top = RenderWith(GetParam(), m, Top(128), o);
+  EXPECT_EQ(from_top.total, 64.0 * 64.0);
+  // The diagonal passes through pixel centres' corners only: each half is 64·63/2 + 64/2 ± 32.
+  EXPECT_NEAR(AreaOf(from_top, 0), 2048, 33);
+  EXPECT_NEAR(AreaOf(from_top, 1), 2048, 33);
+  const Camera below = LookAtCamera("below", {0, 0, -10}, {0, 0, 0}, {0, 1, 0}, 2 * std::atan(0.1) / kDeg, 128, 128);
+  EXPECT_EQ(RenderWith(GetParam(), m, below, o).total, 0.0) << "back faces are culled";
+  o.cull = CullMode::kNone;
+  EXPECT_EQ(RenderWith(GetParam(), m, below, o).total, 64.0 * 64.0) << "--cull none";
+}
+
+TEST_P(EachEngine, NearerTriangleHidesHalfOfTheOtherAndNearPlaneClips) {
+  SKIP_WITHOUT_OSMESA(GetParam());
+  // Triangle 0 at z = 0; triangle 1, 1 m higher, covers the left half of the image.
+  Mesh m;
+  m.vertices = {{-0.9f, -0.9f, 0}, {0.9f, -0.9f, 0}, {0.0f, 0.9f, 0},
+                {-3.0f, -3.0f, 1}, {0.0f, -3.0f, 1}, {0.0f, 3.0f, 1}, {-3.0f, 3.0f, 1}};
+  m.triangles = {{0, 1, 2}, {3, 4, 5}, {3, 5, 6}};
+  RasterOptions o;
+  o.area = ParseAreaSpec("pixels");
+  const ViewHits raster = RenderWith(EngineKind::kRaster, m, Top(200), o);
+  const ViewHits hits = RenderWith(GetParam(), m, Top(200), o);
+  ASSERT_GT(AreaOf(raster, 0), 1000);
+  EXPECT_NEAR(AreaOf(hits, 0), AreaOf(raster, 0), 0.002 * AreaOf(raster, 0) + 2);
+  EXPECT_EQ(AreaOf(hits, 1) + AreaOf(hits, 2), 100.0 * 200.0) << "the upper square: the left half";
+  // A near plane 9.5 m from the camera (z_world 0.5) removes the upper square: all of triangle 0
+  // shows.
+  o.near_m = 9.5;
+  const ViewHits clipped = RenderWith(GetParam(), m, Top(200), o);
+  EXPECT_EQ(AreaOf(clipped, 1) + AreaOf(clipped, 2), 0.0);
+  Mesh lower = m;
+  lower.triangles = {m.triangles[0]};
+  const ViewHits alone = RenderWith(EngineKind::kRaster, lower, Top(200), o);
+  EXPECT_NEAR(AreaOf(clipped, 0), AreaOf(alone, 0), 0.002 * AreaOf(alone, 0) + 2);
+  EXPECT_GT(AreaOf(clipped, 0), AreaOf(hits, 0) * 1.5);
+}
+
+TEST_P(EachEngine, AgreesWithTheRasterizerOnATerrainInEveryAreaMode) {
+  SKIP_WITHOUT_OSMESA(GetParam());
+  const Mesh mesh = test::SyntheticTerrain(120, 120, 1.0, 6.0);  // 28,322 triangles
+  ViewSetOptions vo;
+  vo.resolution_px = 480;
+  const ViewSet views = MakeViewSet("sphere:42", mesh, vo);
+  for (const char* area : {"pixels", "supersample:2", "analytic"}) {
+    const ChannelResult a = RunChannelWith(EngineKind::kRaster, mesh, views.cameras, area);
+    const ChannelResult b = RunChannelWith(GetParam(), mesh, views.cameras, area);
+    const PolygonalMeasures &pa = a.polygonal, &pb = b.polygonal;
+    ASSERT_EQ(pa.used_views, pb.used_views) << area;
+    // Per-view visible totals a_t(v) = p(v)·A: within 0.1 % for views seeing >= 1000 pixels.
+    size_t compared = 0;
+    for (size_t v = 0; v < views.cameras.size(); ++v) {
+      const double ta = std::isnan(a.viewpoints.p[v]) ? 0 : a.viewpoints.p[v] * pa.total_area;
+      const double tb = std::isnan(b.viewpoints.p[v]) ? 0 : b.viewpoints.p[v] * pb.total_area;
+      if (std::max(ta, tb) < 1000) continue;
+      ++compared;
+      EXPECT_NEAR(tb, ta, 1e-3 * ta) << area << " view " << v;
+    }
+    EXPECT_GT(compared, views.cameras.size() / 3) << area;
+    std::vector<double> x[3], y[3];
+    for (size_t z = 0; z < pa.p.size(); ++z) {
+      if (!pa.seen[z] || !pb.seen[z]) continue;
+      x[0].push_back(pa.i1[z]), x[1].push_back(pa.i2[z]), x[2].push_back(pa.i3[z]);
+      y[0].push_back(pb.i1[z]), y[1].push_back(pb.i2[z]), y[2].push_back(pb.i3[z]);
+    }
+    EXPECT_GT(x[0].size(), mesh.NumTriangles() * 8 / 10) << area;
+    // Pixel counts at ~3 pixels per triangle flip whole pixels between neighbours wherever a
+    // centre lies within the rasterizer's 1/256-pixel vertex snapping of an edge (llvmpipe snaps
+    // the same way, Embree not at all): about 0.4 % of the pixels, enough to move the ranks of
+    // such noisy measures to 0.998 (docs/engines.md). Analytic and supersampled areas agree.
+    const double least = std::string(area) == "pixels" && GetParam() == EngineKind::kEmbree ? 0.997 : 0.999;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GE(SpearmanRank(x[k], y[k]), least) << area << " I" << k + 1 << ", " << a.pixels_per_visible_triangle << " px per visible triangle";
+    }
+    // The identities hold on every engine: Σ p(z) I_k(z) = I(V;Z).
+    double s = 0;
+    for (size_t z = 0; z < pb.p.size(); ++z) {
+      if (pb.seen[z]) s += pb.p[z] * pb.i2[z];
+    }
+    EXPECT_NEAR(s, pb.mutual_information_bits, 1e-9 * pb.mutual_information_bits) << area;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, EachEngine,
+                         ::testing::Values(EngineKind::kRaster, EngineKind::kEmbree, EngineKind::kOsmesa),
+                         [](const auto& p) { return std::string(EngineKindName(p.param)); });
+
+TEST(OsmesaEngine, EqualDepthGoesToTheLowerIdAsInTheRasterizer) {
+  if (!HaveOsmesa()) GTEST_SKIP() << *OsmesaEngineUnavailable();
+  Mesh m;  // the same square twice, ids 0-1 and 2-3
+  m.vertices = {{-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0.5f, 0.5f, 0}, {-0.5f, 0.5f, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 1, 2}, {0, 2, 3}};
+  RasterOptions o;
+  o.area = ParseAreaSpec("pixels");
+  for (EngineKind k : {EngineKind::kRaster, EngineKind::kOsmesa}) {
+    const ViewHits h = RenderWith(k, m, Top(64), o);
+    EXPECT_EQ(AreaOf(h, 2) + AreaOf(h, 3), 0.0) << EngineKindName(k);
+    EXPECT_EQ(AreaOf(h, 0) + AreaOf(h, 1), 32.0 * 32.0) << EngineKindName(k);
+  }
+}
+
+TEST(OsmesaEngine, TriangleIdsBeyondFloatPrecisionAreExact) {
+  if (!HaveOsmesa()) GTEST_SKIP() << *OsmesaEngineUnavailable();
+  // 2^24 + 3 triangles, all degenerate but the last two: ids 16,777,217 and 16,777,218 are not
+  // floats (an item buffer of floats would give 16,777,216 for both).
+  const uint32_t n = (1u << 24) + 3;
+  Mesh m;
+  m.vertices = {{0, 0, 0}, {-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0.5f, 0.5f, 0}, {-0.5f, 0.5f, 0}};
+  m.triangles.assign(n, {0, 0, 0});
+  m.triangles[n - 2] = {1, 2, 3};
+  m.triangles[n - 1] = {1, 3, 4};
+  RasterOptions o;
+  o.area = ParseAreaSpec("pixels");
+  const ViewHits h = RenderWith(EngineKind::kOsmesa, m, Top(64), o);
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(AreaOf(h, n - 2) + AreaOf(h, n - 1), 32.0 * 32.0);
+  EXPECT_GT(AreaOf(h, n - 2), 400.0);
+  EXPECT_GT(AreaOf(h, n - 1), 400.0);
+}
+
+}  // namespace
+}  // namespace terrainfo
