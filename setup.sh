@@ -20,7 +20,8 @@ PACKAGES=(
   libvtk9-dev                     # mesh I/O (PLY, OBJ, VTP) for VTK/ParaView users
   libopenimageio-dev openimageio-tools  # images (tools: its CMake config references them)
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev  # bounding sphere, mesh repair
-  libosmesa6-dev                  # offscreen rendering of images
+  libosmesa6-dev                  # offscreen rendering of images, the OSMesa engine
+  libembree-dev                   # the Embree ray-casting engine (docs/engines.md)
   libcli11-dev nlohmann-json3-dev # arguments, JSON
   libexpat1-dev                   # Metashape camera XML
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks

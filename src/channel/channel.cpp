@@ -92,6 +92,9 @@ void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
   }
 }
 
+// After this many views the store's size so far forecasts the whole view set's.
+constexpr size_t kStoreForecastViews = 16;
+
 }  // namespace
 
 void ChannelOptions::Check() const {
@@ -133,7 +136,11 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
         cameras, engine, result.threads,
         [&](size_t v, const ViewHits& hits) {
           accumulator.AddView(hits);
-          store.Append(hits);
+          if (store.Append(hits) && v + 1 >= kStoreForecastViews &&
+              static_cast<double>(store.bytes()) / static_cast<double>(v + 1) *
+                      static_cast<double>(cameras.size()) > 1.25 * static_cast<double>(store.budget())) {
+            store.Abandon();  // on course to overflow: re-render in pass 2, and free it now
+          }
           if (options.on_row) options.on_row(v, hits);
           progress.Add();
         },

@@ -318,11 +318,12 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   hits.Clear();
   const auto& tris = mesh_.triangles;
   const size_t n = tris.size();
-  // Written unconditionally and kept by advancing `m` (no unpredictable branch per triangle).
-  hits.ids.resize(n);
-  hits.areas.resize(n);
-  uint32_t* out_ids = hits.ids.data();
-  double* out_areas = hits.areas.data();
+  // Written unconditionally and kept by advancing `m` (no unpredictable branch per triangle), into
+  // the worker's |Z|-sized scratch: a row in flight then holds only its m entries, not |Z|.
+  buf.scratch_ids.resize(n);
+  buf.scratch_areas.resize(n);
+  uint32_t* out_ids = buf.scratch_ids.data();
+  double* out_areas = buf.scratch_areas.data();
   size_t m = 0;
   const int64_t w_fixed = int64_t{buf.width} * kSub, h_fixed = int64_t{buf.height} * kSub;
   const double width = buf.width, height = buf.height;
@@ -415,8 +416,8 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     out_areas[m] = value;
     m += value > 0;
   }
-  hits.ids.resize(m);
-  hits.areas.resize(m);
+  hits.ids.assign(out_ids, out_ids + m);
+  hits.areas.assign(out_areas, out_areas + m);
   hits.area_codes = true;  // every area went through QuantizeArea
   // a_t(v) in four interleaved partial sums (a fixed order, so still deterministic).
   double partial[4] = {0, 0, 0, 0};

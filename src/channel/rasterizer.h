@@ -72,6 +72,9 @@ struct ItemBuffer {
   // own_items (the rasterizer's own winners), inv_depth and surface.
   bool cover_only = false;
   std::vector<uint32_t> own_items;
+  // MeasureAnalytic's per-triangle output before compaction into the row.
+  std::vector<uint32_t> scratch_ids;
+  std::vector<double> scratch_areas;
 };
 
 class Rasterizer {

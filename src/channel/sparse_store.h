@@ -30,6 +30,10 @@ class SparseChannelStore {
   // Decodes row `view` into `out`. Thread-safe; requires !overflowed().
   void Decode(size_t view, ViewHits& out) const;
 
+  // Frees everything and marks the store overflowed now, e.g. when the rows so far show that
+  // the whole view set will not fit: memory is not held up to the budget only to be dropped.
+  void Abandon() { Overflow(); }
+  size_t budget() const { return budget_; }
   bool overflowed() const { return overflowed_; }
   size_t views() const { return rows_.size(); }
   size_t bytes() const { return bytes_; }        // encoded bytes in use

@@ -8,7 +8,7 @@
 // centre (i + 0.5, j + 0.5) of Camera's pinhole model; hits nearer than RasterOptions::near_m
 // along the optical axis are ignored; CullMode::kBack ignores triangles whose counter-clockwise
 // side faces away from the ray (they neither count nor occlude). Equal-depth ties and pixel
-// centres exactly on a shared edge follow Embree's (watertight, robust-mode) intersection test
+// centres exactly on a shared edge follow Embree's intersection test
 // instead of the rasterizer's tie rules. Every area mode works (channel/rasterizer.h
 // NewItemWorker); analytic adds the rasterizer's coverage pass.
 #include <cstddef>

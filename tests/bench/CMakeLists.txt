@@ -23,3 +23,8 @@ target_link_libraries(enhance_bench PRIVATE terrainfo_texture terrainfo_testutil
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE terrainfo_render terrainfo_testutil benchmark::benchmark
   terrainfo_warnings)
+
+# Google Benchmark of the three visibility engines, 100K to 20M triangles (docs/engines.md).
+add_executable(engines_bench engines_bench.cpp)
+target_link_libraries(engines_bench PRIVATE terrainfo_engines terrainfo_channel terrainfo_viewsets
+  terrainfo_testutil benchmark::benchmark terrainfo_warnings)

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "channel/channel.h"
+#include "channel/measures.h"
 #include "channel/rasterizer.h"
 #include "core/error.h"
 #include "core/stats.h"
@@ -200,6 +201,35 @@ TEST(OsmesaEngine, TriangleIdsBeyondFloatPrecisionAreExact) {
   EXPECT_EQ(AreaOf(h, n - 2) + AreaOf(h, n - 1), 32.0 * 32.0);
   EXPECT_GT(AreaOf(h, n - 2), 400.0);
   EXPECT_GT(AreaOf(h, n - 1), 400.0);
+}
+
+TEST(Totals, NothingOverflowsAt4096SquaredTimes10000Views) {
+  // One triangle filling a 4096² item buffer: 2^24 pixels, counted exactly.
+  ItemBuffer buf;
+  buf.width = buf.height = 4096;
+  buf.items.assign(size_t{4096} * 4096, 1);
+  std::vector<uint32_t> counts(2, 0);
+  ViewHits row;
+  CountItems(buf, counts, row);
+  ASSERT_EQ(row.size(), 1u);
+  EXPECT_EQ(row.areas[0], 16777216.0);
+  EXPECT_EQ(row.total, 16777216.0);
+  // 10,000 such views into the double accumulators: A = 1.6777216e11 exactly (far beyond 2^32),
+  // and every identity still holds.
+  PolygonalAccumulator acc(2, 0.6);
+  ViewHits split;  // two triangles sharing the frame 3:1, so the measures are not trivial
+  split.ids = {0, 1};
+  split.areas = {12582912.0, 4194304.0};
+  split.total = 16777216.0;
+  split.unit = 1.0;
+  for (int v = 0; v < 10000; ++v) acc.AddView(v % 2 == 0 ? row : split);
+  const PolygonalMeasures m = acc.Finish();
+  EXPECT_EQ(m.total_area, 16777216.0 * 10000);
+  EXPECT_EQ(m.used_views, 10000u);
+  EXPECT_EQ(m.nonzeros, 15000u);
+  EXPECT_NEAR(m.p[0] + m.p[1], 1.0, 1e-15);
+  EXPECT_NEAR(m.p[0], 0.375, 1e-15);  // (0 + 0.75) / 2 of the frames: triangle 0 of split only
+  EXPECT_NEAR(m.p[0] * m.i1[0] + m.p[1] * m.i1[1], m.mutual_information_bits, 1e-12);
 }
 
 }  // namespace
