@@ -1,5 +1,8 @@
 #include "engines/engine_select.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.h"
 #include "engines/embree_engine.h"
 #include "engines/osmesa_engine.h"
@@ -24,16 +27,49 @@ const char* EngineKindName(EngineKind kind) {
   return "?";
 }
 
+double MeanFraming(const Mesh& mesh, const std::vector<Camera>& cameras) {
+  if (cameras.empty() || mesh.triangles.empty()) return 1.0;
+  const size_t nt = mesh.NumTriangles();
+  const size_t tri_step = std::max<size_t>(1, nt / 4096);
+  const size_t view_step = std::max<size_t>(1, cameras.size() / 64);
+  double sum = 0;
+  size_t views = 0;
+  for (size_t v = 0; v < cameras.size(); v += view_step, ++views) {
+    const Camera& cam = cameras[v];
+    size_t inside = 0, tested = 0;
+    for (size_t z = 0; z < nt; z += tri_step, ++tested) {
+      const auto& t = mesh.triangles[z];
+      const Vec3d c = (mesh.vertices[t[0]].ToDouble() + mesh.vertices[t[1]].ToDouble() +
+                       mesh.vertices[t[2]].ToDouble()) * (1.0 / 3.0);
+      const auto uv = cam.Project(c);
+      inside += uv && (*uv)[0] >= 0 && (*uv)[0] < cam.width && (*uv)[1] >= 0 && (*uv)[1] < cam.height;
+    }
+    sum += static_cast<double>(inside) / static_cast<double>(tested);
+  }
+  return sum / static_cast<double>(views);
+}
+
 EngineChoice ChooseEngine(EngineKind requested, const Mesh& mesh, const AreaSpec& area,
                           const std::vector<Camera>& cameras) {
-  (void)cameras;
   if (requested != EngineKind::kAuto) return {requested, "asked for"};
   if (area.mode == AreaMode::kAnalytic) {
-    return {EngineKind::kRaster, "analytic areas need the rasterizer's coverage pass whatever the engine"};
+    return {EngineKind::kRaster, "analytic areas need the rasterizer's pass whatever the engine"};
   }
+  // The rasterizer's cost per view grows with |Z| wherever the views look; Embree's with the
+  // pixels and only logarithmically with |Z| (docs/engines.md, measured crossovers).
   const size_t n = mesh.NumTriangles();
-  if (n >= 2000000) return {EngineKind::kEmbree, "pixel counts on >= 2M triangles"};
-  return {EngineKind::kRaster, "pixel counts on < 2M triangles"};
+  if (n >= kEmbreeFromTriangles) {
+    return {EngineKind::kEmbree, "pixel counts on >= " + std::to_string(kEmbreeFromTriangles / 1000000) + "M triangles"};
+  }
+  if (n >= kEmbreeFramedFromTriangles) {
+    const double framing = MeanFraming(mesh, cameras);
+    if (framing <= kFramedShare) {
+      return {EngineKind::kEmbree, "pixel counts on >= " + std::to_string(kEmbreeFramedFromTriangles / 1000000) +
+                                       "M triangles, views framing " + std::to_string(std::lround(100 * framing)) +
+                                       " % of the mesh each"};
+    }
+  }
+  return {EngineKind::kRaster, "pixel counts on < " + std::to_string(kEmbreeFromTriangles / 1000000) + "M triangles"};
 }
 
 std::unique_ptr<VisibilityEngine> MakeEngine(EngineKind kind, const Mesh& mesh, const RasterOptions& options) {

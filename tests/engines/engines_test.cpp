@@ -66,6 +66,13 @@ TEST(Engines, ParsesNamesAndChooses) {
   EXPECT_EQ(ChooseEngine(EngineKind::kOsmesa, small, ParseAreaSpec("pixels"), {}).kind, EngineKind::kOsmesa);
   EXPECT_EQ(ChooseEngine(EngineKind::kAuto, small, ParseAreaSpec("pixels"), {}).kind, EngineKind::kRaster);
   EXPECT_EQ(ChooseEngine(EngineKind::kAuto, small, ParseAreaSpec("analytic"), {}).kind, EngineKind::kRaster);
+  // Framing: the top camera of a 2 m wide view over a 20 m terrain sees 1 % of it; a sphere view
+  // frames all of it.
+  const Mesh wide = test::SyntheticTerrain(21, 21, 1.0, 0.1);
+  const std::vector<Camera> close = {LookAtCamera("c", {10, 10, 10}, {10, 10, 0}, {0, 1, 0}, 2 * std::atan(0.1) / kDeg, 64, 64)};
+  EXPECT_NEAR(MeanFraming(wide, close), 0.01, 0.006);
+  const ViewSet far = MakeViewSet("hemisphere:12", wide, {});
+  EXPECT_GT(MeanFraming(wide, far.cameras), 0.9);
 }
 
 class EachEngine : public ::testing::TestWithParam<EngineKind> {};
