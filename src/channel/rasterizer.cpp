@@ -188,31 +188,107 @@ void RasterOptions::Check() const {
 Rasterizer::Rasterizer(const Mesh& mesh, const RasterOptions& options)
     : mesh_(mesh), options_(options) {
   options_.Check();
+  BuildClusters();
 }
 
-void Rasterizer::Project(const Camera& cam) {
-  projected_.resize(mesh_.vertices.size());
+void Rasterizer::BuildClusters() {
+  const auto& tris = mesh_.triangles;
+  const auto& verts = mesh_.vertices;
+  const size_t count = (tris.size() + kClusterSize - 1) / kClusterSize;
+  clusters_.resize(count);
+  for (size_t c = 0; c < count; ++c) {
+    const size_t first = c * kClusterSize, last = std::min(tris.size(), first + kClusterSize);
+    Cluster& cl = clusters_[c];
+    // Bounding sphere: the box centre and the farthest corner from it.
+    Vec3d lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    Vec3d axis{0, 0, 0};
+    for (size_t t = first; t < last; ++t) {
+      Vec3d p[3];
+      for (int k = 0; k < 3; ++k) {
+        p[k] = verts[tris[t][k]].ToDouble();
+        lo = {std::min(lo.x, p[k].x), std::min(lo.y, p[k].y), std::min(lo.z, p[k].z)};
+        hi = {std::max(hi.x, p[k].x), std::max(hi.y, p[k].y), std::max(hi.z, p[k].z)};
+      }
+      const Vec3d n = (p[1] - p[0]).Cross(p[2] - p[0]);
+      const double len = n.Norm();
+      if (len > 0) axis = axis + n * (1.0 / len);
+    }
+    cl.center = (lo + hi) * 0.5;
+    double r2 = 0;
+    for (size_t t = first; t < last; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const Vec3d d = verts[tris[t][k]].ToDouble() - cl.center;
+        r2 = std::max(r2, d.Dot(d));
+      }
+    }
+    cl.radius = std::sqrt(r2) * (1 + 1e-9) + 1e-9;
+    // Normal cone: the mean unit normal and the largest angle of any triangle's normal to it. A
+    // degenerate triangle (no normal) is never drawn and does not widen the cone.
+    cl.cos_cone = -2;  // no cone: never culled as a whole for facing away
+    const double axis_len = axis.Norm();
+    if (axis_len > 0) {
+      cl.axis = axis * (1.0 / axis_len);
+      double cos_min = 1;
+      for (size_t t = first; t < last; ++t) {
+        Vec3d p[3];
+        for (int k = 0; k < 3; ++k) p[k] = verts[tris[t][k]].ToDouble();
+        const Vec3d n = (p[1] - p[0]).Cross(p[2] - p[0]);
+        const double len = n.Norm();
+        if (len > 0) cos_min = std::min(cos_min, n.Dot(cl.axis) / len);
+      }
+      if (cos_min > 0) cl.cos_cone = cos_min;  // cones of 90° or more cannot face away as a whole
+    }
+  }
+}
+
+bool Rasterizer::ClusterHidden(const Cluster& cl, const Camera& cam) const {
+  // Entirely behind the near plane or outside one side of the view pyramid (planes through the
+  // centre of projection and the image edges u = 0, u = W, v = 0, v = H): no triangle of it can
+  // reach a pixel centre.
+  const Vec3d c = cam.ToCamera(cl.center);
+  const double r = cl.radius * (1 + 1e-6) + 1e-6;
+  if (c.z + r < options_.near_m) return true;
+  const double w = cam.width, h = cam.height;
+  if ((cam.fx * c.x + cam.cx * c.z) < -r * std::hypot(cam.fx, cam.cx)) return true;
+  if ((-cam.fx * c.x + (w - cam.cx) * c.z) < -r * std::hypot(cam.fx, w - cam.cx)) return true;
+  if ((cam.fy * c.y + cam.cy * c.z) < -r * std::hypot(cam.fy, cam.cy)) return true;
+  if ((-cam.fy * c.y + (h - cam.cy) * c.z) < -r * std::hypot(cam.fy, h - cam.cy)) return true;
+  if (options_.cull != CullMode::kBack || cl.cos_cone <= -1) return false;
+  // Facing away as a whole: every triangle's normal n lies within the cone (axis a, half-angle
+  // θ), every point p within the sphere, and dot(n, p − C) >= |d|·cos(φ + θ) − r with d the
+  // centre's offset from the camera C and φ its angle to a. Culled only with a margin of 1 % of
+  // |d| (0.6°), so that no triangle the rasterizer would still see front-on after snapping its
+  // vertices is dropped.
+  const Vec3d d = cl.center - cam.center;
+  const double dist = d.Norm();
+  if (!(dist > r)) return false;
+  const double cos_phi = std::clamp(d.Dot(cl.axis) / dist, -1.0, 1.0);
+  const double sin_phi = std::sqrt(std::max(0.0, 1 - cos_phi * cos_phi));
+  const double sin_cone = std::sqrt(std::max(0.0, 1 - cl.cos_cone * cl.cos_cone));
+  const double cos_sum = cos_phi * cl.cos_cone - sin_phi * sin_cone;
+  return cos_phi > 0 && cos_sum * dist - r > 0.01 * dist;
+}
+
+[[gnu::always_inline]] inline void Rasterizer::ProjectVertex(const Camera& cam, uint32_t k) {
   const auto& r = cam.cam_from_world;
   const double near = options_.near_m;
-  for (size_t k = 0; k < mesh_.vertices.size(); ++k) {
-    const Vec3f& v = mesh_.vertices[k];
-    const double dx = v.x - cam.center.x, dy = v.y - cam.center.y, dz = v.z - cam.center.z;
-    const double x = r[0] * dx + r[1] * dy + r[2] * dz;
-    const double y = r[3] * dx + r[4] * dy + r[5] * dz;
-    const double z = r[6] * dx + r[7] * dy + r[8] * dz;
-    Projected& p = projected_[k];
-    if (!(z >= near)) {
-      p = {0, 0, 0.0f, kBehind};
-      continue;
-    }
-    const double iz = 1.0 / z;
-    const double sx = cam.fx * x * iz + cam.cx, sy = cam.fy * y * iz + cam.cy;
-    if (!(std::fabs(sx) < kGuardPx && std::fabs(sy) < kGuardPx)) {
-      p = {0, 0, static_cast<float>(iz), kOutside};
-      continue;
-    }
-    p = {RoundToInt(sx * kSub), RoundToInt(sy * kSub), static_cast<float>(iz), 0};
+  const Vec3f& v = mesh_.vertices[k];
+  const double dx = v.x - cam.center.x, dy = v.y - cam.center.y, dz = v.z - cam.center.z;
+  const double x = r[0] * dx + r[1] * dy + r[2] * dz;
+  const double y = r[3] * dx + r[4] * dy + r[5] * dz;
+  const double z = r[6] * dx + r[7] * dy + r[8] * dz;
+  Projected& p = projected_[k];
+  if (!(z >= near)) {
+    p = {0, 0, 0.0f, kBehind};
+    return;
   }
+  const double iz = 1.0 / z;
+  const double sx = cam.fx * x * iz + cam.cx, sy = cam.fy * y * iz + cam.cy;
+  if (!(std::fabs(sx) < kGuardPx && std::fabs(sy) < kGuardPx)) {
+    p = {0, 0, static_cast<float>(iz), kOutside};
+    return;
+  }
+  p = {RoundToInt(sx * kSub), RoundToInt(sy * kSub), static_cast<float>(iz), 0};
 }
 
 void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
@@ -248,30 +324,65 @@ void Rasterizer::Cover(const Camera& cam, ItemBuffer& buf) {
 }
 
 void Rasterizer::Draw(const Camera& cam, ItemBuffer& buf) {
-  Project(cam);
   const auto& tris = mesh_.triangles;
-  for (uint32_t t = 0; t < tris.size(); ++t) {
-    const Projected& p0 = projected_[tris[t][0]];
-    const Projected& p1 = projected_[tris[t][1]];
-    const Projected& p2 = projected_[tris[t][2]];
-    const uint32_t any = p0.flags | p1.flags | p2.flags;
-    if (any != 0) {
-      if ((p0.flags & p1.flags & p2.flags & kBehind) == 0) DrawClipped(cam, t, buf);
-      continue;
+  visible_clusters_.clear();
+  for (uint32_t c = 0; c < clusters_.size(); ++c) {
+    if (!ClusterHidden(clusters_[c], cam)) visible_clusters_.push_back(c);
+  }
+  const auto cluster_end = [&](uint32_t c) {
+    return static_cast<uint32_t>(std::min<size_t>(tris.size(), size_t{c} * kClusterSize + kClusterSize));
+  };
+  // Vertices, in one pass over the array: all of them when most clusters are visible, else only
+  // those the visible clusters use (marked in stamp_ with this view's epoch_).
+  projected_.resize(mesh_.vertices.size());
+  const uint32_t nv = static_cast<uint32_t>(mesh_.vertices.size());
+  if (visible_clusters_.size() * 2 >= clusters_.size()) {
+    for (uint32_t k = 0; k < nv; ++k) ProjectVertex(cam, k);
+  } else {
+    if (stamp_.size() != mesh_.vertices.size()) stamp_.assign(mesh_.vertices.size(), 0), epoch_ = 0;
+    if (++epoch_ == 0) {  // wrapped after 2^32 views
+      std::fill(stamp_.begin(), stamp_.end(), 0);
+      epoch_ = 1;
     }
-    // Most triangles of a dense mesh contain no pixel centre at all, or lie off screen: reject
-    // them on their bounding box before any further set-up.
-    const int64_t i0 = FirstCentreAtOrAfter(std::min({p0.x, p1.x, p2.x}));
-    const int64_t i1 = LastCentreAtOrBefore(std::max({p0.x, p1.x, p2.x}));
-    if (i0 > i1 || i1 < 0 || i0 >= buf.width) continue;
-    const int64_t j0 = FirstCentreAtOrAfter(std::min({p0.y, p1.y, p2.y}));
-    const int64_t j1 = LastCentreAtOrBefore(std::max({p0.y, p1.y, p2.y}));
-    if (j0 > j1 || j1 < 0 || j0 >= buf.height) continue;
-    int64_t x[3] = {p0.x, p1.x, p2.x}, y[3] = {p0.y, p1.y, p2.y}, area;
-    double iz[3] = {p0.inv_z, p1.inv_z, p2.inv_z};
-    if (!Orient(x, y, iz, options_.cull, area)) continue;
-    Fill(x, y, iz, area, std::max<int64_t>(i0, 0), std::min<int64_t>(i1, buf.width - 1),
-         std::max<int64_t>(j0, 0), std::min<int64_t>(j1, buf.height - 1), t, buf);
+    uint32_t lo = nv, hi = 0;  // the marked vertices' index range
+    for (const uint32_t c : visible_clusters_) {
+      for (uint32_t t = c * kClusterSize; t < cluster_end(c); ++t) {
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t v = tris[t][k];
+          stamp_[v] = epoch_;
+          lo = std::min(lo, v), hi = std::max(hi, v);
+        }
+      }
+    }
+    for (uint32_t k = lo; k <= hi && k < nv; ++k) {
+      if (stamp_[k] == epoch_) ProjectVertex(cam, k);
+    }
+  }
+  for (const uint32_t c : visible_clusters_) {
+    const uint32_t first = c * kClusterSize, last = cluster_end(c);
+    for (uint32_t t = first; t < last; ++t) {
+      const Projected& p0 = projected_[tris[t][0]];
+      const Projected& p1 = projected_[tris[t][1]];
+      const Projected& p2 = projected_[tris[t][2]];
+      const uint32_t any = p0.flags | p1.flags | p2.flags;
+      if (any != 0) {
+        if ((p0.flags & p1.flags & p2.flags & kBehind) == 0) DrawClipped(cam, t, buf);
+        continue;
+      }
+      // Most triangles of a dense mesh contain no pixel centre at all, or lie off screen: reject
+      // them on their bounding box before any further set-up.
+      const int64_t i0 = FirstCentreAtOrAfter(std::min({p0.x, p1.x, p2.x}));
+      const int64_t i1 = LastCentreAtOrBefore(std::max({p0.x, p1.x, p2.x}));
+      if (i0 > i1 || i1 < 0 || i0 >= buf.width) continue;
+      const int64_t j0 = FirstCentreAtOrAfter(std::min({p0.y, p1.y, p2.y}));
+      const int64_t j1 = LastCentreAtOrBefore(std::max({p0.y, p1.y, p2.y}));
+      if (j0 > j1 || j1 < 0 || j0 >= buf.height) continue;
+      int64_t x[3] = {p0.x, p1.x, p2.x}, y[3] = {p0.y, p1.y, p2.y}, area;
+      double iz[3] = {p0.inv_z, p1.inv_z, p2.inv_z};
+      if (!Orient(x, y, iz, options_.cull, area)) continue;
+      Fill(x, y, iz, area, std::max<int64_t>(i0, 0), std::min<int64_t>(i1, buf.width - 1),
+           std::max<int64_t>(j0, 0), std::min<int64_t>(j1, buf.height - 1), t, buf);
+    }
   }
 }
 
@@ -335,7 +446,11 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   // Share of the three samples that pass, by (tested, visible).
   static constexpr double kShare[4][4] = {
       {0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0.5, 1, 0}, {0, 1.0 / 3, 2.0 / 3, 1}};
-  for (uint32_t t = 0; t < n; ++t) {
+  // Triangles of hidden clusters were never drawn (won and coverage are zero) and have no area
+  // in the image: only the visible clusters' triangles are measured.
+  for (const uint32_t c : visible_clusters_) {
+   const uint32_t last = static_cast<uint32_t>(std::min<size_t>(n, size_t{c} * kClusterSize + kClusterSize));
+   for (uint32_t t = c * kClusterSize; t < last; ++t) {
     const uint32_t pixels = won[t], covered = coverage[t];
     won[t] = 0;
     coverage[t] = 0;  // cleared here for the next view instead of in Render
@@ -415,6 +530,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     out_ids[m] = t;
     out_areas[m] = value;
     m += value > 0;
+   }
   }
   hits.ids.assign(out_ids, out_ids + m);
   hits.areas.assign(out_areas, out_areas + m);

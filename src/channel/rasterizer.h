@@ -11,6 +11,10 @@
 //   the result never depends on drawing order or threads.
 // - Near plane: geometry closer than near_m along the optical axis is clipped away (polygon
 //   clipping, not triangle rejection).
+// - Clusters: consecutive triangles in groups of 128, each with a bounding sphere and a normal
+//   cone; a view skips (without projecting their vertices) the groups wholly outside its pyramid
+//   or behind the near plane and, with kBack, those facing away as a whole with a 1 % margin. The
+//   result is the same as drawing every triangle (tested: byte-identical channel outputs).
 // - Culling: kBack skips triangles whose front (counter-clockwise) side faces away from the camera:
 //   they neither count nor occlude. kNone draws both sides.
 #include <cstdint>
@@ -102,13 +106,27 @@ class Rasterizer {
     float inv_z;
     uint32_t flags;   // kBehind: in front of the near plane is false; kOutside: beyond guard band
   };
-  void Project(const Camera& camera);
+  // Consecutive triangles in groups of kClusterSize, each with a bounding sphere and a normal
+  // cone, so that a view skips groups outside its pyramid or (with kBack) facing away as a whole.
+  static constexpr uint32_t kClusterSize = 128;
+  struct Cluster {
+    Vec3d center, axis;
+    double radius = 0;
+    double cos_cone = -2;  // cos of the cone's half-angle; <= -1: no cone
+  };
+  void BuildClusters();
+  bool ClusterHidden(const Cluster& cluster, const Camera& camera) const;
+  void ProjectVertex(const Camera& camera, uint32_t vertex);
   void Draw(const Camera& camera, ItemBuffer& buffer);  // every triangle, as buffer's flags say
   void DrawClipped(const Camera& camera, uint32_t tri, ItemBuffer& buffer) const;
 
   const Mesh& mesh_;
   RasterOptions options_;
-  std::vector<Projected> projected_;
+  std::vector<Projected> projected_;  // this view's, for the vertices of visible clusters
+  std::vector<uint32_t> stamp_;
+  uint32_t epoch_ = 0;
+  std::vector<Cluster> clusters_;
+  std::vector<uint32_t> visible_clusters_;  // of the last Draw, for MeasureAnalytic
 };
 
 }  // namespace terrainfo

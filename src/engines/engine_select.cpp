@@ -55,21 +55,19 @@ EngineChoice ChooseEngine(EngineKind requested, const Mesh& mesh, const AreaSpec
   if (area.mode == AreaMode::kAnalytic) {
     return {EngineKind::kRaster, "analytic areas need the rasterizer's pass whatever the engine"};
   }
-  // The rasterizer's cost per view grows with |Z| wherever the views look; Embree's with the
-  // pixels and only logarithmically with |Z| (docs/engines.md, measured crossovers).
+  // The rasterizer's cost per view grows with the part of the mesh inside the view (it skips
+  // clusters outside the view pyramid or facing away); Embree's with the pixels, and only
+  // logarithmically with |Z|, after a BVH build (docs/engines.md, measured crossovers).
   const size_t n = mesh.NumTriangles();
-  if (n >= kEmbreeFromTriangles) {
-    return {EngineKind::kEmbree, "pixel counts on >= " + std::to_string(kEmbreeFromTriangles / 1000000) + "M triangles"};
+  const std::string millions = std::to_string(kEmbreeFromTriangles / 1000000) + "M";
+  if (n < kEmbreeFromTriangles) return {EngineKind::kRaster, "pixel counts on < " + millions + " triangles"};
+  const double framing = MeanFraming(mesh, cameras);
+  const std::string share = std::to_string(std::lround(100 * framing)) + " %";
+  if (framing <= kFramedShare) {
+    return {EngineKind::kRaster, "pixel counts on >= " + millions + " triangles, but the views frame " + share +
+                                     " of the mesh each: the rasterizer skips the rest"};
   }
-  if (n >= kEmbreeFramedFromTriangles) {
-    const double framing = MeanFraming(mesh, cameras);
-    if (framing <= kFramedShare) {
-      return {EngineKind::kEmbree, "pixel counts on >= " + std::to_string(kEmbreeFramedFromTriangles / 1000000) +
-                                       "M triangles, views framing " + std::to_string(std::lround(100 * framing)) +
-                                       " % of the mesh each"};
-    }
-  }
-  return {EngineKind::kRaster, "pixel counts on < " + std::to_string(kEmbreeFromTriangles / 1000000) + "M triangles"};
+  return {EngineKind::kEmbree, "pixel counts on >= " + millions + " triangles, views framing " + share + " of the mesh each"};
 }
 
 std::unique_ptr<VisibilityEngine> MakeEngine(EngineKind kind, const Mesh& mesh, const RasterOptions& options) {

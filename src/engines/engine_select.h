@@ -18,10 +18,11 @@ EngineKind ParseEngineKind(const std::string& text);
 const char* EngineKindName(EngineKind kind);
 
 // The rule of `auto` for the pixel-count modes (pixels, supersample:K); analytic always takes the
-// rasterizer. Measured on this project's 2-core machine (docs/engines.md).
-constexpr size_t kEmbreeFromTriangles = 12000000;        // whatever the framing
-constexpr size_t kEmbreeFramedFromTriangles = 8000000;   // when views frame a small part...
-constexpr double kFramedShare = 0.25;                    // ...at most this share of the mesh each
+// rasterizer. Embree from this many triangles, unless the views frame at most kFramedShare of the
+// mesh each (then the rasterizer, which skips what is outside a view). Measured on this project's
+// 2-core machine (docs/engines.md).
+constexpr size_t kEmbreeFromTriangles = 12000000;
+constexpr double kFramedShare = 0.25;
 
 // Mean share of the mesh (sampled triangle centroids) inside each view's image (sampled views).
 double MeanFraming(const Mesh& mesh, const std::vector<Camera>& cameras);
