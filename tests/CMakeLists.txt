@@ -31,7 +31,8 @@ terrainfo_test(channel_test channel/rasterizer_test.cpp channel/measures_test.cp
   channel/sparse_store_test.cpp channel/area_modes_test.cpp channel/area_code_test.cpp
   LIBS terrainfo_channel terrainfo_viewsets terrainfo_terrain terrainfo_testutil)
 terrainfo_test(engines_test engines/engines_test.cpp
-  LIBS terrainfo_engines terrainfo_channel terrainfo_viewsets terrainfo_testutil)
+  LIBS terrainfo_engines terrainfo_channel terrainfo_viewsets terrainfo_testutil nlohmann_json::nlohmann_json)
+add_dependencies(engines_test terrainfo)
 terrainfo_test(cli_test cli/cli_test.cpp cli/cli_errors_test.cpp cli/converge_test.cpp cli/views_cli_test.cpp cli/mesh_cli_test.cpp cli/bestviews_cli_test.cpp
   cli/colmap_real_test.cpp
   LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json PkgConfig::OIIO)

@@ -17,6 +17,7 @@
 #include "channel/channel.h"
 #include "channel/rasterizer.h"
 #include "cli/commands.h"
+#include "engines/engine_select.h"
 #include "viewsets/load_views.h"
 #include "viewsets/poses.h"
 #include "cli/outputs.h"
@@ -49,6 +50,7 @@ struct ConvergeArgs {
   std::string area = "pixels,analytic";
   std::string reference = "pixels";  // area mode of the reference run at the finest resolution
   std::string cull = "back";
+  std::string engine = "auto";  // --engine (docs/engines.md), per area mode
   double alpha = 0.6;
   double distance_factor = 3.0;
   double near_m = 1e-3;
@@ -312,12 +314,20 @@ int RunConverge(const ConvergeArgs& args) {
   // build cannot run, before the output folder exists.
   RasterOptions reference_options = raster;
   reference_options.area = ParseAreaSpec(args.reference);
-  const RasterEngine reference_engine(mesh, reference_options);
-  std::vector<std::unique_ptr<RasterEngine>> engines;
+  const EngineKind engine_kind = ParseEngineKind(args.engine);
+  const EngineChoice reference_choice =
+      ChooseEngine(engine_kind, mesh, reference_options.area, view_sets.back().cameras);
+  const auto reference_engine_ptr = MakeEngine(reference_choice.kind, mesh, reference_options);
+  const VisibilityEngine& reference_engine = *reference_engine_ptr;
+  std::vector<std::unique_ptr<VisibilityEngine>> engines;
+  json engines_json = json::object();
+  engines_json[reference_options.area.Name()] = EngineKindName(reference_choice.kind);
   for (const AreaSpec& a : areas) {
     RasterOptions o = raster;
     o.area = a;
-    engines.push_back(std::make_unique<RasterEngine>(mesh, o));
+    const EngineChoice choice = ChooseEngine(engine_kind, mesh, a, view_sets.back().cameras);
+    engines.push_back(MakeEngine(choice.kind, mesh, o));
+    engines_json[a.Name()] = EngineKindName(choice.kind);
   }
   const int reference_resolution = resolutions.back();
   const std::string reference_name = reference_options.area.Name();
@@ -416,7 +426,8 @@ int RunConverge(const ConvergeArgs& args) {
   j["view_set"] = {{"spec", view_sets.back().spec},
                    {"views_in_set", views_in_set},
                    {"distance_factor", args.distance_factor}};
-  j["engine"] = "raster";
+  j["engine"] = args.engine;
+  j["engines"] = engines_json;  // per area mode, the engine that ran it
   j["cull"] = CullModeName(raster.cull);
   j["near_m"] = raster.near_m;
   j["tsallis_alpha"] = args.alpha;
@@ -478,6 +489,9 @@ void AddConvergeCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder (created; files written only on success)")
       ->required();
+  cmd->add_option("--engine", a->engine,
+                  "Visibility engine for every run: auto, raster, embree or osmesa (docs/engines.md)")
+      ->capture_default_str();
   cmd->add_option("--cull", a->cull, "Face handling: back (back faces neither count nor occlude) or none")
       ->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Tsallis entropic index (> 0, != 1)")->capture_default_str();

@@ -34,20 +34,6 @@ OSMesaContext CoreContext() {
   return OSMesaCreateContextAttribs(attribs, nullptr);
 }
 
-GLuint Compile(GLenum kind, const char* src) {
-  const GLuint sh = glCreateShader(kind);
-  glShaderSource(sh, 1, &src, nullptr);
-  glCompileShader(sh);
-  GLint ok = 0;
-  glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(sh, sizeof log, nullptr, log);
-    throw Error(std::string("osmesa engine: shader compilation failed: ") + log);
-  }
-  return sh;
-}
-
 // clip = P · [R | −R·c] · p_world, column-major, with P mapping pixel coordinates (u, v) of
 // Camera::Project to window coordinates (no flip: glReadPixels' first row is the image's top) and
 // z_clip = near, w_clip = z_camera: depth near/z ∈ (0, 1], clipped where z < near.
@@ -120,17 +106,7 @@ class OsmesaSource : public ItemSource {
     if (!OSMesaMakeCurrent(ctx_, dummy_.data(), GL_UNSIGNED_BYTE, 1, 1)) {
       throw Error("osmesa engine: OSMesaMakeCurrent failed");
     }
-    program_ = glCreateProgram();
-    const GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader);
-    const GLuint fs = Compile(GL_FRAGMENT_SHADER, kFragmentShader);
-    glAttachShader(program_, vs);
-    glAttachShader(program_, fs);
-    glLinkProgram(program_);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
-    if (!ok) throw Error("osmesa engine: shader program failed to link");
+    program_ = LinkGlProgram(kVertexShader, kFragmentShader, "osmesa engine");
     glUseProgram(program_);
     clip_from_world_ = glGetUniformLocation(program_, "clip_from_world");
     glGenVertexArrays(1, &vao_);

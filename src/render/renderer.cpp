@@ -179,34 +179,6 @@ std::vector<Corner> BuildCorners(const RenderScene& s, const RenderOptions& o, s
   return corners;
 }
 
-GLuint Compile(GLenum kind, const char* src) {
-  const GLuint sh = glCreateShader(kind);
-  glShaderSource(sh, 1, &src, nullptr);
-  glCompileShader(sh);
-  GLint ok = 0;
-  glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(sh, sizeof log, nullptr, log);
-    throw Error(std::string("render: shader compilation failed: ") + log);
-  }
-  return sh;
-}
-
-GLuint Program() {
-  const GLuint p = glCreateProgram();
-  const GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader), fs = Compile(GL_FRAGMENT_SHADER, kFragmentShader);
-  glAttachShader(p, vs);
-  glAttachShader(p, fs);
-  glLinkProgram(p);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) throw Error("render: shader program failed to link");
-  return p;
-}
-
 // RGB or RGBA 8-bit pixels, downsampled (OpenImageIO, box-filtered resize) when a side exceeds
 // max_side. Grey images are expanded to RGB (8-bit, no float copy).
 Image8 UploadableImage(const Image8& in, int max_side, const std::string& what, std::vector<std::string>& notes) {
@@ -270,6 +242,40 @@ std::array<float, 16> CamFromWorld(const Camera& cam) {
 }
 
 }  // namespace
+
+namespace {
+
+GLuint CompileShader(GLenum kind, const char* src, const std::string& who) {
+  const GLuint sh = glCreateShader(kind);
+  glShaderSource(sh, 1, &src, nullptr);
+  glCompileShader(sh);
+  GLint ok = 0;
+  glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {};
+    glGetShaderInfoLog(sh, sizeof log, nullptr, log);
+    glDeleteShader(sh);
+    throw Error(who + ": shader compilation failed: " + log);
+  }
+  return sh;
+}
+
+}  // namespace
+
+unsigned LinkGlProgram(const char* vertex_source, const char* fragment_source, const std::string& who) {
+  const GLuint p = glCreateProgram();
+  const GLuint vs = CompileShader(GL_VERTEX_SHADER, vertex_source, who);
+  const GLuint fs = CompileShader(GL_FRAGMENT_SHADER, fragment_source, who);
+  glAttachShader(p, vs);
+  glAttachShader(p, fs);
+  glLinkProgram(p);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) throw Error(who + ": shader program failed to link");
+  return p;
+}
 
 // Clip coordinates from camera coordinates: x_ndc = 2u/W − 1 and y_ndc = 2v/H − 1 with (u, v) the
 // pixel coordinates of Camera::Project. Window row j then covers v ∈ [j, j+1) and glReadPixels'
@@ -397,7 +403,7 @@ RenderResult RenderView(const RenderScene& scene, const Camera& cam, const Rende
   glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Corner), reinterpret_cast<void*>(offsetof(Corner, c)));
   for (GLuint a = 0; a < 3; ++a) glEnableVertexAttribArray(a);
 
-  const GLuint prog = Program();
+  const GLuint prog = LinkGlProgram(kVertexShader, kFragmentShader, "render");
   glUseProgram(prog);
   auto [near_m, far_m] = DepthRange(scene, cam);
   if (o.near_m > 0) near_m = o.near_m;

@@ -3,6 +3,8 @@
 // beyond float precision on OSMesa.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -208,6 +210,48 @@ TEST(OsmesaEngine, TriangleIdsBeyondFloatPrecisionAreExact) {
   EXPECT_EQ(AreaOf(h, n - 2) + AreaOf(h, n - 1), 32.0 * 32.0);
   EXPECT_GT(AreaOf(h, n - 2), 400.0);
   EXPECT_GT(AreaOf(h, n - 1), 400.0);
+}
+
+// `terrainfo channel --engine`: the engine runs, summary.json says which and why; a bad value is a
+// one-line error with exit code 3 and no output.
+TEST(EngineCli, ChannelRecordsTheEngineAndRefusesAnUnknownOne) {
+  test::TempDir dir;
+  const std::string dem = (dir.path() / "dem.tif").string();
+  std::vector<float> z(60 * 60);
+  for (int j = 0; j < 60; ++j) {
+    for (int i = 0; i < 60; ++i) z[static_cast<size_t>(j * 60 + i)] = static_cast<float>(20 * std::sin(i * 0.2) * std::cos(j * 0.15));
+  }
+  test::WriteRaster(dem, 60, 60, z, {500000, 10, 0, 5000000, 0, -10}, 32633);
+  std::vector<std::string> kinds = {"raster", "embree"};
+  if (HaveOsmesa()) kinds.push_back("osmesa");
+  double info = -1;
+  for (const std::string& kind : kinds) {
+    const auto out = dir.path() / ("out_" + kind);
+    const test::CliResult r = test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:42", "--resolution", "128",
+                                            "--engine", kind, "--out", out.string(), "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << kind << ": " << r.stderr_text;
+    const auto j = nlohmann::json::parse(test::ReadFile(out / "summary.json"));
+    EXPECT_EQ(j["engine"], kind);
+    EXPECT_EQ(j["engine_requested"], kind);
+    EXPECT_EQ(j["engine_reason"], "asked for");
+    EXPECT_EQ(j["area_mode"], "analytic");
+    const double i = j["mutual_information_bits"].get<double>();
+    if (info < 0) info = i;
+    EXPECT_NEAR(i, info, 1e-3 * info) << kind << ": analytic I(V;Z) agrees across engines";
+  }
+  const test::CliResult automatic = test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:12", "--resolution", "64",
+                                                  "--area", "pixels", "--out", (dir.path() / "auto").string(), "--quiet"});
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.stderr_text;
+  const auto j = nlohmann::json::parse(test::ReadFile(dir.path() / "auto" / "summary.json"));
+  EXPECT_EQ(j["engine"], "raster");
+  EXPECT_EQ(j["engine_requested"], "auto");
+  EXPECT_EQ(j["engine_reason"], "pixel counts on < 12M triangles");
+  const test::CliResult bad = test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:12", "--engine", "gpu",
+                                            "--out", (dir.path() / "bad").string()});
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.stderr_text.find("--engine: expected auto, raster, embree or osmesa, got 'gpu'"), std::string::npos)
+      << bad.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
 }
 
 TEST(Totals, NothingOverflowsAt4096SquaredTimes10000Views) {
