@@ -202,6 +202,7 @@ void Rasterizer::BuildClusters() {
     // Bounding sphere: the box centre and the farthest corner from it.
     Vec3d lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
     Vec3d axis{0, 0, 0};
+    std::array<Vec3d, kClusterSize> normals;  // unit normals; zero for degenerate triangles
     for (size_t t = first; t < last; ++t) {
       Vec3d p[3];
       for (int k = 0; k < 3; ++k) {
@@ -211,7 +212,8 @@ void Rasterizer::BuildClusters() {
       }
       const Vec3d n = (p[1] - p[0]).Cross(p[2] - p[0]);
       const double len = n.Norm();
-      if (len > 0) axis = axis + n * (1.0 / len);
+      normals[t - first] = len > 0 ? n * (1.0 / len) : Vec3d{0, 0, 0};
+      axis = axis + normals[t - first];
     }
     cl.center = (lo + hi) * 0.5;
     double r2 = 0;
@@ -230,11 +232,8 @@ void Rasterizer::BuildClusters() {
       cl.axis = axis * (1.0 / axis_len);
       double cos_min = 1;
       for (size_t t = first; t < last; ++t) {
-        Vec3d p[3];
-        for (int k = 0; k < 3; ++k) p[k] = verts[tris[t][k]].ToDouble();
-        const Vec3d n = (p[1] - p[0]).Cross(p[2] - p[0]);
-        const double len = n.Norm();
-        if (len > 0) cos_min = std::min(cos_min, n.Dot(cl.axis) / len);
+        const Vec3d& n = normals[t - first];
+        if (n.Dot(n) > 0) cos_min = std::min(cos_min, n.Dot(cl.axis));
       }
       if (cos_min > 0) cl.cos_cone = cos_min;  // cones of 90° or more cannot face away as a whole
     }
@@ -620,12 +619,11 @@ class ItemWorker : public EngineWorker {
         for (uint32_t id : buffer_.own_items) {
           if (id != ItemBuffer::kEmpty) --buffer_.coverage[id];
         }
-        for (uint32_t id : buffer_.items) {
-          if (id != ItemBuffer::kEmpty) ++buffer_.coverage[id];
-        }
       }
       for (uint32_t id : buffer_.items) {
-        if (id != ItemBuffer::kEmpty) ++counts_[id];
+        if (id == ItemBuffer::kEmpty) continue;
+        ++counts_[id];
+        if (source_) ++buffer_.coverage[id];
       }
       rasterizer_.MeasureAnalytic(buffer_, counts_, hits);
       return;

@@ -3,8 +3,6 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -15,7 +13,6 @@ namespace terrainfo {
 struct EmbreeEngine::State {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::atomic<long long> bytes{0};
   std::string error;  // first error Embree reported
   ~State() {
     if (scene != nullptr) rtcReleaseScene(scene);
@@ -31,11 +28,6 @@ void OnError(void* user, RTCError code, const char* message) {
     s->error = "Embree error " + std::to_string(static_cast<int>(code)) + ": " +
                (message != nullptr ? message : "");
   }
-}
-
-bool OnMemory(void* user, ssize_t bytes, bool /*post*/) {
-  static_cast<EmbreeEngine::State*>(user)->bytes += bytes;
-  return true;
 }
 
 // Whether the ray of direction d sees the back of triangle prim: its counter-clockwise (front)
@@ -135,7 +127,6 @@ class EmbreeSource : public ItemSource {
 EmbreeEngine::EmbreeEngine(const Mesh& mesh, const RasterOptions& options)
     : mesh_(mesh), options_(options), state_(std::make_unique<State>()) {
   options_.Check();
-  const auto t0 = std::chrono::steady_clock::now();
   State& s = *state_;
   s.device = rtcNewDevice("verbose=0");
   if (s.device == nullptr) {
@@ -143,7 +134,6 @@ EmbreeEngine::EmbreeEngine(const Mesh& mesh, const RasterOptions& options)
                 std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
   }
   rtcSetDeviceErrorFunction(s.device, OnError, &s);
-  rtcSetDeviceMemoryMonitorFunction(s.device, OnMemory, &s);
   s.scene = rtcNewScene(s.device);
   // Neither COMPACT (index-only leaves: 30 % less BVH memory but 40 % slower traversal, measured
   // at 20M triangles) nor ROBUST (slower; the rays here never start on a surface).
@@ -172,14 +162,9 @@ EmbreeEngine::EmbreeEngine(const Mesh& mesh, const RasterOptions& options)
   rtcReleaseGeometry(geom);
   rtcCommitScene(s.scene);
   if (!s.error.empty()) throw Error("embree engine: " + s.error);
-  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 EmbreeEngine::~EmbreeEngine() = default;
-
-size_t EmbreeEngine::BvhBytes() const {
-  return static_cast<size_t>(std::max<long long>(0, state_->bytes.load()));
-}
 
 std::unique_ptr<EngineWorker> EmbreeEngine::NewWorker() const {
   return NewItemWorker(mesh_, options_, std::make_unique<EmbreeSource>(state_->scene, mesh_, options_));

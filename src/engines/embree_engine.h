@@ -29,8 +29,6 @@ class EmbreeEngine : public VisibilityEngine {
   EmbreeEngine& operator=(const EmbreeEngine&) = delete;
   std::unique_ptr<EngineWorker> NewWorker() const override;
   const char* Name() const override { return "embree"; }
-  double BuildSeconds() const { return build_seconds_; }
-  size_t BvhBytes() const;  // bytes Embree holds now (its memory monitor)
 
   struct State;  // Embree handles (embree_engine.cpp)
 
@@ -38,7 +36,6 @@ class EmbreeEngine : public VisibilityEngine {
   const Mesh& mesh_;
   RasterOptions options_;
   std::unique_ptr<State> state_;
-  double build_seconds_ = 0;
 };
 
 }  // namespace terrainfo
