@@ -314,7 +314,11 @@ void Rasterizer::Cover(const Camera& cam, ItemBuffer& buf) {
   }
   buf.own_items.assign(n, ItemBuffer::kEmpty);
   buf.inv_depth.assign(n, 0.0f);
-  buf.surface.resize(n);  // valid only where own_items[] is set
+  // Cleared, not just sized: MeasureAnalytic reads the surface wherever the *given* items are
+  // set, and where the other engine's item has no counterpart here (a hair's difference at a
+  // silhouette) a stale plane from an earlier view would make the result depend on the worker's
+  // history. 1/z = 0 there: nothing is hidden by it.
+  buf.surface.assign(n, {0.0f, 0.0f, 0.0f});
   buf.analytic = true;
   buf.cover_only = true;
   if (buf.coverage.size() != mesh_.triangles.size()) buf.coverage.assign(mesh_.triangles.size(), 0);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -172,6 +173,31 @@ TEST_P(EachEngine, AgreesWithTheRasterizerOnATerrainInEveryAreaMode) {
       if (pb.seen[z]) s += pb.p[z] * pb.i2[z];
     }
     EXPECT_NEAR(s, pb.mutual_information_bits, 1e-9 * pb.mutual_information_bits) << area;
+  }
+}
+
+TEST_P(EachEngine, SameResultForAnyThreadCountInEveryAreaMode) {
+  SKIP_WITHOUT_OSMESA(GetParam());
+  const Mesh mesh = test::SyntheticTerrain(80, 80, 1.0, 4.0);
+  ViewSetOptions vo;
+  vo.resolution_px = 200;
+  const ViewSet views = MakeViewSet("sphere:42", mesh, vo);
+  for (const char* area : {"pixels", "analytic"}) {
+    RasterOptions o;
+    o.area = ParseAreaSpec(area);
+    const auto engine = MakeEngine(GetParam(), mesh, o);
+    ChannelOptions c;
+    c.quiet = true;
+    c.threads = 1;
+    const ChannelResult one = ComputeChannel(views.cameras, mesh.NumTriangles(), *engine, c);
+    c.threads = 3;
+    const ChannelResult three = ComputeChannel(views.cameras, mesh.NumTriangles(), *engine, c);
+    // Bit for bit (unseen triangles are NaN, so compare the bytes).
+    const auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+    };
+    EXPECT_TRUE(same(one.polygonal.i2, three.polygonal.i2)) << area;
+    EXPECT_TRUE(same(one.viewpoints.vmi, three.viewpoints.vmi)) << area;
   }
 }
 
