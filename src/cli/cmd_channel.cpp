@@ -1,6 +1,7 @@
 // terrainfo channel: DEM in, the visibility channel and its information measures out.
 #include <unistd.h>
 
+#include <atomic>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include "core/error.h"
 #include "core/output_dir.h"
 #include "core/progress.h"
+#include "core/tasks.h"
 #include "core/text.h"
 #include "engines/engine_select.h"
 #include "cli/input.h"
@@ -134,19 +136,52 @@ std::vector<std::string> AgreementWarnings(const AreaSpec& area, const ChannelRe
   return {text};
 }
 
-void WriteDemRasters(OutputDir& out, const DemResult& dem, const PolygonalMeasures& m) {
-  const std::pair<const char*, const std::vector<double>*> fields[] = {
-      {"i1", &m.i1}, {"i2", &m.i2}, {"i3", &m.i3}};
-  for (const auto& [name, values] : fields) {
-    WriteGeoTiff(out.File(std::string(name) + ".tif").string(), dem.grid,
-                 CellValues(dem.grid, *values), -9999.0,
-                 std::string("polygonal information ") + name + " (bits)");
+// Threads for writing the outputs: the run's own; under mpirun, rank 0 (which alone writes) also
+// takes the cores of the other ranks on its node (`node_ranks`, 1 otherwise), done by then.
+int WriteThreads(int run_threads, int node_ranks) { return std::max(1, run_threads) * node_ranks; }
+
+// The run's files, each an independent job on up to `threads` threads (the largest first; PLY
+// and VTP once the three vertex fields are ready). On an error nothing is committed: the staged
+// folder goes away with `out`.
+void WriteChannelFiles(OutputDir& out, const JobInput& input, const ViewSet& views,
+                       const Mesh& mesh, const ChannelResult& result, int threads) {
+  const PolygonalMeasures& m = result.polygonal;
+  const std::vector<FaceField> face_fields = {{"i1", m.i1}, {"i2", m.i2}, {"i3", m.i3}};
+  std::vector<FaceField> vertex_fields = {{"i1", {}}, {"i2", {}}, {"i3", {}}};
+  std::atomic<int> vertex_fields_left{3};
+  TaskGroup jobs;
+  jobs.Add([&](TaskGroup&) { WritePolygonalCsv(out.File("polygonal.csv").string(), m); });
+  for (size_t k = 0; k < 3; ++k) {
+    jobs.Add([&, k](TaskGroup& group) {
+      vertex_fields[k].values = VertexValues(mesh, face_fields[k].values);
+      if (--vertex_fields_left > 0) return;
+      group.Then([&](TaskGroup&) { WriteVtp(out.File("polygonal.vtp").string(), mesh, face_fields, vertex_fields); });
+      group.Then([&](TaskGroup&) { WritePly(out.File("polygonal.ply").string(), mesh, face_fields, vertex_fields); });
+    });
   }
-  // Display grey of I2, power 4 (SPEC.md §6), averaged per cell; nodata cells are transparent.
-  const std::vector<double> grey = CellValues(dem.grid, GreyShading(m.i2, 4.0));
-  std::vector<uint8_t> valid(grey.size());
-  for (size_t k = 0; k < grey.size(); ++k) valid[k] = dem.grid.first_triangle[k] != DemGrid::kNoCell;
-  WriteGreyPng(out.File("i2_grey.png").string(), dem.grid.width, dem.grid.height, grey, valid);
+  if (input.dem) {  // the rasters lie on the DEM's grid: DEM input only
+    const DemGrid& grid = input.dem->grid;
+    for (size_t k = 0; k < 3; ++k) {
+      jobs.Add([&, k](TaskGroup&) {
+        const std::string& name = face_fields[k].name;
+        WriteGeoTiff(out.File(name + ".tif").string(), grid, CellValues(grid, face_fields[k].values),
+                     -9999.0, "polygonal information " + name + " (bits)");
+      });
+    }
+    jobs.Add([&](TaskGroup&) {
+      // Display grey of I2, power 4 (SPEC.md §6), averaged per cell; nodata cells are transparent.
+      const std::vector<double> grey = CellValues(grid, GreyShading(m.i2, 4.0));
+      std::vector<uint8_t> valid(grey.size());
+      for (size_t k = 0; k < grey.size(); ++k) valid[k] = grid.first_triangle[k] != DemGrid::kNoCell;
+      WriteGreyPng(out.File("i2_grey.png").string(), grid.width, grid.height, grey, valid);
+    });
+  }
+  jobs.Add([&](TaskGroup&) {
+    WriteViewpointsCsv(out.File("viewpoints.csv").string(), views.cameras, mesh.frame,
+                       result.viewpoints);
+    WriteCamerasJson(out.File("cameras.json").string(), views.cameras, mesh.frame.origin);
+  });
+  jobs.Run(threads);
 }
 
 }  // namespace
@@ -221,6 +256,7 @@ int RunChannelJob(const ChannelArgs& given) {
   const ViewSourceOptions view_options = MakeViewSourceOptions(args);
   ChannelOptions channel_options =
       MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
+  int node_ranks = 1;  // ranks sharing this node (MPI), for the write phase
 #ifdef TERRAINFO_WITH_MPI
   if (args.mpi_accumulate != "owners" && args.mpi_accumulate != "rows" &&
       args.mpi_accumulate != "sums") {
@@ -228,7 +264,7 @@ int RunChannelJob(const ChannelArgs& given) {
   }
   // The automatic store budget (a quarter of the RAM) is shared by the ranks on a node.
   if (distributed) {
-    const int node_ranks = mpi::RanksOnThisNode();
+    node_ranks = mpi::RanksOnThisNode();  // collective: every rank, before the computation
     if (args.store_mb == -1) channel_options.store_budget_bytes /= static_cast<size_t>(node_ranks);
   }
 #endif
@@ -302,22 +338,10 @@ int RunChannelJob(const ChannelArgs& given) {
   warnings.insert(warnings.end(), agreement.begin(), agreement.end());
 
   const auto t0 = std::chrono::steady_clock::now();
-  WritePolygonalCsv(out.File("polygonal.csv").string(), m);
-  WriteViewpointsCsv(out.File("viewpoints.csv").string(), views.cameras, mesh.frame,
-                     result.viewpoints);
-  WriteCamerasJson(out.File("cameras.json").string(), views.cameras, mesh.frame.origin);
-  const std::vector<FaceField> face_fields = {{"i1", m.i1}, {"i2", m.i2}, {"i3", m.i3}};
-  const std::vector<FaceField> vertex_fields = {{"i1", VertexValues(mesh, m.i1)},
-                                                {"i2", VertexValues(mesh, m.i2)},
-                                                {"i3", VertexValues(mesh, m.i3)}};
-  WritePly(out.File("polygonal.ply").string(), mesh, face_fields, vertex_fields);
-  WriteVtp(out.File("polygonal.vtp").string(), mesh, face_fields, vertex_fields);
+  WriteChannelFiles(out, input, views, mesh, result, WriteThreads(result.threads, node_ranks));
   std::vector<std::string> outputs = {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json",
                                       "polygonal.ply", "polygonal.vtp"};
-  if (input.dem) {  // the rasters lie on the DEM's grid: DEM input only
-    WriteDemRasters(out, *input.dem, m);
-    outputs.insert(outputs.end(), {"i1.tif", "i2.tif", "i3.tif", "i2_grey.png"});
-  }
+  if (input.dem) outputs.insert(outputs.end(), {"i1.tif", "i2.tif", "i3.tif", "i2_grey.png"});
   json summary = SummaryJson(args, input, views, result, raster, engine_choice);
   if (!args.polygonal_from.empty()) {
     // polygonal.* then hold the kept information; p and seen, and every viewpoint measure's
