@@ -256,7 +256,8 @@ int RunChannelJob(const ChannelArgs& given) {
   const ViewSourceOptions view_options = MakeViewSourceOptions(args);
   ChannelOptions channel_options =
       MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
-  int node_ranks = 1;  // ranks sharing this node (MPI), for the write phase
+  int node_ranks = 1;           // ranks sharing this node (MPI), for the write phase
+  std::vector<int> node_cpus;   // the cores they are bound to (MPI)
 #ifdef TERRAINFO_WITH_MPI
   if (args.mpi_accumulate != "owners" && args.mpi_accumulate != "rows" &&
       args.mpi_accumulate != "sums") {
@@ -265,6 +266,7 @@ int RunChannelJob(const ChannelArgs& given) {
   // The automatic store budget (a quarter of the RAM) is shared by the ranks on a node.
   if (distributed) {
     node_ranks = mpi::RanksOnThisNode();  // collective: every rank, before the computation
+    node_cpus = mpi::CpusOfThisNode();
     if (args.store_mb == -1) channel_options.store_budget_bytes /= static_cast<size_t>(node_ranks);
   }
 #endif
@@ -338,6 +340,9 @@ int RunChannelJob(const ChannelArgs& given) {
   warnings.insert(warnings.end(), agreement.begin(), agreement.end());
 
   const auto t0 = std::chrono::steady_clock::now();
+#ifdef TERRAINFO_WITH_MPI
+  mpi::RunOn(node_cpus);  // rank 0 alone writes: on its node's cores, not just the one it had
+#endif
   WriteChannelFiles(out, input, views, mesh, result, WriteThreads(result.threads, node_ranks));
   std::vector<std::string> outputs = {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json",
                                       "polygonal.ply", "polygonal.vtp"};
