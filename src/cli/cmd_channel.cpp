@@ -405,7 +405,7 @@ void AddChannelOptions(CLI::App& cmd, ChannelArgs& a) {
                  "Camera distance in bounding-sphere radii (> 1); fov = 2 asin(1/d)")
       ->capture_default_str();
   cmd.add_option("--near", a.near_m, "Near-plane distance in metres")->capture_default_str();
-  cmd.add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd.add_option("--threads", a.threads, "Worker threads, for the views and for writing the outputs (0 = all cores)")->capture_default_str();
   cmd.add_option("--store-mb", a.store_mb,
                  "Memory budget in MiB for keeping the channel rows for pass 2 (per visible "
                  "triangle per view about 2.5 bytes for pixel counts, 3 for analytic areas); "
