@@ -25,7 +25,7 @@ VIEWS = 341               # hemisphere:642 (views that see the terrain)
 T_VIEW_1M = 22.53 / 341   # s per view, pass 1, 1M triangles, 1 thread (measured: 22.53 s)
 RATIO_4M = 3.30           # 4M-triangle terrain / 1M (docs/performance.md: 116.29 s / 35.20 s)
 T_EVAL_1M = 1.20 / 341    # s per view, pass 2 from the store (measured: 1.20 s)
-T_WRITE_1M = 0.85         # s, rank 0 writes the outputs on one thread (measured, series J–L), ∝ |Z|
+T_WRITE_1M = 0.85         # s, rank 0 writes the outputs on one thread (measured, series J–M), ∝ |Z|
 NNZ_PER_TRIANGLE = 258.29e6 / 341 / 1.0025e6  # nonzeros per view per triangle (measured)
 T_ACC = 22e-9             # s per nonzero of AddView on rank 0 during a 2-rank job (measured:
                           # 5.63 s for 341 views; 11 ns alone on a quiet core)
