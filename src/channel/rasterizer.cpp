@@ -240,6 +240,11 @@ void Rasterizer::BuildClusters() {
   }
 }
 
+uint32_t Rasterizer::ClusterEnd(uint32_t c) const {
+  return static_cast<uint32_t>(
+      std::min<size_t>(mesh_.triangles.size(), size_t{c} * kClusterSize + kClusterSize));
+}
+
 bool Rasterizer::ClusterHidden(const Cluster& cl, const Camera& cam) const {
   // Entirely behind the near plane or outside one side of the view pyramid (planes through the
   // centre of projection and the image edges u = 0, u = W, v = 0, v = H): no triangle of it can
@@ -332,9 +337,6 @@ void Rasterizer::Draw(const Camera& cam, ItemBuffer& buf) {
   for (uint32_t c = 0; c < clusters_.size(); ++c) {
     if (!ClusterHidden(clusters_[c], cam)) visible_clusters_.push_back(c);
   }
-  const auto cluster_end = [&](uint32_t c) {
-    return static_cast<uint32_t>(std::min<size_t>(tris.size(), size_t{c} * kClusterSize + kClusterSize));
-  };
   // Vertices, in one pass over the array: all of them when most clusters are visible, else only
   // those the visible clusters use (marked in stamp_ with this view's epoch_).
   projected_.resize(mesh_.vertices.size());
@@ -349,7 +351,7 @@ void Rasterizer::Draw(const Camera& cam, ItemBuffer& buf) {
     }
     uint32_t lo = nv, hi = 0;  // the marked vertices' index range
     for (const uint32_t c : visible_clusters_) {
-      for (uint32_t t = c * kClusterSize; t < cluster_end(c); ++t) {
+      for (uint32_t t = c * kClusterSize; t < ClusterEnd(c); ++t) {
         for (int k = 0; k < 3; ++k) {
           const uint32_t v = tris[t][k];
           stamp_[v] = epoch_;
@@ -362,7 +364,7 @@ void Rasterizer::Draw(const Camera& cam, ItemBuffer& buf) {
     }
   }
   for (const uint32_t c : visible_clusters_) {
-    const uint32_t first = c * kClusterSize, last = cluster_end(c);
+    const uint32_t first = c * kClusterSize, last = ClusterEnd(c);
     for (uint32_t t = first; t < last; ++t) {
       const Projected& p0 = projected_[tris[t][0]];
       const Projected& p1 = projected_[tris[t][1]];
@@ -452,8 +454,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   // Triangles of hidden clusters were never drawn (won and coverage are zero) and have no area
   // in the image: only the visible clusters' triangles are measured.
   for (const uint32_t c : visible_clusters_) {
-   const uint32_t last = static_cast<uint32_t>(std::min<size_t>(n, size_t{c} * kClusterSize + kClusterSize));
-   for (uint32_t t = c * kClusterSize; t < last; ++t) {
+   for (uint32_t t = c * kClusterSize, last = ClusterEnd(c); t < last; ++t) {
     const uint32_t pixels = won[t], covered = coverage[t];
     won[t] = 0;
     coverage[t] = 0;  // cleared here for the next view instead of in Render

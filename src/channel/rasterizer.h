@@ -115,6 +115,7 @@ class Rasterizer {
     double cos_cone = -2;  // cos of the cone's half-angle; <= -1: no cone
   };
   void BuildClusters();
+  uint32_t ClusterEnd(uint32_t cluster) const;  // one past the cluster's last triangle
   bool ClusterHidden(const Cluster& cluster, const Camera& camera) const;
   void ProjectVertex(const Camera& camera, uint32_t vertex);
   void Draw(const Camera& camera, ItemBuffer& buffer);  // every triangle, as buffer's flags say

@@ -241,10 +241,6 @@ std::array<float, 16> CamFromWorld(const Camera& cam) {
   return m;
 }
 
-}  // namespace
-
-namespace {
-
 GLuint CompileShader(GLenum kind, const char* src, const std::string& who) {
   const GLuint sh = glCreateShader(kind);
   glShaderSource(sh, 1, &src, nullptr);
