@@ -273,26 +273,81 @@ bool Rasterizer::ClusterHidden(const Cluster& cl, const Camera& cam) const {
   return cos_phi > 0 && cos_sum * dist - r > 0.01 * dist;
 }
 
-[[gnu::always_inline]] inline void Rasterizer::ProjectVertex(const Camera& cam, uint32_t k) {
+namespace {
+
+// A vertex in fixed-point screen space, as every drawing path and SnappedCentreTest see it.
+struct SnappedVertex {
+  int32_t x, y;  // 1/256 pixel units; 0 when flagged
+  float inv_z;
+  uint32_t flags;  // kBehind, kOutside
+};
+
+[[gnu::always_inline]] inline SnappedVertex SnapVertex(const Camera& cam, const Vec3f& v,
+                                                       double near) {
   const auto& r = cam.cam_from_world;
-  const double near = options_.near_m;
-  const Vec3f& v = mesh_.vertices[k];
   const double dx = v.x - cam.center.x, dy = v.y - cam.center.y, dz = v.z - cam.center.z;
   const double x = r[0] * dx + r[1] * dy + r[2] * dz;
   const double y = r[3] * dx + r[4] * dy + r[5] * dz;
   const double z = r[6] * dx + r[7] * dy + r[8] * dz;
-  Projected& p = projected_[k];
-  if (!(z >= near)) {
-    p = {0, 0, 0.0f, kBehind};
-    return;
-  }
+  if (!(z >= near)) return {0, 0, 0.0f, kBehind};
   const double iz = 1.0 / z;
   const double sx = cam.fx * x * iz + cam.cx, sy = cam.fy * y * iz + cam.cy;
   if (!(std::fabs(sx) < kGuardPx && std::fabs(sy) < kGuardPx)) {
-    p = {0, 0, static_cast<float>(iz), kOutside};
-    return;
+    return {0, 0, static_cast<float>(iz), kOutside};
   }
-  p = {RoundToInt(sx * kSub), RoundToInt(sy * kSub), static_cast<float>(iz), 0};
+  return {RoundToInt(sx * kSub), RoundToInt(sy * kSub), static_cast<float>(iz), 0};
+}
+
+}  // namespace
+
+[[gnu::always_inline]] inline void Rasterizer::ProjectVertex(const Camera& cam, uint32_t k) {
+  const SnappedVertex s = SnapVertex(cam, mesh_.vertices[k], options_.near_m);
+  projected_[k] = {s.x, s.y, s.inv_z, s.flags};
+}
+
+CentreSnapper::CentreSnapper(const Mesh& mesh, const RasterOptions& options)
+    : mesh_(mesh), options_(options), vertices_(mesh.vertices.size(), Vertex{0, 0, 0, 0}) {}
+
+void CentreSnapper::SetView(const Camera& camera) {
+  camera_ = camera;
+  if (++epoch_ == 0) {  // wrapped after 2^32 views
+    for (Vertex& v : vertices_) v.epoch = 0;
+    epoch_ = 1;
+  }
+}
+
+SnappedTest CentreSnapper::Test(uint32_t tri, int i, int j) {
+  int64_t x[3], y[3];
+  int vertex[3] = {0, 1, 2};  // mesh-order index of each (reordered) vertex
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t id = mesh_.triangles[tri][k];
+    Vertex& v = vertices_[id];
+    if (v.epoch != epoch_) {
+      const SnappedVertex s = SnapVertex(camera_, mesh_.vertices[id], options_.near_m);
+      v = {s.x, s.y, s.flags, epoch_};
+    }
+    if (v.flags != 0) return {SnappedTest::kUnknown, 0};  // the rasterizer clips this triangle
+    x[k] = v.x;
+    y[k] = v.y;
+  }
+  // As Orient: degenerate and culled triangles cover nothing; positive area from here on.
+  const int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+  if (area == 0 || (area > 0 && options_.cull == CullMode::kBack)) return {SnappedTest::kOutside, 7};
+  if (area < 0) {
+    std::swap(x[1], x[2]);
+    std::swap(y[1], y[2]);
+    std::swap(vertex[1], vertex[2]);
+  }
+  // The edge functions and tie rule of Fill at the centre (i·256 + 128, j·256 + 128).
+  constexpr int a[3] = {1, 2, 0}, b[3] = {2, 0, 1};
+  const int64_t px = int64_t{i} * kSub + kSub / 2, py = int64_t{j} * kSub + kSub / 2;
+  uint8_t failed = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int64_t dx = x[b[k]] - x[a[k]], dy = y[b[k]] - y[a[k]];
+    const int64_t e = dx * (py - y[a[k]]) - dy * (px - x[a[k]]);
+    if (!(e > 0 || (e == 0 && OwnsTies(dx, dy)))) failed |= uint8_t(1u << vertex[k]);
+  }
+  return {failed == 0 ? SnappedTest::kInside : SnappedTest::kOutside, failed};
 }
 
 void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {

@@ -167,6 +167,38 @@ class ItemSource {
 std::unique_ptr<EngineWorker> NewItemWorker(const Mesh& mesh, const RasterOptions& options,
                                             std::unique_ptr<ItemSource> source);
 
+// The rasterizer's coverage rule at single pixel centres, for engines that find the triangle at a
+// centre another way (the Embree engine snaps its hits to it, docs/engines.md). One per worker:
+// it keeps the view's snapped vertices (16 bytes per mesh vertex), each projected on first use.
+struct SnappedTest {
+  enum Result { kInside, kOutside, kUnknown } result;
+  // For kOutside, bit k is set when the centre lies outside the edge opposite the triangle's
+  // vertex k (mesh order); all three for a degenerate or culled triangle.
+  uint8_t failed_edges;
+};
+class CentreSnapper {
+ public:
+  CentreSnapper(const Mesh& mesh, const RasterOptions& options);
+  void SetView(const Camera& camera);  // the camera of the following Test calls
+  // Whether triangle `tri`, its vertices snapped to 1/256 pixel as Render snaps them, contains
+  // the centre (i + 0.5, j + 0.5) by Render's edge functions and tie rule, with options.cull;
+  // kUnknown where Render would clip the triangle (a vertex before the near plane or beyond the
+  // guard band).
+  SnappedTest Test(uint32_t tri, int i, int j);
+
+ private:
+  struct Vertex {
+    int32_t x, y;  // 1/256 pixel units
+    uint32_t flags;
+    uint32_t epoch;  // the view it was projected for
+  };
+  const Mesh& mesh_;
+  RasterOptions options_;
+  Camera camera_;
+  std::vector<Vertex> vertices_;
+  uint32_t epoch_ = 0;
+};
+
 // Counts the pixels of each triangle in an item buffer into `hits` (ids in order of first
 // appearance in row-major scan). `counts` is scratch of size |Z|, all zero on entry and on exit.
 void CountItems(const ItemBuffer& buffer, std::vector<uint32_t>& counts, ViewHits& hits);

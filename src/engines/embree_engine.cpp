@@ -3,8 +3,10 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -14,6 +16,8 @@ struct EmbreeEngine::State {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::string error;  // first error Embree reported
+  // The triangles of vertex v are incident[first[v]] to incident[first[v + 1] − 1].
+  std::vector<uint32_t> first, incident;
   ~State() {
     if (scene != nullptr) rtcReleaseScene(scene);
     if (device != nullptr) rtcReleaseDevice(device);
@@ -43,6 +47,24 @@ bool SeesBack(const Mesh& mesh, unsigned prim, float dx, float dy, float dz) {
   return !(nx * dx + ny * dy + nz * dz < 0);
 }
 
+constexpr uint32_t kNone = 0xFFFFFFFFu;
+
+// Triangles by vertex (counting sort, ascending ids per vertex): the triangles sharing an edge
+// are found among those of one of its vertices.
+void IndexIncidence(const Mesh& mesh, std::vector<uint32_t>& first, std::vector<uint32_t>& incident) {
+  const size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
+  first.assign(nv + 1, 0);
+  incident.resize(3 * nt);
+  for (const auto& t : mesh.triangles) {
+    for (uint32_t v : t) ++first[v + 1];
+  }
+  for (size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+  std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+  for (uint32_t t = 0; t < nt; ++t) {
+    for (uint32_t v : mesh.triangles[t]) incident[fill[v]++] = t;
+  }
+}
+
 constexpr int kTile = 4;  // 4×4 pixels per 16-ray packet
 // A ray that meets more back faces than this in a row is taken to see nothing (a closed mesh
 // seen from inside, say); on a terrain from below it meets one.
@@ -50,13 +72,15 @@ constexpr int kMaxBackFaces = 64;
 
 class EmbreeSource : public ItemSource {
  public:
-  EmbreeSource(RTCScene scene, const Mesh& mesh, const RasterOptions& options)
-      : scene_(scene), mesh_(mesh), near_(options.near_m), cull_(options.cull == CullMode::kBack) {}
+  EmbreeSource(const EmbreeEngine::State& state, const Mesh& mesh, const RasterOptions& options)
+      : scene_(state.scene), state_(state), mesh_(mesh), snapper_(mesh, options),
+        near_(options.near_m), cull_(options.cull == CullMode::kBack) {}
 
   void RenderItems(const Camera& cam, ItemBuffer& buf) override {
     buf.width = cam.width;
     buf.height = cam.height;
     buf.items.assign(static_cast<size_t>(cam.width) * cam.height, ItemBuffer::kEmpty);
+    snapper_.SetView(cam);
     const auto& r = cam.cam_from_world;  // rows: camera axes in the world frame
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -106,7 +130,7 @@ class EmbreeSource : public ItemSource {
               continue;
             }
             const int i = i0 + (k & 3), j = j0 + (k >> 2);
-            buf.items[static_cast<size_t>(j) * cam.width + i] = rh.hit.primID[k];
+            buf.items[static_cast<size_t>(j) * cam.width + i] = Snap(rh.hit.primID[k], i, j);
             valid[k] = 0;
           }
           if (!again) break;
@@ -116,8 +140,49 @@ class EmbreeSource : public ItemSource {
   }
 
  private:
+  // The rasterizer's answer at a centre Embree gave to triangle t: where t, its vertices snapped
+  // to 1/256 pixel, does not contain the centre, the neighbour across an edge it fails (or one
+  // across theirs, for centres by a vertex) that does; t where none does or the rasterizer would
+  // clip t. Without this, ~0.4 % of the centres of a terrain at 1–3 pixels per triangle go to
+  // the other side of an edge than in the rasterizer and in llvmpipe, which snap alike.
+  uint32_t Snap(uint32_t t, int i, int j) {
+    const SnappedTest own = snapper_.Test(t, i, j);
+    if (own.result != SnappedTest::kOutside) return t;
+    uint32_t second[6];
+    int num_second = 0;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t n = (own.failed_edges >> k) & 1 ? Neighbour(t, k) : kNone;
+      if (n == kNone) continue;
+      const SnappedTest r = snapper_.Test(n, i, j);
+      if (r.result == SnappedTest::kInside) return n;
+      if (r.result != SnappedTest::kOutside) continue;
+      for (int q = 0; q < 3; ++q) {
+        const uint32_t m = (r.failed_edges >> q) & 1 ? Neighbour(n, q) : kNone;
+        if (m != kNone && m != t && num_second < 6) second[num_second++] = m;
+      }
+    }
+    for (int s = 0; s < num_second; ++s) {
+      if (snapper_.Test(second[s], i, j).result == SnappedTest::kInside) return second[s];
+    }
+    return t;
+  }
+
+  // The lowest-id other triangle sharing the edge opposite vertex k of t; kNone on a border.
+  uint32_t Neighbour(uint32_t t, int k) const {
+    const auto& tri = mesh_.triangles[t];
+    const uint32_t a = tri[(k + 1) % 3], b = tri[(k + 2) % 3];
+    for (uint32_t q = state_.first[a]; q < state_.first[a + 1]; ++q) {
+      const uint32_t u = state_.incident[q];
+      const auto& o = mesh_.triangles[u];
+      if (u != t && (o[0] == b || o[1] == b || o[2] == b)) return u;
+    }
+    return kNone;
+  }
+
   RTCScene scene_;
+  const EmbreeEngine::State& state_;
   const Mesh& mesh_;
+  CentreSnapper snapper_;
   double near_;
   bool cull_;
 };
@@ -162,12 +227,13 @@ EmbreeEngine::EmbreeEngine(const Mesh& mesh, const RasterOptions& options)
   rtcReleaseGeometry(geom);
   rtcCommitScene(s.scene);
   if (!s.error.empty()) throw Error("embree engine: " + s.error);
+  IndexIncidence(mesh, s.first, s.incident);
 }
 
 EmbreeEngine::~EmbreeEngine() = default;
 
 std::unique_ptr<EngineWorker> EmbreeEngine::NewWorker() const {
-  return NewItemWorker(mesh_, options_, std::make_unique<EmbreeSource>(state_->scene, mesh_, options_));
+  return NewItemWorker(mesh_, options_, std::make_unique<EmbreeSource>(*state_, mesh_, options_));
 }
 
 }  // namespace terrainfo

@@ -7,9 +7,10 @@
 // Contract: the rasterizer's (channel/rasterizer.h) up to floating point — the ray through pixel
 // centre (i + 0.5, j + 0.5) of Camera's pinhole model; hits nearer than RasterOptions::near_m
 // along the optical axis are ignored; CullMode::kBack ignores triangles whose counter-clockwise
-// side faces away from the ray (they neither count nor occlude). Equal-depth ties and pixel
-// centres exactly on a shared edge follow Embree's intersection test
-// instead of the rasterizer's tie rules. Every area mode works (channel/rasterizer.h
+// side faces away from the ray (they neither count nor occlude). Each hit is then snapped to the
+// rasterizer's coverage rule (CentreSnapper: vertices on its 1/256-pixel grid, its edge functions
+// and tie rule), moving a centre near an edge to the neighbour the rasterizer gives it.
+// Equal-depth ties follow Embree's intersection test. Every area mode works (channel/rasterizer.h
 // NewItemWorker); analytic adds the rasterizer's coverage pass.
 #include <cstddef>
 #include <memory>

@@ -21,7 +21,7 @@ const char* EngineKindName(EngineKind kind);
 // rasterizer. Embree from this many triangles, unless the views frame at most kFramedShare of the
 // mesh each (then the rasterizer, which skips what is outside a view). Measured on this project's
 // 2-core machine (docs/engines.md).
-constexpr size_t kEmbreeFromTriangles = 12000000;
+constexpr size_t kEmbreeFromTriangles = 40000000;
 constexpr double kFramedShare = 0.25;
 
 // Mean share of the mesh (sampled triangle centroids) inside each view's image (sampled views).

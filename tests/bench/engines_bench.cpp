@@ -70,6 +70,7 @@ void BM_Engine(benchmark::State& state) {
 BENCHMARK(BM_Engine)
     ->ArgsProduct({{100'000, 1'000'000, 4'000'000, 10'000'000, 20'000'000}, {0, 1, 2}, {0, 1}, {2}})
     ->ArgsProduct({{1'000'000, 20'000'000}, {0, 1, 2}, {0}, {1}})
+    ->ArgsProduct({{40'000'000}, {0, 1}, {0}, {2}})  // where Embree takes over (docs/engines.md)
     ->ArgNames({"triangles", "engine", "area", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)

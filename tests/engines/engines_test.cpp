@@ -159,11 +159,10 @@ TEST_P(EachEngine, AgreesWithTheRasterizerOnATerrainInEveryAreaMode) {
       y[0].push_back(pb.i1[z]), y[1].push_back(pb.i2[z]), y[2].push_back(pb.i3[z]);
     }
     EXPECT_GT(x[0].size(), mesh.NumTriangles() * 8 / 10) << area;
-    // Pixel counts at ~3 pixels per triangle flip whole pixels between neighbours wherever a
-    // centre lies within the rasterizer's 1/256-pixel vertex snapping of an edge (llvmpipe snaps
-    // the same way, Embree not at all): about 0.4 % of the pixels, enough to move the ranks of
-    // such noisy measures to 0.998 (docs/engines.md). Analytic and supersampled areas agree.
-    const double least = std::string(area) == "pixels" && GetParam() == EngineKind::kEmbree ? 0.997 : 0.999;
+    // Pixel counts at ~3 pixels per triangle are sampling noise, whose ranks move wherever a
+    // centre goes to the other side of an edge: the Embree engine snaps its hits to the
+    // rasterizer's 1/256-pixel vertex grid for that (0.997 without, docs/engines.md).
+    const double least = 0.999;
     for (int k = 0; k < 3; ++k) {
       EXPECT_GE(SpearmanRank(x[k], y[k]), least) << area << " I" << k + 1 << ", " << a.pixels_per_visible_triangle << " px per visible triangle";
     }
@@ -174,6 +173,46 @@ TEST_P(EachEngine, AgreesWithTheRasterizerOnATerrainInEveryAreaMode) {
     }
     EXPECT_NEAR(s, pb.mutual_information_bits, 1e-9 * pb.mutual_information_bits) << area;
   }
+}
+
+// The rasterizer's own items all pass the snapped centre test (the rule it was drawn with), and
+// the Embree engine, which snaps its hits to that rule, gives nearly every pixel the rasterizer's
+// triangle: per-triangle pixel counts differ in at most 0.05 % of the pixels (measured 0.015 %;
+// 0.31 % without the snapping, docs/engines.md).
+TEST(EmbreeEngine, SnapsItsHitsToTheRasterizersVertexGrid) {
+  const Mesh mesh = test::SyntheticTerrain(120, 120, 1.0, 6.0);
+  ViewSetOptions vo;
+  vo.resolution_px = 480;
+  const ViewSet views = MakeViewSet("sphere:42", mesh, vo);
+  RasterOptions o;
+  Rasterizer raster(mesh, o);
+  CentreSnapper snapper(mesh, o);
+  ItemBuffer buf;
+  double moved = 0, total = 0;
+  size_t tested = 0;
+  for (size_t v = 0; v < views.cameras.size(); v += 3) {
+    const Camera& cam = views.cameras[v];
+    raster.Render(cam, buf);
+    snapper.SetView(cam);
+    for (int j = 0; j < cam.height; ++j) {
+      for (int i = 0; i < cam.width; ++i) {
+        const uint32_t id = buf.items[static_cast<size_t>(j) * cam.width + i];
+        if (id == ItemBuffer::kEmpty) continue;
+        ++tested;
+        ASSERT_EQ(snapper.Test(id, i, j).result, SnappedTest::kInside) << "view " << v << " pixel " << i << "," << j;
+      }
+    }
+    const ViewHits a = RenderWith(EngineKind::kRaster, mesh, cam, o);
+    const ViewHits b = RenderWith(EngineKind::kEmbree, mesh, cam, o);
+    std::vector<double> diff(mesh.NumTriangles(), 0.0);
+    for (size_t k = 0; k < a.size(); ++k) diff[a.ids[k]] += a.areas[k];
+    for (size_t k = 0; k < b.size(); ++k) diff[b.ids[k]] -= b.areas[k];
+    for (double d : diff) moved += std::fabs(d);
+    total += a.total;
+  }
+  EXPECT_GT(tested, 100000u);
+  // Each pixel given to another triangle changes two counts by one.
+  EXPECT_LT(0.5 * moved, 5e-4 * total) << 0.5 * moved << " of " << total << " pixels";
 }
 
 TEST_P(EachEngine, SameResultForAnyThreadCountInEveryAreaMode) {
@@ -271,7 +310,7 @@ TEST(EngineCli, ChannelRecordsTheEngineAndRefusesAnUnknownOne) {
   const auto j = nlohmann::json::parse(test::ReadFile(dir.path() / "auto" / "summary.json"));
   EXPECT_EQ(j["engine"], "raster");
   EXPECT_EQ(j["engine_requested"], "auto");
-  EXPECT_EQ(j["engine_reason"], "pixel counts on < 12M triangles");
+  EXPECT_EQ(j["engine_reason"], "pixel counts on < 40M triangles");
   const test::CliResult bad = test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:12", "--engine", "gpu",
                                             "--out", (dir.path() / "bad").string()});
   EXPECT_EQ(bad.exit_code, 3);
