@@ -484,8 +484,9 @@ void AddConvergeCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--reference", a->reference,
                   "Area mode of the reference run at the finest resolution: pixels (the thesis's "
-                  "count), or supersample:K for pixel counting at K x the finest resolution when "
-                  "the finest pixel run is itself not converged")
+                  "count), supersample:K for pixel counting at K x the finest resolution when "
+                  "the finest pixel run is itself not converged, or analytic (self-convergence, "
+                  "for meshes too dense for either)")
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder (created; files written only on success)")
       ->required();
