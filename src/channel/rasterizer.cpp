@@ -275,7 +275,7 @@ bool Rasterizer::ClusterHidden(const Cluster& cl, const Camera& cam) const {
 
 namespace {
 
-// A vertex in fixed-point screen space, as every drawing path and SnappedCentreTest see it.
+// A vertex in fixed-point screen space, as every drawing path and CentreSnapper see it.
 struct SnappedVertex {
   int32_t x, y;  // 1/256 pixel units; 0 when flagged
   float inv_z;

@@ -3,7 +3,6 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -143,7 +142,7 @@ class EmbreeSource : public ItemSource {
   // The rasterizer's answer at a centre Embree gave to triangle t: where t, its vertices snapped
   // to 1/256 pixel, does not contain the centre, the neighbour across an edge it fails (or one
   // across theirs, for centres by a vertex) that does; t where none does or the rasterizer would
-  // clip t. Without this, ~0.4 % of the centres of a terrain at 1–3 pixels per triangle go to
+  // clip t. Without this, 0.3–0.4 % of the centres of a terrain at 1–3 pixels per triangle go to
   // the other side of an edge than in the rasterizer and in llvmpipe, which snap alike.
   uint32_t Snap(uint32_t t, int i, int j) {
     const SnappedTest own = snapper_.Test(t, i, j);
