@@ -95,6 +95,11 @@ void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
 // After this many views the store's size so far forecasts the whole view set's.
 constexpr size_t kStoreForecastViews = 16;
 
+// From this many triangles a row in flight may hold ~10^7 entries of 28 bytes (id, area, log2 a,
+// a^α): pass 1 then renders only one row per thread ahead, not two, which at 20M triangles keeps
+// about 0.5 GB fewer rows alive (docs/engines.md, the 20M run).
+constexpr size_t kFewRowsFromTriangles = 8000000;
+
 }  // namespace
 
 void ChannelOptions::Check() const {
@@ -109,9 +114,9 @@ void ChannelOptions::Check() const {
 
 void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
                         int threads, const std::function<void(size_t, const ViewHits&)>& consume,
-                        const std::function<void(ViewHits&)>& prepare) {
+                        const std::function<void(ViewHits&)>& prepare, size_t rows_ahead) {
   OrderedQueue q;
-  q.max_ahead = 2 * static_cast<size_t>(threads) + 1;
+  q.max_ahead = rows_ahead > 0 ? rows_ahead : 2 * static_cast<size_t>(threads) + 1;
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) {
     pool.emplace_back([&] { OrderedWorker(q, cameras, engine, consume, prepare); });
@@ -144,7 +149,8 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
           if (options.on_row) options.on_row(v, hits);
           progress.Add();
         },
-        [&](ViewHits& hits) { accumulator.Prepare(hits); });
+        [&](ViewHits& hits) { accumulator.Prepare(hits); },
+        num_triangles >= kFewRowsFromTriangles ? static_cast<size_t>(result.threads) + 1 : 0);
   }
   result.polygonal = accumulator.Finish();
   if (options.adjust_polygonal) options.adjust_polygonal(result.polygonal);
