@@ -96,8 +96,8 @@ void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
 constexpr size_t kStoreForecastViews = 16;
 
 // From this many triangles a row in flight may hold ~10^7 entries of 28 bytes (id, area, log2 a,
-// a^α): pass 1 then renders only one row per thread ahead, not two, which at 20M triangles keeps
-// about 0.5 GB fewer rows alive (docs/engines.md, the 20M run).
+// a^α): pass 1 then holds one row per thread plus the one due next, not two per thread plus it,
+// which at 20M triangles keeps about 0.5 GB fewer rows alive (docs/engines.md, the 20M run).
 constexpr size_t kFewRowsFromTriangles = 8000000;
 
 }  // namespace

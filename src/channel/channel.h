@@ -43,9 +43,9 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
                              const VisibilityEngine& engine, const ChannelOptions& options);
 
 // Renders views [0, n) on `threads` workers and calls consume(v, hits) for v = 0, 1, 2, ... in
-// order, one call at a time. At most `rows_ahead` rows are rendered ahead of the one being
-// consumed (0: 2 per thread + 1); each row in flight holds its entries. Exceptions from workers
-// or consume are rethrown after all workers stopped.
+// order, one call at a time. At most `rows_ahead` rows, the one due next included, are being
+// rendered or waiting at once (0: 2 per thread + 1); each holds its entries. Exceptions from
+// workers or consume are rethrown after all workers stopped.
 // `prepare`, when given, runs on each row in the thread that rendered it, before consume.
 void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
                         int threads, const std::function<void(size_t, const ViewHits&)>& consume,
