@@ -318,7 +318,8 @@ void CentreSnapper::SetView(const Camera& camera) {
 
 SnappedTest CentreSnapper::Test(uint32_t tri, int i, int j) {
   int64_t x[3], y[3];
-  int vertex[3] = {0, 1, 2};  // mesh-order index of each (reordered) vertex
+  // Orient reorders the vertices with their 1/z; carried in its place, the mesh-order index of each.
+  double vertex[3] = {0, 1, 2};
   for (int k = 0; k < 3; ++k) {
     const uint32_t id = mesh_.triangles[tri][k];
     Vertex& v = vertices_[id];
@@ -330,14 +331,9 @@ SnappedTest CentreSnapper::Test(uint32_t tri, int i, int j) {
     x[k] = v.x;
     y[k] = v.y;
   }
-  // As Orient: degenerate and culled triangles cover nothing; positive area from here on.
-  const int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-  if (area == 0 || (area > 0 && options_.cull == CullMode::kBack)) return {SnappedTest::kOutside, 7};
-  if (area < 0) {
-    std::swap(x[1], x[2]);
-    std::swap(y[1], y[2]);
-    std::swap(vertex[1], vertex[2]);
-  }
+  // Degenerate and culled triangles cover nothing; positive area from here on.
+  int64_t area;
+  if (!Orient(x, y, vertex, options_.cull, area)) return {SnappedTest::kOutside, 7};
   // The edge functions and tie rule of Fill at the centre (i·256 + 128, j·256 + 128).
   constexpr int a[3] = {1, 2, 0}, b[3] = {2, 0, 1};
   const int64_t px = int64_t{i} * kSub + kSub / 2, py = int64_t{j} * kSub + kSub / 2;
@@ -345,7 +341,7 @@ SnappedTest CentreSnapper::Test(uint32_t tri, int i, int j) {
   for (int k = 0; k < 3; ++k) {
     const int64_t dx = x[b[k]] - x[a[k]], dy = y[b[k]] - y[a[k]];
     const int64_t e = dx * (py - y[a[k]]) - dy * (px - x[a[k]]);
-    if (!(e > 0 || (e == 0 && OwnsTies(dx, dy)))) failed |= uint8_t(1u << vertex[k]);
+    if (!(e > 0 || (e == 0 && OwnsTies(dx, dy)))) failed |= uint8_t(1u << static_cast<int>(vertex[k]));
   }
   return {failed == 0 ? SnappedTest::kInside : SnappedTest::kOutside, failed};
 }

@@ -72,7 +72,7 @@ constexpr int kMaxBackFaces = 64;
 class EmbreeSource : public ItemSource {
  public:
   EmbreeSource(const EmbreeEngine::State& state, const Mesh& mesh, const RasterOptions& options)
-      : scene_(state.scene), state_(state), mesh_(mesh), snapper_(mesh, options),
+      : state_(state), mesh_(mesh), snapper_(mesh, options),
         near_(options.near_m), cull_(options.cull == CullMode::kBack) {}
 
   void RenderItems(const Camera& cam, ItemBuffer& buf) override {
@@ -113,7 +113,7 @@ class EmbreeSource : public ItemSource {
         // traversal: a lane whose nearest hit is a back face is traced again from just behind
         // it, so culled triangles neither count nor occlude.
         for (int pass = 0; pass < kMaxBackFaces; ++pass) {
-          rtcIntersect16(valid, scene_, &context, &rh);
+          rtcIntersect16(valid, state_.scene, &context, &rh);
           bool again = false;
           for (int k = 0; k < 16; ++k) {
             if (valid[k] == 0) continue;
@@ -178,8 +178,7 @@ class EmbreeSource : public ItemSource {
     return kNone;
   }
 
-  RTCScene scene_;
-  const EmbreeEngine::State& state_;
+  const EmbreeEngine::State& state_;  // the scene, and the vertex → triangles index
   const Mesh& mesh_;
   CentreSnapper snapper_;
   double near_;
