@@ -1,5 +1,6 @@
 #include "channel/channel.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <chrono>
@@ -100,6 +101,12 @@ constexpr size_t kStoreForecastViews = 16;
 // which at 20M triangles keeps about 0.5 GB fewer rows alive (docs/engines.md, the 20M run).
 constexpr size_t kFewRowsFromTriangles = 8000000;
 
+// Deferred sums (ComputeChannel): blocks of at least this many triangles — 768 KB of sums in pass
+// 1, 640 KB of coefficients in pass 2, within a core's L2 — and at most this many blocks (the
+// store's index takes 16 bytes per block and row).
+constexpr size_t kSumsBlockTriangles = 16384;
+constexpr size_t kMaxSumsBlocks = 1024;
+
 }  // namespace
 
 void ChannelOptions::Check() const {
@@ -135,22 +142,78 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
   auto t0 = std::chrono::steady_clock::now();
   PolygonalAccumulator accumulator(num_triangles, options.alpha);
   SparseChannelStore store(options.store_budget_bytes);
+  // Sums deferred to the store (docs/channel.md, "When the sums are added"): while every row
+  // goes into the store with a block index, pass 1 records only each view's statistics, and the
+  // triangles' sums are added afterwards block by block of triangles, in parallel, each block's
+  // sums in cache while every view's entries for it are added in view order — AddView's sums,
+  // bit for bit. A row the store cannot index (pixel counts) or hold ends the deferral: the rows
+  // so far are added from the store, and AddView takes every later row as it comes.
+  std::atomic<bool> deferred{!store.overflowed() && num_triangles > 0};
+  if (deferred) {
+    store.IndexBlocks(num_triangles,
+                      options.sums_block_triangles > 0
+                          ? options.sums_block_triangles
+                          : std::max(kSumsBlockTriangles,
+                                     (num_triangles + kMaxSumsBlocks - 1) / kMaxSumsBlocks));
+  }
+  const auto add_stored_sums = [&](size_t views) {
+    ViewHits row;
+    for (size_t u = 0; u < views; ++u) {
+      store.Decode(u, row);
+      accumulator.AddSums(u, row.ids.data(), row.areas.data(), row.size(), row.area_codes);
+    }
+    deferred = false;
+  };
+  const auto forecast_overflow = [&](size_t v) {
+    return v + 1 >= kStoreForecastViews &&
+           static_cast<double>(store.bytes()) / static_cast<double>(v + 1) *
+                   static_cast<double>(cameras.size()) > 1.25 * static_cast<double>(store.budget());
+  };
   {
     Progress progress("channel pass 1/2", cameras.size(), options.quiet);
     ForEachViewOrdered(
         cameras, engine, result.threads,
         [&](size_t v, const ViewHits& hits) {
-          accumulator.AddView(hits);
-          if (store.Append(hits) && v + 1 >= kStoreForecastViews &&
-              static_cast<double>(store.bytes()) / static_cast<double>(v + 1) *
-                      static_cast<double>(cameras.size()) > 1.25 * static_cast<double>(store.budget())) {
-            store.Abandon();  // on course to overflow: re-render in pass 2, and free it now
+          if (deferred) {
+            accumulator.AddViewStats(hits);
+            if (!store.TryAppend(hits)) {  // over the budget: the rows so far, this one, no store
+              add_stored_sums(v);
+              accumulator.AddSums(v, hits.ids.data(), hits.areas.data(), hits.size(), hits.area_codes);
+              store.Abandon();
+            } else if (!store.indexed()) {
+              add_stored_sums(v + 1);
+            } else if (forecast_overflow(v)) {
+              add_stored_sums(v + 1);
+              store.Abandon();  // on course to overflow: re-render in pass 2, and free it now
+            }
+          } else {
+            accumulator.AddView(hits);
+            if (store.Append(hits) && forecast_overflow(v)) store.Abandon();
           }
           if (options.on_row) options.on_row(v, hits);
           progress.Add();
         },
-        [&](ViewHits& hits) { accumulator.Prepare(hits); },
+        [&](ViewHits& hits) {
+          if (deferred) {
+            accumulator.PrepareStats(hits);
+          } else {
+            accumulator.Prepare(hits);
+          }
+        },
         num_triangles >= kFewRowsFromTriangles ? static_cast<size_t>(result.threads) + 1 : 0);
+  }
+  result.sums_from_store = deferred;
+  if (deferred) {
+    Progress progress("channel sums", store.blocks(), options.quiet, "blocks");
+    ParallelFor(
+        store.blocks(), result.threads, [] { return ViewHits{}; },
+        [&](size_t b, ViewHits& row) {
+          for (size_t v = 0; v < cameras.size(); ++v) {
+            const bool codes = store.DecodeBlock(v, b, row.ids, row.areas);
+            accumulator.AddSums(v, row.ids.data(), row.areas.data(), row.size(), codes);
+          }
+          progress.Add();
+        });
   }
   result.polygonal = accumulator.Finish();
   if (options.adjust_polygonal) options.adjust_polygonal(result.polygonal);
@@ -168,7 +231,22 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
   }
   result.second_pass_from_store = !store.overflowed();
   result.store_bytes = store.bytes();
-  {
+  if (result.second_pass_from_store && store.indexed()) {
+    // By blocks of triangles, each block's coefficients in cache while every view adds its
+    // entries of the block; each view's entries in its row's order: Evaluate's bits.
+    Progress progress("channel pass 2/2", store.blocks(), options.quiet, "blocks");
+    std::vector<ViewpointEvaluator::Partial> partial(cameras.size());
+    for (size_t b = 0; b < store.blocks(); ++b) {
+      ParallelFor(
+          used.size(), result.threads, [] { return ViewHits{}; },
+          [&](size_t k, ViewHits& row) {
+            store.DecodeBlock(used[k], b, row.ids, row.areas);
+            evaluator.Add(partial[used[k]], row.ids.data(), row.areas.data(), row.size());
+          });
+      progress.Add();
+    }
+    for (const size_t v : used) rows[v] = evaluator.Finish(partial[v], m.views[v].total);
+  } else {
     Progress progress("channel pass 2/2", used.size(), options.quiet);
     const auto evaluate = [&](size_t v, const ViewHits& hits) {
       // Pass 2 must see exactly pass 1's row: engines are deterministic.

@@ -1,11 +1,15 @@
 #pragma once
 // The visibility channel between a view set and a mesh, and all its measures (SPEC.md §3–5).
 //
-// Pass 1 renders every view and streams its row into the per-triangle accumulators, in view
-// order (rows are rendered in parallel, consumed in order), so the result is bitwise identical for
-// any thread count. Pass 2 evaluates the viewpoint measures from the same rows: read back from a
-// compact in-memory SparseChannelStore while it fits its byte budget (about 2 bytes per nonzero),
-// otherwise by re-rendering every view that saw anything. Both give the same bits.
+// Pass 1 renders every view and adds its row to the per-triangle accumulators, in view order
+// (rows are rendered in parallel, consumed in order), so the result is bitwise identical for any
+// thread count. Rows go into a compact in-memory SparseChannelStore while it fits its byte budget
+// (about 3 bytes per nonzero). While the store holds every row with a block index (analytic
+// areas), the accumulators' sums are added after rendering, from the store, by blocks of
+// triangles that stay in cache; otherwise (pixel counts, or a store over its budget) as each row
+// comes. Pass 2 evaluates the viewpoint measures from the same rows: from the store (by blocks of
+// triangles when it is indexed) or, without one, by re-rendering every view that saw anything.
+// Every way gives the same bits.
 #include <functional>
 #include <vector>
 
@@ -20,6 +24,9 @@ struct ChannelOptions {
   double alpha = 0.6;   // Tsallis entropic index (> 0, ≠ 1)
   bool quiet = false;   // no progress on stderr
   size_t store_budget_bytes = size_t{1} << 30;  // sparse-store budget for pass 2; 0 = re-render
+  // Triangles per block when the sums are added from the store (see ComputeChannel); 0 = chosen
+  // for the cache (16384, or |Z|/1024 when larger). Any value gives the same bits.
+  size_t sums_block_triangles = 0;
   // Optional hooks. on_row(v, hits) sees every pass-1 row, in view order, one call at a time (e.g.
   // to write the channel to a file). adjust_polygonal runs between the passes and may replace the
   // per-triangle information that the viewpoint measures use (--polygonal-from); it must keep p and
@@ -35,6 +42,7 @@ struct ChannelResult {
   double seconds_pass1 = 0, seconds_pass2 = 0;
   double pixels_per_visible_triangle = 0;  // A / nonzeros: mean a_z(v) over (v, z) with a_z(v) > 0
   bool second_pass_from_store = false;     // pass 2 read the sparse store (else re-rendered)
+  bool sums_from_store = false;            // pass 1's sums were added from the store by blocks
   size_t store_bytes = 0;                  // encoded size of the store (0 when re-rendered)
   int threads = 1;                         // threads actually used
 };

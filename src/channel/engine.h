@@ -21,6 +21,9 @@ struct ViewHits {
   // Filled by PolygonalAccumulator::Prepare in the rendering thread, so that the serial AddView
   // does no transcendental work: log2 a and a^α per entry (empty when not prepared).
   std::vector<double> log2_areas, pow_areas;
+  // Σ a·log2 a over the row when has_area_log2_sum (PolygonalAccumulator::PrepareStats).
+  bool has_area_log2_sum = false;
+  double area_log2_sum = 0;
   void Clear() {
     ids.clear();
     areas.clear();
@@ -29,6 +32,8 @@ struct ViewHits {
     area_codes = false;
     log2_areas.clear();
     pow_areas.clear();
+    has_area_log2_sum = false;
+    area_log2_sum = 0;
   }
   size_t size() const { return ids.size(); }
 };

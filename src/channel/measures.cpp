@@ -57,63 +57,115 @@ PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
   }
 }
 
+inline void PolygonalAccumulator::EntryLogPow(double a, bool area_code, double& lg,
+                                              double& pw) const {
+  if (area_code) {
+    const uint64_t bits = std::bit_cast<uint64_t>(a);
+    const int e = static_cast<int>(bits >> 52) - 1023;  // area codes are positive and normal
+    const size_t m = (bits >> 42) & 0x3FF;
+    lg = e + code_log2_mantissa_[m];
+    pw = code_pow_exponent_[e - kAreaCodeMinExponent] * code_pow_mantissa_[m];
+    return;
+  }
+  lg = Log2Area(a);
+  pw = SmallInteger(a) ? pow_table_[static_cast<int>(a)] : std::exp2(alpha_ * lg);
+}
+
 void PolygonalAccumulator::Prepare(ViewHits& hits) const {
   const size_t n = hits.areas.size();
   hits.log2_areas.resize(n);
   hits.pow_areas.resize(n);
+  hits.has_area_log2_sum = false;
+  const bool codes = hits.area_codes;
+  for (size_t k = 0; k < n; ++k) EntryLogPow(hits.areas[k], codes, hits.log2_areas[k], hits.pow_areas[k]);
+}
+
+void PolygonalAccumulator::PrepareStats(ViewHits& hits) const {
+  // The sum of AddView, term for term and in the same order (log2 a as EntryLogPow gives it).
+  double sum_alog = 0;
   if (hits.area_codes) {
-    for (size_t k = 0; k < n; ++k) {
-      const uint64_t bits = std::bit_cast<uint64_t>(hits.areas[k]);
-      const int e = static_cast<int>(bits >> 52) - 1023;  // area codes are positive and normal
-      const size_t m = (bits >> 42) & 0x3FF;
-      hits.log2_areas[k] = e + code_log2_mantissa_[m];
-      hits.pow_areas[k] = code_pow_exponent_[e - kAreaCodeMinExponent] * code_pow_mantissa_[m];
+    for (const double a : hits.areas) {
+      const uint64_t bits = std::bit_cast<uint64_t>(a);
+      sum_alog += a * ((static_cast<int>(bits >> 52) - 1023) + code_log2_mantissa_[(bits >> 42) & 0x3FF]);
     }
-    return;
+  } else {
+    for (const double a : hits.areas) sum_alog += a * Log2Area(a);
   }
-  for (size_t k = 0; k < n; ++k) {
-    const double a = hits.areas[k];
-    const double lg = Log2Area(a);
-    hits.log2_areas[k] = lg;
-    hits.pow_areas[k] = SmallInteger(a) ? pow_table_[static_cast<int>(a)] : std::exp2(alpha_ * lg);
+  hits.log2_areas.clear();
+  hits.pow_areas.clear();
+  hits.area_log2_sum = sum_alog;
+  hits.has_area_log2_sum = true;
+}
+
+void PolygonalAccumulator::AddViewStats(const ViewHits& hits) {
+  ViewStats stats;
+  stats.total = hits.total;
+  stats.hits = hits.size();
+  ViewTerms terms{0, 0};
+  if (hits.total > 0) {
+    double sum_alog = 0;
+    if (hits.has_area_log2_sum) {
+      sum_alog = hits.area_log2_sum;
+    } else if (hits.log2_areas.size() == hits.size()) {
+      for (size_t k = 0; k < hits.size(); ++k) sum_alog += hits.areas[k] * hits.log2_areas[k];
+    } else {
+      double lg, pw;
+      for (size_t k = 0; k < hits.size(); ++k) {
+        EntryLogPow(hits.areas[k], hits.area_codes, lg, pw);
+        sum_alog += hits.areas[k] * lg;
+      }
+    }
+    // H(Z|v) = log a_t − (Σ a log a)/a_t, known as soon as the view is rendered.
+    terms.log_at = Log2(hits.total);
+    stats.entropy_bits = terms.log_at - sum_alog / hits.total;
+    terms.at_pow = std::pow(hits.total, 1.0 - alpha_);
+  }
+  views_.push_back(stats);
+  terms_.push_back(terms);
+}
+
+namespace {
+
+// One entry's terms: the single definition of what AddView and AddSums add.
+struct EntryTerms {
+  double log_at, entropy_bits, at_pow;
+};
+template <class Sums>
+inline void AddEntry(Sums& s, double a, double lg, double pw, const EntryTerms& t) {
+  s.s += a;
+  s.l += a * lg;
+  s.p += a * t.log_at;
+  s.q += a * t.entropy_bits;
+  s.r += pw * t.at_pow;
+  s.u += pw;
+}
+
+}  // namespace
+
+void PolygonalAccumulator::AddSums(size_t view, const uint32_t* ids, const double* areas,
+                                   size_t count, bool area_codes) {
+  const ViewStats& v = views_.at(view);
+  if (v.total <= 0) return;
+  const EntryTerms t{terms_[view].log_at, v.entropy_bits, terms_[view].at_pow};
+  double lg, pw;
+  for (size_t k = 0; k < count; ++k) {
+    EntryLogPow(areas[k], area_codes, lg, pw);
+    AddEntry(sums_[ids[k]], areas[k], lg, pw, t);
   }
 }
 
 void PolygonalAccumulator::AddView(const ViewHits& hits) {
-  ViewStats stats;
-  stats.total = hits.total;
-  stats.hits = hits.size();
-  if (hits.total > 0) {
-    const std::vector<double>* lg = &hits.log2_areas;
-    const std::vector<double>* pw = &hits.pow_areas;
-    if (lg->size() != hits.size() || pw->size() != hits.size()) {
-      ViewHits copy;
-      copy.areas = hits.areas;
-      copy.area_codes = hits.area_codes;  // the same path as a prepared row: the same bits
-      Prepare(copy);
-      log_scratch_ = std::move(copy.log2_areas);
-      pow_scratch_ = std::move(copy.pow_areas);
-      lg = &log_scratch_;
-      pw = &pow_scratch_;
-    }
-    // H(Z|v) = log a_t − (Σ a log a)/a_t, known as soon as the view is rendered.
-    double sum_alog = 0;
-    for (size_t k = 0; k < hits.size(); ++k) sum_alog += hits.areas[k] * (*lg)[k];
-    const double log_at = Log2(hits.total);
-    stats.entropy_bits = log_at - sum_alog / hits.total;
-    const double at_pow = std::pow(hits.total, 1.0 - alpha_);
-    for (size_t k = 0; k < hits.size(); ++k) {
-      const double a = hits.areas[k];
-      Sums& s = sums_[hits.ids[k]];
-      s.s += a;
-      s.l += a * (*lg)[k];
-      s.p += a * log_at;
-      s.q += a * stats.entropy_bits;
-      s.r += (*pw)[k] * at_pow;
-      s.u += (*pw)[k];
-    }
+  AddViewStats(hits);
+  const size_t view = views_.size() - 1;
+  if (hits.total <= 0) return;
+  if (hits.log2_areas.size() != hits.size() || hits.pow_areas.size() != hits.size()) {
+    AddSums(view, hits.ids.data(), hits.areas.data(), hits.size(), hits.area_codes);
+    return;
   }
-  views_.push_back(stats);
+  const EntryTerms t{terms_[view].log_at, views_[view].entropy_bits, terms_[view].at_pow};
+  for (size_t k = 0; k < hits.size(); ++k) {
+    AddEntry(sums_[hits.ids[k]], hits.areas[k], hits.log2_areas[k], hits.pow_areas[k], t);
+  }
 }
 
 PolygonalMeasures PolygonalAccumulator::Finish() {
@@ -176,6 +228,7 @@ PolygonalMeasures PolygonalAccumulator::Finish() {
   }
   sums_.clear();
   sums_.shrink_to_fit();
+  terms_.clear();
   return m;
 }
 
@@ -211,23 +264,36 @@ ViewpointEvaluator::ViewpointEvaluator(const PolygonalMeasures& m) : m_(m) {
   }
 }
 
-ViewpointEvaluator::Row ViewpointEvaluator::Evaluate(const ViewHits& hits) const {
-  Row row{0, 0, 0, 0, 0};
-  if (hits.total <= 0) return row;
+void ViewpointEvaluator::Add(Partial& sums, const uint32_t* ids, const double* areas,
+                             size_t count) const {
   // Σ p(z|v)·x = (Σ a·x)/a_t(v) and Σ p(v|z)·x = Σ a·(x/S_z): no division per entry.
-  double sum_log_p = 0, sum_i2 = 0;
-  for (size_t k = 0; k < hits.size(); ++k) {
-    const Coefficients& c = coef_[hits.ids[k]];
-    const double a = hits.areas[k];
-    sum_log_p += a * c.log2_p;
-    sum_i2 += a * c.i2;
-    row.vq1 += a * c.vq1;
-    row.vq2 += a * c.vq2;
-    row.vq3 += a * c.vq3;
+  for (size_t k = 0; k < count; ++k) {
+    const Coefficients& c = coef_[ids[k]];
+    const double a = areas[k];
+    sums.log_p += a * c.log2_p;
+    sums.i2 += a * c.i2;
+    sums.vq1 += a * c.vq1;
+    sums.vq2 += a * c.vq2;
+    sums.vq3 += a * c.vq3;
   }
-  row.vmi = -sum_log_p / hits.total;  // −Σ p(z|v) log p(z); Assemble subtracts H(Z|v)
-  row.i3 = sum_i2 / hits.total;
+}
+
+ViewpointEvaluator::Row ViewpointEvaluator::Finish(const Partial& sums, double total) const {
+  Row row{0, 0, 0, 0, 0};
+  if (total <= 0) return row;
+  row.vmi = -sums.log_p / total;  // −Σ p(z|v) log p(z); Assemble subtracts H(Z|v)
+  row.i3 = sums.i2 / total;
+  row.vq1 = sums.vq1;
+  row.vq2 = sums.vq2;
+  row.vq3 = sums.vq3;
   return row;
+}
+
+ViewpointEvaluator::Row ViewpointEvaluator::Evaluate(const ViewHits& hits) const {
+  if (hits.total <= 0) return Row{0, 0, 0, 0, 0};
+  Partial sums;
+  Add(sums, hits.ids.data(), hits.areas.data(), hits.size());
+  return Finish(sums, hits.total);
 }
 
 ViewpointMeasures ViewpointEvaluator::Assemble(const std::vector<Row>& rows) const {

@@ -52,6 +52,17 @@ class PolygonalAccumulator {
   // Adds one view's row. Results are bitwise reproducible for a fixed order of views, and the
   // same whether or not the row was prepared.
   void AddView(const ViewHits& hits);
+
+  // AddView in two halves, for a caller that keeps the rows (ComputeChannel's sparse store) and
+  // adds them up later by blocks of triangles, so that the sums being updated stay in cache:
+  // AddViewStats(hits) records the view (as AddView does) without touching the triangles' sums,
+  // and AddSums(v, ...) then adds entries of view v — every view's entries of a triangle in view
+  // order, each view's in its row's order. The sums are then AddView's, bit for bit. AddSums is
+  // thread-safe for disjoint triangles. AddViewStats is quicker on a row through PrepareStats.
+  void PrepareStats(ViewHits& hits) const;  // Σ a·log2 a of the row, in the rendering thread
+  void AddViewStats(const ViewHits& hits);
+  void AddSums(size_t view, const uint32_t* ids, const double* areas, size_t count,
+               bool area_codes);
   // Computes the measures and releases the accumulators.
   PolygonalMeasures Finish();
   // For distributed runs (src/mpi, docs/mpi.md): the six sums of every triangle as one array of
@@ -73,8 +84,13 @@ class PolygonalAccumulator {
   // For rows of area codes (channel/area_code.h), a = (1 + m/1024)·2^e: log2 a = e + log2(1 + m/1024)
   // and a^α = 2^(αe)·(1 + m/1024)^α from two small tables, without a libm call.
   std::vector<double> code_log2_mantissa_, code_pow_mantissa_, code_pow_exponent_;
-  std::vector<double> log_scratch_, pow_scratch_;
+  // Per view (AddViewStats order), the constants of its entries' terms: log2 a_t and a_t^(1−α).
+  struct ViewTerms {
+    double log_at, at_pow;
+  };
+  std::vector<ViewTerms> terms_;
   double alpha_;
+  void EntryLogPow(double a, bool area_code, double& lg, double& pw) const;
 };
 
 struct ViewpointMeasures {
@@ -93,6 +109,13 @@ class ViewpointEvaluator {
     double vmi, i3, vq1, vq2, vq3;
   };
   Row Evaluate(const ViewHits& hits) const;
+  // Evaluate in pieces, for rows read back by blocks of triangles: Add the row's entries piece by
+  // piece, in the row's order, then Finish with a_t(v) — Evaluate's bits. Add is thread-safe.
+  struct Partial {
+    double log_p = 0, i2 = 0, vq1 = 0, vq2 = 0, vq3 = 0;
+  };
+  void Add(Partial& sums, const uint32_t* ids, const double* areas, size_t count) const;
+  Row Finish(const Partial& sums, double total) const;
   // Assembles the per-view table; rows[v] must be Evaluate() of view v (ignored for dropped views).
   ViewpointMeasures Assemble(const std::vector<Row>& rows) const;
 

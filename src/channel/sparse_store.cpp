@@ -1,10 +1,12 @@
 #include "channel/sparse_store.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "channel/area_code.h"
 #include "channel/row_encoding.h"
+#include "core/error.h"
 
 namespace terrainfo {
 
@@ -59,7 +61,17 @@ uint8_t* SparseChannelStore::Reserve(size_t bytes, Row& row) {
   return chunks_.back().get() + row.offset;
 }
 
-bool SparseChannelStore::Append(const ViewHits& hits) {
+bool SparseChannelStore::Append(const ViewHits& hits) { return Add(hits, true); }
+
+bool SparseChannelStore::TryAppend(const ViewHits& hits) { return Add(hits, false); }
+
+void SparseChannelStore::IndexBlocks(size_t num_triangles, size_t block_triangles) {
+  if (!rows_.empty() || block_triangles == 0) throw Error("sparse store: IndexBlocks before the first row");
+  block_triangles_ = block_triangles;
+  blocks_ = std::max<size_t>(1, (num_triangles + block_triangles - 1) / block_triangles);
+}
+
+bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget) {
   if (overflowed_) return false;
   Row row{};
   row.count = hits.size();
@@ -72,10 +84,52 @@ bool SparseChannelStore::Append(const ViewHits& hits) {
   uint8_t* start = Reserve(worst, row);
   uint8_t* p = start;
   int64_t previous = 0;
-  for (uint32_t id : hits.ids) {
-    p = PutVarint(p, ZigZag(static_cast<int64_t>(id) - previous));
-    previous = id;
+  bool indexing = blocks_ > 0 && (row.encoding != 0 || row.count == 0);
+  const size_t index_size = index_.size();
+  if (indexing) {
+    row.index_first = index_size;
+    size_t next_block = 0;
+    uint64_t next_start = 0;  // the first id of block next_block (no division per id)
+    const uint64_t end = uint64_t{blocks_} * block_triangles_;
+    for (size_t k = 0; k < hits.ids.size(); ++k) {
+      const uint32_t id = hits.ids[k];
+      if ((k > 0 && id <= previous) || id >= end) {
+        indexing = false;  // ids not ascending (or out of range): this row cannot be indexed
+        break;
+      }
+      for (; id >= next_start; ++next_block, next_start += block_triangles_) {
+        index_.push_back({static_cast<uint64_t>(p - start), static_cast<uint32_t>(k),
+                          static_cast<uint32_t>(previous)});
+      }
+      p = PutVarint(p, ZigZag(static_cast<int64_t>(id) - previous));
+      previous = id;
+    }
+    if (indexing) {
+      for (; next_block <= blocks_; ++next_block) {
+        index_.push_back({static_cast<uint64_t>(p - start), static_cast<uint32_t>(row.count),
+                          static_cast<uint32_t>(previous)});
+      }
+    } else {  // start the row again, unindexed, and index no more rows
+      index_.clear();
+      index_.shrink_to_fit();
+      bytes_ -= index_size * sizeof(BlockStart);
+      blocks_ = 0;
+      p = start;
+      previous = 0;
+    }
+  } else if (blocks_ > 0) {
+    index_.clear();
+    index_.shrink_to_fit();
+    bytes_ -= index_size * sizeof(BlockStart);
+    blocks_ = 0;
   }
+  if (!indexing) {
+    for (uint32_t id : hits.ids) {
+      p = PutVarint(p, ZigZag(static_cast<int64_t>(id) - previous));
+      previous = id;
+    }
+  }
+  row.areas_offset = static_cast<size_t>(p - start);
   if (row.encoding == 0 && row.unit == 1.0) {
     for (double a : hits.areas) p = PutVarint(p, static_cast<uint64_t>(a));
   } else if (row.encoding == 0) {
@@ -97,15 +151,56 @@ bool SparseChannelStore::Append(const ViewHits& hits) {
     p += hits.areas.size() * sizeof(double);
   }
   row.bytes = static_cast<size_t>(p - start);
-  if (bytes_ + row.bytes > budget_) {
-    Overflow();
+  const size_t index_bytes = indexing ? (index_.size() - index_size) * sizeof(BlockStart) : 0;
+  if (bytes_ + row.bytes + index_bytes > budget_) {
+    if (indexing) index_.resize(index_size);
+    if (overflow_on_budget) Overflow();
     return false;
   }
   chunk_used_.back() += row.bytes;
-  bytes_ += row.bytes;
+  bytes_ += row.bytes + index_bytes;
   nonzeros_ += row.count;
   rows_.push_back(row);
   return true;
+}
+
+bool SparseChannelStore::DecodeBlock(size_t view, size_t block, std::vector<uint32_t>& ids,
+                                     std::vector<double>& areas) const {
+  const Row& row = rows_.at(view);
+  if (blocks_ == 0 || block >= blocks_) throw Error("sparse store: no block index");
+  const BlockStart& b0 = index_[row.index_first + block];
+  const BlockStart& b1 = index_[row.index_first + block + 1];
+  const size_t n = b1.entry - b0.entry;
+  ids.resize(n);
+  areas.resize(n);
+  const uint8_t* base = chunks_[row.chunk].get() + row.offset;
+  const uint8_t* p = base + b0.offset;
+  int64_t previous = b0.previous;
+  for (size_t k = 0; k < n; ++k) {
+    uint64_t v;
+    p = GetVarint(p, v);
+    previous += UnZigZag(v);
+    ids[k] = static_cast<uint32_t>(previous);
+  }
+  const uint8_t* a = base + row.areas_offset;
+  if (row.encoding == 3) {
+    a += size_t{b0.entry} * sizeof(uint16_t);
+    for (size_t k = 0; k < n; ++k) {
+      uint16_t code;
+      std::memcpy(&code, a + k * sizeof code, sizeof code);
+      areas[k] = CodeToArea(code);
+    }
+  } else if (row.encoding == 1) {
+    a += size_t{b0.entry} * sizeof(float);
+    for (size_t k = 0; k < n; ++k) {
+      float f;
+      std::memcpy(&f, a + k * sizeof f, sizeof f);
+      areas[k] = f;
+    }
+  } else if (n > 0) {  // doubles (an empty row may have any encoding)
+    std::memcpy(areas.data(), a + size_t{b0.entry} * sizeof(double), n * sizeof(double));
+  }
+  return row.encoding == 3;
 }
 
 void SparseChannelStore::Decode(size_t view, ViewHits& out) const {

@@ -27,8 +27,24 @@ class SparseChannelStore {
   // Appends the row of the next view (views are appended in order 0, 1, 2, ...). Returns false
   // when the store is (or has just become) overflowed.
   bool Append(const ViewHits& hits);
+  // Append, except that a row that would exceed the budget is not added and the store is left
+  // as it was (not overflowed): the caller may still read the rows so far, then Abandon().
+  bool TryAppend(const ViewHits& hits);
   // Decodes row `view` into `out`. Thread-safe; requires !overflowed().
   void Decode(size_t view, ViewHits& out) const;
+
+  // Block index (before the first Append): the triangle ids [0, num_triangles) fall into blocks of
+  // `block_triangles`, and each row records where each block's entries start (16 bytes per block
+  // and row, counted in bytes()), so that a block of a row can be decoded alone. Only rows whose
+  // ids ascend and whose areas have a fixed width (codes, floats, doubles), and empty rows, can be
+  // indexed: the first other row turns indexing off for good (indexed() is then false).
+  void IndexBlocks(size_t num_triangles, size_t block_triangles);
+  bool indexed() const { return blocks_ > 0; }
+  size_t blocks() const { return blocks_; }
+  // The entries of row `view` with ids in block `block`, in row order; returns whether the row's
+  // areas are area codes (ViewHits::area_codes). Thread-safe; requires indexed() and !overflowed().
+  bool DecodeBlock(size_t view, size_t block, std::vector<uint32_t>& ids,
+                   std::vector<double>& areas) const;
 
   // Frees everything and marks the store overflowed now, e.g. when the rows so far show that
   // the whole view set will not fit: memory is not held up to the budget only to be dropped.
@@ -45,9 +61,19 @@ class SparseChannelStore {
     size_t offset, bytes, count;
     uint8_t encoding;  // 0 varint multiples of unit, 1 float, 2 double, 3 area code
     double total, unit;
+    size_t areas_offset;  // bytes from the row's start to its first area
+    size_t index_first;   // the row's blocks_ + 1 entries in index_ (when indexed)
+  };
+  struct BlockStart {
+    uint64_t offset;             // bytes from the row's start to the block's first id
+    uint32_t entry, previous;    // its index in the row, and the id before it (0 if none)
   };
   uint8_t* Reserve(size_t bytes, Row& row);
   void Overflow();
+  bool Add(const ViewHits& hits, bool overflow_on_budget);
+
+  size_t blocks_ = 0, block_triangles_ = 0;
+  std::vector<BlockStart> index_;
 
   size_t budget_;
   bool overflowed_ = false;

@@ -1,5 +1,6 @@
-// The in-memory sparse channel store: exact round trips, budget overflow, and pass 2 from the
-// store giving the same bits as pass 2 by re-rendering.
+// The in-memory sparse channel store: exact round trips, budget overflow, the block index, and
+// pass 2 from the store (and sums added from it by blocks) giving the same bits as pass 2 by
+// re-rendering (and sums added as rows come).
 #include "channel/sparse_store.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <random>
 
+#include "channel/area_code.h"
 #include "channel/channel.h"
 #include "channel/rasterizer.h"
 #include "test_util.h"
@@ -122,6 +124,170 @@ TEST(SparseStore, PassTwoFromStoreEqualsPassTwoByRerendering) {
     ASSERT_EQ(x.size(), y.size());
     EXPECT_EQ(0, std::memcmp(x.data(), y.data(), x.size() * sizeof(double)));
   }
+}
+
+// Ascending ids in [0, n) with `gaps` between them and areas of the given kind.
+ViewHits AscendingRow(std::mt19937_64& rng, uint32_t n, int kind) {
+  ViewHits h;
+  std::uniform_int_distribution<uint32_t> gap(1, 40);
+  std::uniform_real_distribution<double> area(1e-4, 300);
+  for (uint32_t z = gap(rng) - 1; z < n; z += gap(rng)) {
+    const double a = area(rng);
+    h.ids.push_back(z);
+    h.areas.push_back(kind == 0 ? QuantizeArea(a) : kind == 1 ? static_cast<float>(a) : a);
+    h.total += h.areas.back();
+  }
+  h.area_codes = kind == 0;
+  return h;
+}
+
+TEST(SparseStore, BlockIndexDecodesEachBlockOfARowAlone) {
+  std::mt19937_64 rng(9);
+  constexpr uint32_t kTriangles = 10000, kBlock = 300;
+  SparseChannelStore store(size_t{1} << 30);
+  store.IndexBlocks(kTriangles, kBlock);
+  EXPECT_EQ(store.blocks(), 34u);  // ⌈10000 / 300⌉
+  std::vector<ViewHits> rows;
+  for (int v = 0; v < 9; ++v) rows.push_back(AscendingRow(rng, kTriangles, v % 3));
+  rows[4] = ViewHits{};                               // a view that saw nothing
+  rows[5].ids = {0, 299, 300, kTriangles - 1};        // block edges, and most blocks empty
+  rows[5].areas = {1.0, 2.0, 3.0, 4.0};
+  rows[5].area_codes = true;
+  const size_t before = store.bytes();
+  for (const ViewHits& r : rows) ASSERT_TRUE(store.Append(r));
+  ASSERT_TRUE(store.indexed());
+  EXPECT_GE(store.bytes() - before, rows.size() * 35 * 16) << "the index is counted in bytes()";
+  for (size_t v = 0; v < rows.size(); ++v) {
+    std::vector<uint32_t> ids, all_ids;
+    std::vector<double> areas, all_areas;
+    for (size_t b = 0; b < store.blocks(); ++b) {
+      const bool codes = store.DecodeBlock(v, b, ids, areas);
+      EXPECT_EQ(codes, rows[v].area_codes && !rows[v].areas.empty()) << v;
+      ASSERT_EQ(ids.size(), areas.size());
+      for (uint32_t id : ids) {
+        EXPECT_GE(id, b * kBlock);
+        EXPECT_LT(id, (b + 1) * kBlock);
+      }
+      all_ids.insert(all_ids.end(), ids.begin(), ids.end());
+      all_areas.insert(all_areas.end(), areas.begin(), areas.end());
+    }
+    EXPECT_EQ(all_ids, rows[v].ids) << "row " << v;
+    EXPECT_EQ(all_areas, rows[v].areas) << "row " << v << " bit for bit";
+  }
+  // A row whose ids do not ascend cannot be indexed: indexing stops, every row still decodes.
+  ViewHits shuffled = rows[0];
+  std::swap(shuffled.ids[3], shuffled.ids[10]);
+  ASSERT_TRUE(store.Append(shuffled));
+  EXPECT_FALSE(store.indexed());
+  rows.push_back(shuffled);
+  for (size_t v = 0; v < rows.size(); ++v) {
+    ViewHits back;
+    store.Decode(v, back);
+    EXPECT_EQ(back.ids, rows[v].ids) << v;
+    EXPECT_EQ(back.areas, rows[v].areas) << v;
+  }
+  // Pixel counts (varint areas) cannot be indexed either, except an empty row.
+  SparseChannelStore counts(size_t{1} << 30);
+  counts.IndexBlocks(kTriangles, kBlock);
+  ViewHits pixels;
+  pixels.unit = 1.0;
+  ASSERT_TRUE(counts.Append(pixels));
+  EXPECT_TRUE(counts.indexed());
+  pixels.ids = {1, 2, 3};
+  pixels.areas = {1, 5, 2};
+  pixels.unit = 1.0;
+  pixels.total = 8;
+  ASSERT_TRUE(counts.Append(pixels));
+  EXPECT_FALSE(counts.indexed());
+}
+
+TEST(SparseStore, TryAppendOverTheBudgetLeavesTheStoreAsItWas) {
+  std::mt19937_64 rng(10);
+  SparseChannelStore store(20000);
+  const ViewHits small = RandomRow(rng, 1000, true);
+  ASSERT_TRUE(store.TryAppend(small));
+  const size_t bytes = store.bytes();
+  EXPECT_FALSE(store.TryAppend(RandomRow(rng, 20000, true)));
+  EXPECT_FALSE(store.overflowed());
+  EXPECT_EQ(store.bytes(), bytes);
+  EXPECT_EQ(store.views(), 1u);
+  ViewHits back;
+  store.Decode(0, back);
+  EXPECT_EQ(back.ids, small.ids);
+  ASSERT_TRUE(store.TryAppend(small));  // the rejected row left no trace
+  store.Decode(1, back);
+  EXPECT_EQ(back.areas, small.areas);
+}
+
+void ExpectSameBits(const std::vector<double>& x, const std::vector<double>& y, const char* what) {
+  ASSERT_EQ(x.size(), y.size()) << what;
+  EXPECT_EQ(0, std::memcmp(x.data(), y.data(), x.size() * sizeof(double))) << what;
+}
+
+void ExpectSameChannel(const ChannelResult& a, const ChannelResult& b, const std::string& label) {
+  SCOPED_TRACE(label);
+  ExpectSameBits(a.polygonal.p, b.polygonal.p, "p(z)");
+  ExpectSameBits(a.polygonal.i1, b.polygonal.i1, "I1");
+  ExpectSameBits(a.polygonal.i2, b.polygonal.i2, "I2");
+  ExpectSameBits(a.polygonal.i3, b.polygonal.i3, "I3");
+  ExpectSameBits(a.polygonal.i1_tsallis, b.polygonal.i1_tsallis, "I1 Tsallis");
+  ExpectSameBits(a.polygonal.i2_tsallis, b.polygonal.i2_tsallis, "I2 Tsallis");
+  EXPECT_EQ(a.polygonal.mutual_information_bits, b.polygonal.mutual_information_bits);
+  for (auto f : {&ViewpointMeasures::p, &ViewpointMeasures::vmi, &ViewpointMeasures::i2,
+                 &ViewpointMeasures::i3, &ViewpointMeasures::vq1, &ViewpointMeasures::vq2,
+                 &ViewpointMeasures::vq3}) {
+    ExpectSameBits(a.viewpoints.*f, b.viewpoints.*f, "viewpoint measure");
+  }
+}
+
+TEST(SparseStore, SumsAddedFromTheStoreByBlocksGiveAddViewsBits) {
+  const Mesh mesh = test::SyntheticTerrain(40, 40, 1.0, 0.3);
+  std::vector<Camera> cams;
+  for (int k = 0; k < 32; ++k) {
+    const double az = 0.37 * k, h = 30 + 2.0 * k;
+    cams.push_back(LookAtCamera("c" + std::to_string(k), {70 * std::sin(az), 70 * std::cos(az), h},
+                                {0, 0, 0}, {0, 0, 1}, 38.9, 90, 90));
+  }
+  RasterOptions analytic;
+  analytic.area = ParseAreaSpec("analytic");
+  RasterEngine engine(mesh, analytic);
+  ChannelOptions base;
+  base.quiet = true;
+  base.threads = 2;
+  ChannelOptions blocks = base, one_block = base, rerender = base, over = base, forecast = base;
+  blocks.sums_block_triangles = 100;  // 31 blocks of the 3042 triangles
+  const ChannelResult a = ComputeChannel(cams, mesh.NumTriangles(), engine, blocks);
+  EXPECT_TRUE(a.sums_from_store);
+  EXPECT_TRUE(a.second_pass_from_store);
+  const ChannelResult b = ComputeChannel(cams, mesh.NumTriangles(), engine, one_block);
+  EXPECT_TRUE(b.sums_from_store);
+  ExpectSameChannel(a, b, "one block");
+  rerender.store_budget_bytes = 0;  // sums as rows come, pass 2 by re-rendering
+  const ChannelResult c = ComputeChannel(cams, mesh.NumTriangles(), engine, rerender);
+  EXPECT_FALSE(c.sums_from_store);
+  EXPECT_FALSE(c.second_pass_from_store);
+  ExpectSameChannel(a, c, "no store");
+  // A store that fills up at about the sixth view: the rows so far are added from it, then it
+  // is dropped and the later rows are added as they come.
+  over.store_budget_bytes = a.store_bytes / 5;
+  over.sums_block_triangles = 100;
+  const ChannelResult d = ComputeChannel(cams, mesh.NumTriangles(), engine, over);
+  EXPECT_FALSE(d.sums_from_store);
+  EXPECT_FALSE(d.second_pass_from_store);
+  ExpectSameChannel(a, d, "store over its budget");
+  // A store that would hold 16 views but is forecast to overflow there.
+  forecast.store_budget_bytes = a.store_bytes * 7 / 10;
+  forecast.sums_block_triangles = 100;
+  const ChannelResult e = ComputeChannel(cams, mesh.NumTriangles(), engine, forecast);
+  EXPECT_FALSE(e.sums_from_store);
+  EXPECT_FALSE(e.second_pass_from_store);
+  ExpectSameChannel(a, e, "store forecast to overflow");
+  // Pixel counts: rows in pixel-scan order are not indexed, the sums are added as rows come.
+  RasterEngine pixels(mesh, RasterOptions{});
+  const ChannelResult f = ComputeChannel(cams, mesh.NumTriangles(), pixels, base);
+  EXPECT_FALSE(f.sums_from_store);
+  EXPECT_TRUE(f.second_pass_from_store);
+  ExpectSameChannel(f, ComputeChannel(cams, mesh.NumTriangles(), pixels, rerender), "pixels");
 }
 
 }  // namespace
