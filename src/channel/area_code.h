@@ -28,8 +28,16 @@ inline double QuantizeArea(double a) {
   return std::bit_cast<double>(bits);
 }
 
-// True when q is exactly an area-code value.
-inline bool IsAreaCodeValue(double q) { return q > 0 && QuantizeArea(q) == q; }
+// True when q is exactly an area-code value (QuantizeArea(q) == q and q > 0): positive, its low 42
+// mantissa bits zero and its exponent in range — bit tests only, cheap enough to check every entry
+// of a row (a negative q has the sign bit in its exponent field, NaN and ∞ the largest exponent,
+// zero and subnormals the smallest: all out of range).
+inline bool IsAreaCodeValue(double q) {
+  const uint64_t bits = std::bit_cast<uint64_t>(q);
+  const int exponent = static_cast<int>(bits >> 52) - 1023;
+  return ((bits & ((uint64_t{1} << 42) - 1)) == 0) & (exponent >= kAreaCodeMinExponent) &
+         (exponent <= kAreaCodeMaxExponent);
+}
 
 // The code of an area-code value q (requires IsAreaCodeValue(q)).
 inline uint16_t AreaToCode(double q) {

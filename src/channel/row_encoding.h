@@ -33,7 +33,7 @@ inline RowEncoding ChooseRowEncoding(const ViewHits& hits) {
   }
   if (hits.area_codes) {
     bool codes = true;
-    for (double a : hits.areas) codes = codes && IsAreaCodeValue(a);
+    for (double a : hits.areas) codes &= IsAreaCodeValue(a);  // no branch per entry
     if (codes) return kRowAreaCode;
   }
   bool multiples = hits.unit > 0 && hits.unit != 1.0, floats = true;

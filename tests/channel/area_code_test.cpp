@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <random>
 
 #include "channel/measures.h"
@@ -27,6 +28,26 @@ TEST(AreaCode, EveryCodeRoundTripsAndValuesIncrease) {
   // Whole pixel counts up to 2048 are code values: pixel-sized areas stay exact.
   for (int n = 1; n <= 2048; ++n) EXPECT_TRUE(IsAreaCodeValue(n)) << n;
   EXPECT_FALSE(IsAreaCodeValue(2049));
+}
+
+TEST(AreaCode, TheBitTestIsTheDefinition) {
+  // IsAreaCodeValue(q) tests bits; by definition it is q > 0 && QuantizeArea(q) == q.
+  const auto definition = [](double q) { return q > 0 && QuantizeArea(q) == q; };
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> exponent(-40, 40);
+  for (int k = 0; k < 200000; ++k) {
+    const double a = (k % 2 ? -1 : 1) * std::exp2(exponent(rng));
+    ASSERT_EQ(IsAreaCodeValue(a), definition(a)) << a;
+    const double q = QuantizeArea(a);  // a code value (or 0)
+    ASSERT_EQ(IsAreaCodeValue(q), definition(q)) << q;
+    ASSERT_EQ(IsAreaCodeValue(-q), definition(-q)) << -q;
+  }
+  for (const double q : std::initializer_list<double>{
+           0.0, -0.0, NAN, -NAN, INFINITY, -INFINITY, 5e-324, std::ldexp(1.0, -31),
+           std::ldexp(1.0, -32), std::ldexp(1.0, 32), std::ldexp(1.0, 33), CodeToArea(0xFFFF),
+           std::nextafter(CodeToArea(0xFFFF), INFINITY)}) {
+    EXPECT_EQ(IsAreaCodeValue(q), definition(q)) << q;
+  }
 }
 
 TEST(AreaCode, QuantisationIsNearestWithinHalfASpacing) {
