@@ -156,11 +156,28 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
                           : std::max(kSumsBlockTriangles,
                                      (num_triangles + kMaxSumsBlocks - 1) / kMaxSumsBlocks));
   }
+  // The sums of views [0, views) from the store: by blocks in parallel while it is indexed, else
+  // row by row (in both cases each triangle's views in view order).
+  const auto add_sums_by_blocks = [&](size_t views, Progress* progress) {
+    ParallelFor(
+        store.blocks(), result.threads, [] { return ViewHits{}; },
+        [&](size_t b, ViewHits& row) {
+          for (size_t v = 0; v < views; ++v) {
+            const bool codes = store.DecodeBlock(v, b, row.ids, row.areas);
+            accumulator.AddSums(v, row.ids.data(), row.areas.data(), row.size(), codes);
+          }
+          if (progress) progress->Add();
+        });
+  };
   const auto add_stored_sums = [&](size_t views) {
-    ViewHits row;
-    for (size_t u = 0; u < views; ++u) {
-      store.Decode(u, row);
-      accumulator.AddSums(u, row.ids.data(), row.areas.data(), row.size(), row.area_codes);
+    if (store.indexed()) {
+      add_sums_by_blocks(views, nullptr);
+    } else {
+      ViewHits row;
+      for (size_t u = 0; u < views; ++u) {
+        store.Decode(u, row);
+        accumulator.AddSums(u, row.ids.data(), row.areas.data(), row.size(), row.area_codes);
+      }
     }
     deferred = false;
   };
@@ -205,15 +222,7 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
   result.sums_from_store = deferred;
   if (deferred) {
     Progress progress("channel sums", store.blocks(), options.quiet, "blocks");
-    ParallelFor(
-        store.blocks(), result.threads, [] { return ViewHits{}; },
-        [&](size_t b, ViewHits& row) {
-          for (size_t v = 0; v < cameras.size(); ++v) {
-            const bool codes = store.DecodeBlock(v, b, row.ids, row.areas);
-            accumulator.AddSums(v, row.ids.data(), row.areas.data(), row.size(), codes);
-          }
-          progress.Add();
-        });
+    add_sums_by_blocks(cameras.size(), &progress);
   }
   result.polygonal = accumulator.Finish();
   if (options.adjust_polygonal) options.adjust_polygonal(result.polygonal);
