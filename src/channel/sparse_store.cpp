@@ -32,6 +32,20 @@ inline const uint8_t* GetVarint(const uint8_t* p, uint64_t& v) {
   }
 }
 
+// Expands runs (see Add) into the n ids that follow `p`, the first run starting at or after
+// `next`; returns the byte after them.
+const uint8_t* GetRuns(const uint8_t* p, uint32_t next, uint32_t* ids, size_t n) {
+  for (size_t k = 0; k < n;) {
+    uint64_t gap, more;
+    p = GetVarint(p, gap);
+    p = GetVarint(p, more);
+    const uint32_t first = next + static_cast<uint32_t>(gap);
+    for (uint32_t q = 0; q <= more; ++q) ids[k++] = first + q;
+    next = first + static_cast<uint32_t>(more) + 1;
+  }
+  return p;
+}
+
 }  // namespace
 
 SparseChannelStore::SparseChannelStore(size_t budget_bytes) : budget_(budget_bytes) {
@@ -78,36 +92,45 @@ bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget) {
   row.total = hits.total;
   row.unit = hits.unit;
   row.encoding = ChooseRowEncoding(hits);
-  // At most 5 bytes per id varint, then 5 (varint), 4 (float), 8 (double) or 2 (code) per area.
+  // At most 5 bytes per id varint (6 per run of one id), then 5 (varint), 4 (float), 8 (double)
+  // or 2 (code) per area.
   static constexpr size_t kAreaBytes[4] = {5, 4, 8, 2};
-  const size_t worst = hits.size() * (5 + kAreaBytes[row.encoding]);
+  const size_t worst = hits.size() * (6 + kAreaBytes[row.encoding]);
   uint8_t* start = Reserve(worst, row);
   uint8_t* p = start;
-  int64_t previous = 0;
   bool indexing = blocks_ > 0 && (row.encoding != 0 || row.count == 0);
   const size_t index_size = index_.size();
   if (indexing) {
+    // Ascending ids as runs of consecutive ids — varints (first − next, length − 1), where next
+    // is one past the previous run's last id — split at block starts, so that each block's
+    // entries begin with a run that the index points to.
     row.index_first = index_size;
+    row.runs = true;
+    const uint32_t* ids = hits.ids.data();
+    const size_t n = hits.ids.size();
     size_t next_block = 0;
     uint64_t next_start = 0;  // the first id of block next_block (no division per id)
     const uint64_t end = uint64_t{blocks_} * block_triangles_;
-    for (size_t k = 0; k < hits.ids.size(); ++k) {
-      const uint32_t id = hits.ids[k];
-      if ((k > 0 && id <= previous) || id >= end) {
+    uint32_t next = 0;
+    for (size_t k = 0; k < n;) {
+      const uint32_t id = ids[k];
+      if (id < next || id >= end) {
         indexing = false;  // ids not ascending (or out of range): this row cannot be indexed
         break;
       }
       for (; id >= next_start; ++next_block, next_start += block_triangles_) {
-        index_.push_back({static_cast<uint64_t>(p - start), static_cast<uint32_t>(k),
-                          static_cast<uint32_t>(previous)});
+        index_.push_back({static_cast<uint64_t>(p - start), static_cast<uint32_t>(k), next});
       }
-      p = PutVarint(p, ZigZag(static_cast<int64_t>(id) - previous));
-      previous = id;
+      size_t length = 1;
+      while (k + length < n && ids[k + length] == id + length && id + length < next_start) ++length;
+      p = PutVarint(p, id - next);
+      p = PutVarint(p, length - 1);
+      next = static_cast<uint32_t>(id + length);
+      k += length;
     }
     if (indexing) {
       for (; next_block <= blocks_; ++next_block) {
-        index_.push_back({static_cast<uint64_t>(p - start), static_cast<uint32_t>(row.count),
-                          static_cast<uint32_t>(previous)});
+        index_.push_back({static_cast<uint64_t>(p - start), static_cast<uint32_t>(row.count), next});
       }
     } else {  // start the row again, unindexed, and index no more rows
       index_.clear();
@@ -115,7 +138,7 @@ bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget) {
       bytes_ -= index_size * sizeof(BlockStart);
       blocks_ = 0;
       p = start;
-      previous = 0;
+      row.runs = false;
     }
   } else if (blocks_ > 0) {
     index_.clear();
@@ -124,6 +147,7 @@ bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget) {
     blocks_ = 0;
   }
   if (!indexing) {
+    int64_t previous = 0;
     for (uint32_t id : hits.ids) {
       p = PutVarint(p, ZigZag(static_cast<int64_t>(id) - previous));
       previous = id;
@@ -174,14 +198,7 @@ bool SparseChannelStore::DecodeBlock(size_t view, size_t block, std::vector<uint
   ids.resize(n);
   areas.resize(n);
   const uint8_t* base = chunks_[row.chunk].get() + row.offset;
-  const uint8_t* p = base + b0.offset;
-  int64_t previous = b0.previous;
-  for (size_t k = 0; k < n; ++k) {
-    uint64_t v;
-    p = GetVarint(p, v);
-    previous += UnZigZag(v);
-    ids[k] = static_cast<uint32_t>(previous);
-  }
+  GetRuns(base + b0.offset, b0.next, ids.data(), n);
   const uint8_t* a = base + row.areas_offset;
   if (row.encoding == 3) {
     a += size_t{b0.entry} * sizeof(uint16_t);
@@ -211,12 +228,16 @@ void SparseChannelStore::Decode(size_t view, ViewHits& out) const {
   out.unit = row.unit;
   out.area_codes = row.encoding == 3;
   const uint8_t* p = chunks_[row.chunk].get() + row.offset;
-  int64_t previous = 0;
-  for (size_t k = 0; k < row.count; ++k) {
-    uint64_t v;
-    p = GetVarint(p, v);
-    previous += UnZigZag(v);
-    out.ids[k] = static_cast<uint32_t>(previous);
+  if (row.runs) {
+    p = GetRuns(p, 0, out.ids.data(), row.count);
+  } else {
+    int64_t previous = 0;
+    for (size_t k = 0; k < row.count; ++k) {
+      uint64_t v;
+      p = GetVarint(p, v);
+      previous += UnZigZag(v);
+      out.ids[k] = static_cast<uint32_t>(previous);
+    }
   }
   if (row.encoding == 0) {
     for (size_t k = 0; k < row.count; ++k) {

@@ -3,7 +3,9 @@
 // second pass reads rows back instead of re-rendering them.
 //
 // Encoding, per row: ids as zig-zag varints of the difference to the previous id (rows come in
-// pixel-scan order, where consecutive ids are mostly neighbours: one byte each), then the areas:
+// pixel-scan order, where consecutive ids are mostly neighbours: one byte each) — or, in rows with
+// a block index (ascending ids: analytic areas), as runs of consecutive ids, two varints per run
+// (a terrain view sees long runs of neighbouring triangles) — then the areas:
 // varints of area/unit when every area is that whole multiple of the row's unit (pixel counts,
 // supersampled counts: one byte each), 16-bit area codes when the engine declares its areas
 // code values (analytic areas, channel/area_code.h), floats when every area is exactly a float,
@@ -63,10 +65,11 @@ class SparseChannelStore {
     double total, unit;
     size_t areas_offset;  // bytes from the row's start to its first area
     size_t index_first;   // the row's blocks_ + 1 entries in index_ (when indexed)
+    bool runs;            // ids as runs of consecutive ids (indexed rows), else zig-zag deltas
   };
   struct BlockStart {
-    uint64_t offset;             // bytes from the row's start to the block's first id
-    uint32_t entry, previous;    // its index in the row, and the id before it (0 if none)
+    uint64_t offset;        // bytes from the row's start to the block's first run
+    uint32_t entry, next;   // its index in the row, and one past the id before it (0 if none)
   };
   uint8_t* Reserve(size_t bytes, Row& row);
   void Overflow();

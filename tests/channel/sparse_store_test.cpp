@@ -153,10 +153,27 @@ TEST(SparseStore, BlockIndexDecodesEachBlockOfARowAlone) {
   rows[5].ids = {0, 299, 300, kTriangles - 1};        // block edges, and most blocks empty
   rows[5].areas = {1.0, 2.0, 3.0, 4.0};
   rows[5].area_codes = true;
+  // Runs of consecutive ids: every triangle, and runs across block starts (300, 600).
+  rows[6] = ViewHits{};
+  for (uint32_t z = 0; z < kTriangles; ++z) rows[6].ids.push_back(z), rows[6].areas.push_back(0.5);
+  rows[7] = ViewHits{};
+  for (uint32_t z : {250u, 251u}) rows[7].ids.push_back(z);
+  for (uint32_t z = 253; z <= 650; ++z) rows[7].ids.push_back(z);
+  for (uint32_t z : {700u, 701u, 9999u}) rows[7].ids.push_back(z);
+  for (size_t k = 0; k < rows[7].ids.size(); ++k) rows[7].areas.push_back(QuantizeArea(1.0 + k));
+  rows[6].area_codes = rows[7].area_codes = true;
   const size_t before = store.bytes();
   for (const ViewHits& r : rows) ASSERT_TRUE(store.Append(r));
   ASSERT_TRUE(store.indexed());
   EXPECT_GE(store.bytes() - before, rows.size() * 35 * 16) << "the index is counted in bytes()";
+  {
+    // A row of consecutive ids costs its areas and three bytes per block (a run of up to 300
+    // ids: a one-byte gap and a two-byte length), plus the index.
+    SparseChannelStore one(size_t{1} << 30);
+    one.IndexBlocks(kTriangles, kBlock);
+    ASSERT_TRUE(one.Append(rows[6]));
+    EXPECT_LE(one.bytes(), 2 * kTriangles + 34 * 3 + 35 * 16);
+  }
   for (size_t v = 0; v < rows.size(); ++v) {
     std::vector<uint32_t> ids, all_ids;
     std::vector<double> areas, all_areas;
