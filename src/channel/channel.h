@@ -4,7 +4,7 @@
 // Pass 1 renders every view and adds its row to the per-triangle accumulators, in view order
 // (rows are rendered in parallel, consumed in order), so the result is bitwise identical for any
 // thread count. Rows go into a compact in-memory SparseChannelStore while it fits its byte budget
-// (about 3 bytes per nonzero). While the store holds every row with a block index (analytic
+// (2–3 bytes per nonzero). While the store holds every row with a block index (analytic
 // areas), the accumulators' sums are added after rendering, from the store, by blocks of
 // triangles that stay in cache; otherwise (pixel counts, or a store over its budget) as each row
 // comes. Pass 2 evaluates the viewpoint measures from the same rows: from the store (by blocks of

@@ -10,7 +10,7 @@
 // supersampled counts: one byte each), 16-bit area codes when the engine declares its areas
 // code values (analytic areas, channel/area_code.h), floats when every area is exactly a float,
 // raw doubles otherwise. Decoding returns exactly the row that was stored, so pass 2 gives the same
-// bits as a re-render. Typical cost: 2.5–3.5 bytes per nonzero (docs/performance.md).
+// bits as a re-render. Typical cost: 2.0–3.5 bytes per nonzero (docs/performance.md).
 //
 // The store has a byte budget: an Append that would exceed it frees everything and marks the
 // store as overflowed, and the caller falls back to re-rendering.
