@@ -85,6 +85,13 @@ void SparseChannelStore::IndexBlocks(size_t num_triangles, size_t block_triangle
   blocks_ = std::max<size_t>(1, (num_triangles + block_triangles - 1) / block_triangles);
 }
 
+void SparseChannelStore::DropIndex(size_t committed_entries) {
+  index_.clear();
+  index_.shrink_to_fit();
+  bytes_ -= committed_entries * sizeof(BlockStart);
+  blocks_ = 0;
+}
+
 bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget) {
   if (overflowed_) return false;
   Row row{};
@@ -133,18 +140,12 @@ bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget) {
         index_.push_back({static_cast<uint64_t>(p - start), static_cast<uint32_t>(row.count), next});
       }
     } else {  // start the row again, unindexed, and index no more rows
-      index_.clear();
-      index_.shrink_to_fit();
-      bytes_ -= index_size * sizeof(BlockStart);
-      blocks_ = 0;
+      DropIndex(index_size);
       p = start;
       row.runs = false;
     }
   } else if (blocks_ > 0) {
-    index_.clear();
-    index_.shrink_to_fit();
-    bytes_ -= index_size * sizeof(BlockStart);
-    blocks_ = 0;
+    DropIndex(index_size);
   }
   if (!indexing) {
     int64_t previous = 0;

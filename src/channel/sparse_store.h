@@ -74,6 +74,8 @@ class SparseChannelStore {
   uint8_t* Reserve(size_t bytes, Row& row);
   void Overflow();
   bool Add(const ViewHits& hits, bool overflow_on_budget);
+  // Turns indexing off for good; `committed_entries` of index_ belong to stored rows (in bytes_).
+  void DropIndex(size_t committed_entries);
 
   size_t blocks_ = 0, block_triangles_ = 0;
   std::vector<BlockStart> index_;
