@@ -57,17 +57,21 @@ PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
   }
 }
 
+inline double PolygonalAccumulator::EntryLog2(double a, bool area_code) const {
+  if (!area_code) return Log2Area(a);
+  const uint64_t bits = std::bit_cast<uint64_t>(a);  // area codes are positive and normal
+  return (static_cast<int>(bits >> 52) - 1023) + code_log2_mantissa_[(bits >> 42) & 0x3FF];
+}
+
 inline void PolygonalAccumulator::EntryLogPow(double a, bool area_code, double& lg,
                                               double& pw) const {
+  lg = EntryLog2(a, area_code);
   if (area_code) {
     const uint64_t bits = std::bit_cast<uint64_t>(a);
-    const int e = static_cast<int>(bits >> 52) - 1023;  // area codes are positive and normal
-    const size_t m = (bits >> 42) & 0x3FF;
-    lg = e + code_log2_mantissa_[m];
-    pw = code_pow_exponent_[e - kAreaCodeMinExponent] * code_pow_mantissa_[m];
+    pw = code_pow_exponent_[(static_cast<int>(bits >> 52) - 1023) - kAreaCodeMinExponent] *
+         code_pow_mantissa_[(bits >> 42) & 0x3FF];
     return;
   }
-  lg = Log2Area(a);
   pw = SmallInteger(a) ? pow_table_[static_cast<int>(a)] : std::exp2(alpha_ * lg);
 }
 
@@ -81,16 +85,10 @@ void PolygonalAccumulator::Prepare(ViewHits& hits) const {
 }
 
 void PolygonalAccumulator::PrepareStats(ViewHits& hits) const {
-  // The sum of AddView, term for term and in the same order (log2 a as EntryLogPow gives it).
+  // The sum of AddView, term for term and in the same order.
   double sum_alog = 0;
-  if (hits.area_codes) {
-    for (const double a : hits.areas) {
-      const uint64_t bits = std::bit_cast<uint64_t>(a);
-      sum_alog += a * ((static_cast<int>(bits >> 52) - 1023) + code_log2_mantissa_[(bits >> 42) & 0x3FF]);
-    }
-  } else {
-    for (const double a : hits.areas) sum_alog += a * Log2Area(a);
-  }
+  const bool codes = hits.area_codes;
+  for (const double a : hits.areas) sum_alog += a * EntryLog2(a, codes);
   hits.log2_areas.clear();
   hits.pow_areas.clear();
   hits.area_log2_sum = sum_alog;
@@ -109,11 +107,7 @@ void PolygonalAccumulator::AddViewStats(const ViewHits& hits) {
     } else if (hits.log2_areas.size() == hits.size()) {
       for (size_t k = 0; k < hits.size(); ++k) sum_alog += hits.areas[k] * hits.log2_areas[k];
     } else {
-      double lg, pw;
-      for (size_t k = 0; k < hits.size(); ++k) {
-        EntryLogPow(hits.areas[k], hits.area_codes, lg, pw);
-        sum_alog += hits.areas[k] * lg;
-      }
+      for (const double a : hits.areas) sum_alog += a * EntryLog2(a, hits.area_codes);
     }
     // H(Z|v) = log a_t − (Σ a log a)/a_t, known as soon as the view is rendered.
     terms.log_at = Log2(hits.total);

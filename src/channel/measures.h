@@ -90,6 +90,7 @@ class PolygonalAccumulator {
   };
   std::vector<ViewTerms> terms_;
   double alpha_;
+  double EntryLog2(double a, bool area_code) const;  // log2 a, as Prepare gives it
   void EntryLogPow(double a, bool area_code, double& lg, double& pw) const;
 };
 

@@ -46,6 +46,26 @@ const uint8_t* GetRuns(const uint8_t* p, uint32_t next, uint32_t* ids, size_t n)
   return p;
 }
 
+// Areas first .. first + n of a row whose areas have a fixed width (encoding 1 float, 3 area
+// code, else double), the row's areas starting at `areas`.
+void GetFixedAreas(const uint8_t* areas, uint8_t encoding, size_t first, size_t n, double* out) {
+  if (encoding == 3) {
+    for (size_t k = 0; k < n; ++k) {
+      uint16_t code;
+      std::memcpy(&code, areas + (first + k) * sizeof code, sizeof code);
+      out[k] = CodeToArea(code);
+    }
+  } else if (encoding == 1) {
+    for (size_t k = 0; k < n; ++k) {
+      float f;
+      std::memcpy(&f, areas + (first + k) * sizeof f, sizeof f);
+      out[k] = f;
+    }
+  } else if (n > 0) {
+    std::memcpy(out, areas + first * sizeof(double), n * sizeof(double));
+  }
+}
+
 }  // namespace
 
 SparseChannelStore::SparseChannelStore(size_t budget_bytes) : budget_(budget_bytes) {
@@ -200,24 +220,8 @@ bool SparseChannelStore::DecodeBlock(size_t view, size_t block, std::vector<uint
   areas.resize(n);
   const uint8_t* base = chunks_[row.chunk].get() + row.offset;
   GetRuns(base + b0.offset, b0.next, ids.data(), n);
-  const uint8_t* a = base + row.areas_offset;
-  if (row.encoding == 3) {
-    a += size_t{b0.entry} * sizeof(uint16_t);
-    for (size_t k = 0; k < n; ++k) {
-      uint16_t code;
-      std::memcpy(&code, a + k * sizeof code, sizeof code);
-      areas[k] = CodeToArea(code);
-    }
-  } else if (row.encoding == 1) {
-    a += size_t{b0.entry} * sizeof(float);
-    for (size_t k = 0; k < n; ++k) {
-      float f;
-      std::memcpy(&f, a + k * sizeof f, sizeof f);
-      areas[k] = f;
-    }
-  } else if (n > 0) {  // doubles (an empty row may have any encoding)
-    std::memcpy(areas.data(), a + size_t{b0.entry} * sizeof(double), n * sizeof(double));
-  }
+  // (An empty row may have any encoding: nothing is read.)
+  GetFixedAreas(base + row.areas_offset, row.encoding, b0.entry, n, areas.data());
   return row.encoding == 3;
 }
 
@@ -246,22 +250,8 @@ void SparseChannelStore::Decode(size_t view, ViewHits& out) const {
       p = GetVarint(p, v);
       out.areas[k] = static_cast<double>(v) * row.unit;
     }
-  } else if (row.encoding == 3) {
-    for (size_t k = 0; k < row.count; ++k) {
-      uint16_t code;
-      std::memcpy(&code, p, sizeof code);
-      p += sizeof code;
-      out.areas[k] = CodeToArea(code);
-    }
-  } else if (row.encoding == 1) {
-    for (size_t k = 0; k < row.count; ++k) {
-      float f;
-      std::memcpy(&f, p, sizeof f);
-      p += sizeof f;
-      out.areas[k] = f;
-    }
-  } else if (row.count > 0) {
-    std::memcpy(out.areas.data(), p, row.count * sizeof(double));
+  } else {
+    GetFixedAreas(p, row.encoding, 0, row.count, out.areas.data());
   }
 }
 
