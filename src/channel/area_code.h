@@ -7,7 +7,9 @@
 // below the 1/256-pixel vertex snapping error of a sub-pixel triangle — so that the channel's
 // rows store each area in 2 bytes. The channel then uses exactly these rounded values everywhere:
 // pass 1, pass 2 and kept channel files see the same numbers.
+#include <array>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 
 namespace terrainfo {
@@ -44,6 +46,24 @@ inline uint16_t AreaToCode(double q) {
   const uint64_t bits = std::bit_cast<uint64_t>(q);
   const int exponent = static_cast<int>(bits >> 52) - 1023;
   return static_cast<uint16_t>(((exponent - kAreaCodeMinExponent) << 10) | ((bits >> 42) & 0x3FF));
+}
+
+// log2(1 + m/1024) for the 1024 mantissas of the area codes.
+inline const std::array<double, 1024>& AreaCodeLog2Mantissas() {
+  static const std::array<double, 1024> table = [] {
+    std::array<double, 1024> t{};
+    for (int m = 0; m < 1024; ++m) t[m] = std::log2(1.0 + m / 1024.0);
+    return t;
+  }();
+  return table;
+}
+
+// log2 q of an area-code value q, from its exponent and the mantissa table (the one definition
+// that every sum of a·log2 a over analytic areas uses). For q = 0 it gives −1023, so that
+// 0 · AreaCodeLog2(0) = −0 adds nothing to a sum.
+inline double AreaCodeLog2(double q) {
+  const uint64_t bits = std::bit_cast<uint64_t>(q);
+  return (static_cast<int>(bits >> 52) - 1023) + AreaCodeLog2Mantissas()[(bits >> 42) & 0x3FF];
 }
 
 inline double CodeToArea(uint16_t code) {

@@ -46,21 +46,15 @@ PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
                      ": expected a Tsallis entropic index > 0 and different from 1");
   }
   for (int k = 1; k < kTable; ++k) pow_table_[k] = std::pow(static_cast<double>(k), alpha);
-  code_log2_mantissa_.resize(1024);
   code_pow_mantissa_.resize(1024);
-  for (int m = 0; m < 1024; ++m) {
-    code_log2_mantissa_[m] = std::log2(1.0 + m / 1024.0);
-    code_pow_mantissa_[m] = std::pow(1.0 + m / 1024.0, alpha);
-  }
+  for (int m = 0; m < 1024; ++m) code_pow_mantissa_[m] = std::pow(1.0 + m / 1024.0, alpha);
   for (int e = kAreaCodeMinExponent; e <= kAreaCodeMaxExponent; ++e) {
     code_pow_exponent_.push_back(std::pow(std::ldexp(1.0, e), alpha));  // exact base: accurate
   }
 }
 
 inline double PolygonalAccumulator::EntryLog2(double a, bool area_code) const {
-  if (!area_code) return Log2Area(a);
-  const uint64_t bits = std::bit_cast<uint64_t>(a);  // area codes are positive and normal
-  return (static_cast<int>(bits >> 52) - 1023) + code_log2_mantissa_[(bits >> 42) & 0x3FF];
+  return area_code ? AreaCodeLog2(a) : Log2Area(a);  // area codes are positive and normal
 }
 
 inline void PolygonalAccumulator::EntryLogPow(double a, bool area_code, double& lg,
@@ -85,12 +79,13 @@ void PolygonalAccumulator::Prepare(ViewHits& hits) const {
 }
 
 void PolygonalAccumulator::PrepareStats(ViewHits& hits) const {
+  hits.log2_areas.clear();
+  hits.pow_areas.clear();
+  if (hits.has_area_log2_sum) return;  // summed by the engine (Rasterizer::MeasureAnalytic)
   // The sum of AddView, term for term and in the same order.
   double sum_alog = 0;
   const bool codes = hits.area_codes;
   for (const double a : hits.areas) sum_alog += a * EntryLog2(a, codes);
-  hits.log2_areas.clear();
-  hits.pow_areas.clear();
   hits.area_log2_sum = sum_alog;
   hits.has_area_log2_sum = true;
 }

@@ -502,6 +502,18 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   // Share of the three samples that pass, by (tested, visible).
   static constexpr double kShare[4][4] = {
       {0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0.5, 1, 0}, {0, 1.0 / 3, 2.0 / 3, 1}};
+  // Each triangle's value is written unconditionally and kept by advancing m when positive. The
+  // row's a_t(v) (four interleaved partial sums, by position in the row: a fixed order) and
+  // Σ a·log2 a (PolygonalAccumulator::PrepareStats's sum, term for term: a value of 0 adds −0,
+  // which changes no sum) are summed on the way.
+  double partial[4] = {0, 0, 0, 0}, sum_alog = 0;
+  const auto emit = [&](uint32_t t, double value) {
+    out_ids[m] = t;
+    out_areas[m] = value;
+    partial[m & 3] += value;
+    sum_alog += value * AreaCodeLog2(value);
+    m += value > 0;
+  };
   // Triangles of hidden clusters were never drawn (won and coverage are zero) and have no area
   // in the image: only the visible clusters' triangles are measured.
   for (const uint32_t c : visible_clusters_) {
@@ -513,9 +525,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     const Projected& p1 = projected_[tris[t][1]];
     const Projected& p2 = projected_[tris[t][2]];
     if ((p0.flags | p1.flags | p2.flags) != 0) {  // near plane or guard band: pixel count
-      out_ids[m] = t;
-      out_areas[m] = QuantizeArea(pixels);
-      m += pixels > 0;
+      emit(t, QuantizeArea(pixels));
       continue;
     }
     int64_t x0 = p0.x, x1 = p1.x, x2 = p2.x, y0 = p0.y, y1 = p1.y, y2 = p2.y;
@@ -582,22 +592,15 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     }
     // Rounded to 11 significant bits (area_code.h): the rows then store each area in 2 bytes.
     const double value = QuantizeArea(area * fraction);
-    out_ids[m] = t;
-    out_areas[m] = value;
-    m += value > 0;
+    emit(t, value);
    }
   }
   hits.ids.assign(out_ids, out_ids + m);
   hits.areas.assign(out_areas, out_areas + m);
   hits.area_codes = true;  // every area went through QuantizeArea
-  // a_t(v) in four interleaved partial sums (a fixed order, so still deterministic).
-  double partial[4] = {0, 0, 0, 0};
-  size_t k = 0;
-  for (; k + 4 <= m; k += 4) {
-    for (int q = 0; q < 4; ++q) partial[q] += out_areas[k + q];
-  }
-  for (; k < m; ++k) partial[k & 3] += out_areas[k];
   hits.total = (partial[0] + partial[1]) + (partial[2] + partial[3]);
+  hits.area_log2_sum = sum_alog;
+  hits.has_area_log2_sum = true;
 }
 
 // Slow path for triangles that cross the near plane or leave the guard band: clip against the

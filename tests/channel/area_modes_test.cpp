@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "channel/channel.h"
+#include "channel/measures.h"
 #include "channel/rasterizer.h"
 #include "core/error.h"
 #include "test_util.h"
@@ -108,6 +109,33 @@ TEST(AreaModes, SupersampleTilesCoverTheFullResolutionImage) {
   for (size_t k = 0; k < whole.size(); ++k) {
     EXPECT_NEAR(AreaOf(tiles, whole.ids[k]) * 9, whole.areas[k], 1e-9);
   }
+}
+
+// MeasureAnalytic sums a_t(v) and Σ a·log2 a as it measures; both must be the sums that the
+// accumulator would form from the row (PrepareStats: in row order; the total: four partial sums by
+// position), bit for bit, since the deferred channel relies on them.
+TEST(AreaModes, AnalyticRowCarriesItsOwnSumsBitForBit) {
+  const Mesh terrain = test::SyntheticTerrain(60, 60, 1.0, 0.3);
+  const Camera cam = LookAtCamera("oblique", {50, -60, 45}, {0, 0, 0}, {0, 0, 1}, 40.0, 96, 80);
+  const ViewHits hits = RenderHits(terrain, cam, "analytic");
+  ASSERT_GT(hits.size(), 1000u);
+  ASSERT_TRUE(hits.has_area_log2_sum);
+  ViewHits row = hits;  // the same entries, the sum to be formed again from them
+  row.has_area_log2_sum = false;
+  row.area_log2_sum = 0;
+  PolygonalAccumulator(terrain.NumTriangles(), 2.0).PrepareStats(row);
+  EXPECT_EQ(row.area_log2_sum, hits.area_log2_sum);
+  double by_definition = 0, partial[4] = {0, 0, 0, 0};
+  for (size_t k = 0; k < hits.size(); ++k) {
+    by_definition += hits.areas[k] * std::log2(hits.areas[k]);
+    partial[k & 3] += hits.areas[k];
+  }
+  EXPECT_NEAR(hits.area_log2_sum, by_definition, 1e-9 * std::fabs(by_definition));
+  EXPECT_EQ(hits.total, (partial[0] + partial[1]) + (partial[2] + partial[3]));
+  // A row already summed is left as it is.
+  ViewHits again = hits;
+  PolygonalAccumulator(terrain.NumTriangles(), 2.0).PrepareStats(again);
+  EXPECT_EQ(again.area_log2_sum, hits.area_log2_sum);
 }
 
 class IdentitiesInEveryMode : public ::testing::TestWithParam<const char*> {};
