@@ -561,32 +561,60 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     if (covered >= kCoveredMin) {
       fraction = double(std::min(pixels, covered)) / double(covered);  // (pixels <= covered)
     } else {
-      // A triangle inside one pixel whose first sample passes is taken as wholly visible: its other
-      // samples would be tested against the same pixel's plane.
       const bool one_pixel = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
                              ((min_y >> kSubBits) == (max_y >> kSubBits));
-      int tested = 0, visible = 0;
-      for (int k = 0; k < 3; ++k) {
-        if (one_pixel && tested == 1 && visible == 1) break;
+      // Sample k: its position and its own 1/z.
+      const auto sample = [&](int k, double& sx, double& sy, double& own) {
         const double w0 = k == 0 ? 2.0 / 3 : 1.0 / 6, w1 = k == 1 ? 2.0 / 3 : 1.0 / 6,
                      w2 = k == 2 ? 2.0 / 3 : 1.0 / 6;
-        const double sx = w0 * fx0 + w1 * fx1 + w2 * fx2;
-        const double sy = w0 * fy0 + w1 * fy1 + w2 * fy2;
-        if (!((sx >= 0) & (sx < width) & (sy >= 0) & (sy < height))) continue;
-        ++tested;
+        sx = w0 * fx0 + w1 * fx1 + w2 * fx2;
+        sy = w0 * fy0 + w1 * fy1 + w2 * fy2;
+        own = w0 * iz0 + w1 * iz1 + w2 * iz2;
+      };
+      // A sample in pixel (i, j), not of the pixel's own item: in front of the pixel's surface?
+      const auto passes = [](const ItemBuffer::Surface& f, int64_t i, int64_t j, double sx,
+                             double sy, double own) {
+        const double gx = f.grad_x, gy = f.grad_y;
+        const double plane = f.inv_z + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
+        const double tolerance = 1e-5 * plane + 0.5 * (std::fabs(gx) + std::fabs(gy));
+        return own >= plane - tolerance;
+      };
+      int tested = 0, visible = 0;
+      if (one_pixel) {
+        // (The most common case on a dense mesh.) Every sample lies in the triangle's one pixel,
+        // inside the image (off-screen triangles were rejected above): the pixel is read once. If
+        // the first sample passes the triangle is taken as wholly visible — its other samples
+        // would be tested against the same plane — otherwise all three count.
+        double sx, sy, own;
+        sample(0, sx, sy, own);
         const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
         const size_t p = static_cast<size_t>(j) * buf.width + i;
         const uint32_t front = items[p];
-        if (front == t || front == ItemBuffer::kEmpty) {
-          ++visible;
-          continue;
+        tested = 1;
+        visible = (front == t) | (front == ItemBuffer::kEmpty);
+        if (!visible) {
+          const ItemBuffer::Surface& f = surfaces[p];
+          visible = passes(f, i, j, sx, sy, own);
+          if (!visible) {
+            for (int k = 1; k < 3; ++k) {
+              sample(k, sx, sy, own);
+              visible += passes(f, i, j, sx, sy, own);
+            }
+            tested = 3;
+          }
         }
-        const ItemBuffer::Surface& f = surfaces[p];
-        const double gx = f.grad_x, gy = f.grad_y;
-        const double plane = f.inv_z + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
-        const double own = w0 * iz0 + w1 * iz1 + w2 * iz2;
-        const double tolerance = 1e-5 * plane + 0.5 * (std::fabs(gx) + std::fabs(gy));
-        visible += own >= plane - tolerance;
+      } else {
+        for (int k = 0; k < 3; ++k) {
+          double sx, sy, own;
+          sample(k, sx, sy, own);
+          if (!((sx >= 0) & (sx < width) & (sy >= 0) & (sy < height))) continue;
+          ++tested;
+          const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
+          const size_t p = static_cast<size_t>(j) * buf.width + i;
+          const uint32_t front = items[p];
+          visible += (front == t) | (front == ItemBuffer::kEmpty) ||
+                     passes(surfaces[p], i, j, sx, sy, own);
+        }
       }
       fraction = kShare[tested][visible];
     }
