@@ -95,9 +95,9 @@ uint8_t* SparseChannelStore::Reserve(size_t bytes, Row& row) {
   return chunks_.back().get() + row.offset;
 }
 
-bool SparseChannelStore::Append(const ViewHits& hits) { return Add(hits, true); }
+bool SparseChannelStore::Append(const ViewHits& hits) { return Add(hits, true, false); }
 
-bool SparseChannelStore::TryAppend(const ViewHits& hits) { return Add(hits, false); }
+bool SparseChannelStore::TryAppend(const ViewHits& hits) { return Add(hits, false, false); }
 
 void SparseChannelStore::IndexBlocks(size_t num_triangles, size_t block_triangles) {
   if (!rows_.empty() || block_triangles == 0) throw Error("sparse store: IndexBlocks before the first row");
@@ -112,13 +112,18 @@ void SparseChannelStore::DropIndex(size_t committed_entries) {
   blocks_ = 0;
 }
 
-bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget) {
+bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget, bool checked) {
   if (overflowed_) return false;
   Row row{};
   row.count = hits.size();
   row.total = hits.total;
   row.unit = hits.unit;
-  row.encoding = ChooseRowEncoding(hits);
+  // A row that says it holds area codes (analytic areas) is taken at its word here and its values
+  // checked while they are encoded, in one pass; if one is not an area-code value the row is
+  // encoded again as ChooseRowEncoding decides (`checked`). Either way the encoding is
+  // ChooseRowEncoding's: for such a row it picks area codes exactly when every value is one.
+  const bool trusted = !checked && hits.area_codes && hits.unit != 1.0;
+  row.encoding = trusted ? kRowAreaCode : ChooseRowEncoding(hits);
   // At most 5 bytes per id varint (6 per run of one id), then 5 (varint), 4 (float), 8 (double)
   // or 2 (code) per area.
   static constexpr size_t kAreaBytes[4] = {5, 4, 8, 2};
@@ -180,10 +185,16 @@ bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget) {
   } else if (row.encoding == 0) {
     for (double a : hits.areas) p = PutVarint(p, static_cast<uint64_t>(std::round(a / row.unit)));
   } else if (row.encoding == 3) {
+    bool codes = true;
     for (double a : hits.areas) {
+      codes &= IsAreaCodeValue(a);  // no branch per entry
       const uint16_t code = AreaToCode(a);
       std::memcpy(p, &code, sizeof code);
       p += sizeof code;
+    }
+    if (!codes) {  // (only a trusted row can get here with a value that is not a code)
+      if (indexing) index_.resize(index_size);
+      return Add(hits, overflow_on_budget, true);
     }
   } else if (row.encoding == 1) {
     for (double a : hits.areas) {

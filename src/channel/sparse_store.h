@@ -73,7 +73,8 @@ class SparseChannelStore {
   };
   uint8_t* Reserve(size_t bytes, Row& row);
   void Overflow();
-  bool Add(const ViewHits& hits, bool overflow_on_budget);
+  // `checked`: the row's encoding chosen by ChooseRowEncoding (else trusted, see Add).
+  bool Add(const ViewHits& hits, bool overflow_on_budget, bool checked);
   // Turns indexing off for good; `committed_entries` of index_ belong to stored rows (in bytes_).
   void DropIndex(size_t committed_entries);
 

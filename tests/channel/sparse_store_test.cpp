@@ -141,6 +141,41 @@ ViewHits AscendingRow(std::mt19937_64& rng, uint32_t n, int kind) {
   return h;
 }
 
+// A row flagged as area codes is encoded without a separate check of its values (Add); one that
+// holds a value that is not an area code must still be stored exactly, as ChooseRowEncoding says,
+// in a store with a block index (which keeps working) and in one without.
+TEST(SparseStore, RowFlaggedAsAreaCodesWithOtherValuesIsStoredExactly) {
+  std::mt19937_64 rng(21);
+  constexpr uint32_t kTriangles = 5000, kBlock = 700;
+  for (const bool indexed : {true, false}) {
+    SparseChannelStore store(size_t{1} << 30);
+    if (indexed) store.IndexBlocks(kTriangles, kBlock);
+    std::vector<ViewHits> rows;
+    for (int v = 0; v < 4; ++v) rows.push_back(AscendingRow(rng, kTriangles, 0));
+    rows[1].areas[rows[1].areas.size() / 2] = 0.1;         // not an area code: a float-free double
+    rows[2].areas[0] = static_cast<float>(0.3);           // not an area code, but a float
+    for (const ViewHits& r : rows) ASSERT_TRUE(store.Append(r));
+    EXPECT_EQ(store.indexed(), indexed);
+    for (size_t v = 0; v < rows.size(); ++v) {
+      ViewHits out;
+      store.Decode(v, out);
+      EXPECT_EQ(out.ids, rows[v].ids) << v;
+      EXPECT_EQ(out.areas, rows[v].areas) << v << " bit for bit";
+      EXPECT_EQ(out.area_codes, v == 0 || v == 3) << v;
+      if (!indexed) continue;
+      std::vector<uint32_t> ids, all_ids;
+      std::vector<double> areas, all_areas;
+      for (size_t b = 0; b < store.blocks(); ++b) {
+        store.DecodeBlock(v, b, ids, areas);
+        all_ids.insert(all_ids.end(), ids.begin(), ids.end());
+        all_areas.insert(all_areas.end(), areas.begin(), areas.end());
+      }
+      EXPECT_EQ(all_ids, rows[v].ids) << v;
+      EXPECT_EQ(all_areas, rows[v].areas) << v;
+    }
+  }
+}
+
 TEST(SparseStore, BlockIndexDecodesEachBlockOfARowAlone) {
   std::mt19937_64 rng(9);
   constexpr uint32_t kTriangles = 10000, kBlock = 300;
