@@ -45,7 +45,9 @@ inline bool IsAreaCodeValue(double q) {
 inline uint16_t AreaToCode(double q) {
   const uint64_t bits = std::bit_cast<uint64_t>(q);
   const int exponent = static_cast<int>(bits >> 52) - 1023;
-  return static_cast<uint16_t>(((exponent - kAreaCodeMinExponent) << 10) | ((bits >> 42) & 0x3FF));
+  // (Unsigned arithmetic: defined for any q, so a caller may encode first and discard.)
+  return static_cast<uint16_t>((static_cast<uint32_t>(exponent - kAreaCodeMinExponent) << 10) |
+                               ((bits >> 42) & 0x3FF));
 }
 
 // log2(1 + m/1024) for the 1024 mantissas of the area codes.

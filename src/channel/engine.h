@@ -18,6 +18,10 @@ struct ViewHits {
   double total = 0;           // a_t(v) = Σ areas
   double unit = 0;            // > 0: every area is an exact whole multiple of it (pixel counts: 1)
   bool area_codes = false;    // true: every area is an area-code value (channel/area_code.h)
+  // Empty, or (filled by Rasterizer::MeasureAnalytic) codes[k] = AreaToCode(areas[k]) for every k,
+  // so that the sparse store copies them instead of reading the areas again. Whoever changes
+  // areas afterwards must clear it (Clear does).
+  std::vector<uint16_t> codes;
   // Filled by PolygonalAccumulator::Prepare in the rendering thread, so that the serial AddView
   // does no transcendental work: log2 a and a^α per entry (empty when not prepared).
   std::vector<double> log2_areas, pow_areas;
@@ -32,6 +36,7 @@ struct ViewHits {
     total = 0;
     unit = 0;
     area_codes = false;
+    codes.clear();
     log2_areas.clear();
     pow_areas.clear();
     has_area_log2_sum = false;

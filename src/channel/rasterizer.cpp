@@ -489,8 +489,10 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   // the worker's |Z|-sized scratch: a row in flight then holds only its m entries, not |Z|.
   buf.scratch_ids.resize(n);
   buf.scratch_areas.resize(n);
+  buf.scratch_codes.resize(n);
   uint32_t* out_ids = buf.scratch_ids.data();
   double* out_areas = buf.scratch_areas.data();
+  uint16_t* out_codes = buf.scratch_codes.data();
   size_t m = 0;
   const int64_t w_fixed = int64_t{buf.width} * kSub, h_fixed = int64_t{buf.height} * kSub;
   const double width = buf.width, height = buf.height;
@@ -510,6 +512,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   const auto emit = [&](uint32_t t, double value) {
     out_ids[m] = t;
     out_areas[m] = value;
+    out_codes[m] = AreaToCode(value);  // (meaningless for 0, which is not kept)
     partial[m & 3] += value;
     sum_alog += value * AreaCodeLog2(value);
     m += value > 0;
@@ -625,6 +628,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   }
   hits.ids.assign(out_ids, out_ids + m);
   hits.areas.assign(out_areas, out_areas + m);
+  hits.codes.assign(out_codes, out_codes + m);
   hits.area_codes = true;  // every area went through QuantizeArea
   hits.total = (partial[0] + partial[1]) + (partial[2] + partial[3]);
   hits.area_log2_sum = sum_alog;

@@ -79,6 +79,7 @@ struct ItemBuffer {
   // MeasureAnalytic's per-triangle output before compaction into the row.
   std::vector<uint32_t> scratch_ids;
   std::vector<double> scratch_areas;
+  std::vector<uint16_t> scratch_codes;
 };
 
 class Rasterizer {

@@ -184,6 +184,9 @@ bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget, bool
     for (double a : hits.areas) p = PutVarint(p, static_cast<uint64_t>(a));
   } else if (row.encoding == 0) {
     for (double a : hits.areas) p = PutVarint(p, static_cast<uint64_t>(std::round(a / row.unit)));
+  } else if (row.encoding == 3 && !hits.codes.empty() && hits.codes.size() == hits.areas.size()) {
+    std::memcpy(p, hits.codes.data(), hits.codes.size() * sizeof(uint16_t));  // (see ViewHits)
+    p += hits.codes.size() * sizeof(uint16_t);
   } else if (row.encoding == 3) {
     bool codes = true;
     for (double a : hits.areas) {

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "channel/area_code.h"
 #include "channel/channel.h"
 #include "channel/measures.h"
 #include "channel/rasterizer.h"
+#include "channel/sparse_store.h"
 #include "core/error.h"
 #include "test_util.h"
 
@@ -132,6 +134,24 @@ TEST(AreaModes, AnalyticRowCarriesItsOwnSumsBitForBit) {
   }
   EXPECT_NEAR(hits.area_log2_sum, by_definition, 1e-9 * std::fabs(by_definition));
   EXPECT_EQ(hits.total, (partial[0] + partial[1]) + (partial[2] + partial[3]));
+  // The row's area codes, for the sparse store: one per area, each that area's code.
+  ASSERT_EQ(hits.codes.size(), hits.size());
+  for (size_t k = 0; k < hits.size(); ++k) {
+    ASSERT_TRUE(IsAreaCodeValue(hits.areas[k])) << k;
+    ASSERT_EQ(hits.codes[k], AreaToCode(hits.areas[k])) << k;
+  }
+  SparseChannelStore with(size_t{1} << 30), without(size_t{1} << 30);
+  ViewHits no_codes = hits;
+  no_codes.codes.clear();
+  ASSERT_TRUE(with.Append(hits));
+  ASSERT_TRUE(without.Append(no_codes));
+  EXPECT_EQ(with.bytes(), without.bytes());
+  ViewHits a, b;
+  with.Decode(0, a);
+  without.Decode(0, b);
+  EXPECT_EQ(a.ids, hits.ids);
+  EXPECT_EQ(a.areas, hits.areas);
+  EXPECT_EQ(b.areas, hits.areas);
   // A row already summed is left as it is.
   ViewHits again = hits;
   PolygonalAccumulator(terrain.NumTriangles(), 2.0).PrepareStats(again);
