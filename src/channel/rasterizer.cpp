@@ -593,19 +593,18 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
         const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
         const size_t p = static_cast<size_t>(j) * buf.width + i;
         const uint32_t front = items[p];
-        tested = 1;
-        visible = (front == t) | (front == ItemBuffer::kEmpty);
-        if (!visible) {
-          const ItemBuffer::Surface& f = surfaces[p];
-          visible = passes(f, i, j, sx, sy, own);
-          if (!visible) {
-            for (int k = 1; k < 3; ++k) {
-              sample(k, sx, sy, own);
-              visible += passes(f, i, j, sx, sy, own);
-            }
-            tested = 3;
-          }
+        // Every test is evaluated and then selected, without a branch on its outcome (as good as
+        // random on a dense mesh). Where front is empty the surface is stale but never read for
+        // the result: its own item or an empty pixel makes the first sample pass.
+        const ItemBuffer::Surface& f = surfaces[p];
+        const bool first = (front == t) | (front == ItemBuffer::kEmpty) | passes(f, i, j, sx, sy, own);
+        int later = 0;
+        for (int k = 1; k < 3; ++k) {
+          sample(k, sx, sy, own);
+          later += passes(f, i, j, sx, sy, own);
         }
+        tested = first ? 1 : 3;
+        visible = first ? 1 : later;
       } else {
         for (int k = 0; k < 3; ++k) {
           double sx, sy, own;
