@@ -82,7 +82,7 @@ class PolygonalAccumulator {
   std::vector<ViewStats> views_;
   std::vector<double> pow_table_;  // k^α for small integer areas k
   // For rows of area codes (channel/area_code.h), a = (1 + m/1024)·2^e: log2 a = e + log2(1 + m/1024)
-  // and a^α = 2^(αe)·(1 + m/1024)^α from two small tables, without a libm call.
+  // (AreaCodeLog2) and a^α = 2^(αe)·(1 + m/1024)^α from two small tables, without a libm call.
   std::vector<double> code_pow_mantissa_, code_pow_exponent_;
   // Per view (AddViewStats order), the constants of its entries' terms: log2 a_t and a_t^(1−α).
   struct ViewTerms {

@@ -118,10 +118,11 @@ bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget, bool
   row.count = hits.size();
   row.total = hits.total;
   row.unit = hits.unit;
-  // A row that says it holds area codes (analytic areas) is taken at its word here and its values
-  // checked while they are encoded, in one pass; if one is not an area-code value the row is
-  // encoded again as ChooseRowEncoding decides (`checked`). Either way the encoding is
-  // ChooseRowEncoding's: for such a row it picks area codes exactly when every value is one.
+  // A row that says it holds area codes (analytic areas) is taken at its word here: its codes are
+  // copied when it carries them (ViewHits::codes, the rasterizer's), else its values are checked
+  // while they are encoded, in one pass, and if one is not an area-code value the row is encoded
+  // again as ChooseRowEncoding decides (`checked`). So the encoding is ChooseRowEncoding's: for
+  // such a row it picks area codes exactly when every value is one.
   const bool trusted = !checked && hits.area_codes && hits.unit != 1.0;
   row.encoding = trusted ? kRowAreaCode : ChooseRowEncoding(hits);
   // At most 5 bytes per id varint (6 per run of one id), then 5 (varint), 4 (float), 8 (double)
