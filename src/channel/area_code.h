@@ -62,10 +62,10 @@ inline const std::array<double, 1024>& AreaCodeLog2Mantissas() {
 
 // log2 q of an area-code value q, from its exponent and the mantissa table (the one definition
 // that every sum of a·log2 a over analytic areas uses). For q = 0 it gives −1023, so that
-// 0 · AreaCodeLog2(0) = −0 adds nothing to a sum.
-inline double AreaCodeLog2(double q) {
+// 0 · AreaCodeLog2(0) = −0 adds nothing to a sum. Loops pass the table, fetched once.
+inline double AreaCodeLog2(double q, const std::array<double, 1024>& mantissas) {
   const uint64_t bits = std::bit_cast<uint64_t>(q);
-  return (static_cast<int>(bits >> 52) - 1023) + AreaCodeLog2Mantissas()[(bits >> 42) & 0x3FF];
+  return (static_cast<int>(bits >> 52) - 1023) + mantissas[(bits >> 42) & 0x3FF];
 }
 
 inline double CodeToArea(uint16_t code) {

@@ -54,7 +54,7 @@ PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
 }
 
 inline double PolygonalAccumulator::EntryLog2(double a, bool area_code) const {
-  return area_code ? AreaCodeLog2(a) : Log2Area(a);  // area codes are positive and normal
+  return area_code ? AreaCodeLog2(a, *code_log2_mantissa_) : Log2Area(a);  // codes: positive, normal
 }
 
 inline void PolygonalAccumulator::EntryLogPow(double a, bool area_code, double& lg,

@@ -8,10 +8,12 @@
 // from which Finish() gives I1, I2, I3 (bits) and the Tsallis I1α, I2α (nats) of SPEC.md §4.
 // Pass 2 (ViewpointEvaluator): each view's row again, with the polygonal measures known, gives
 // VMI, I2(v), I3(v) and VQ1–3 (SPEC.md §5).
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "channel/area_code.h"
 #include "channel/engine.h"
 
 namespace terrainfo {
@@ -83,6 +85,7 @@ class PolygonalAccumulator {
   std::vector<double> pow_table_;  // k^α for small integer areas k
   // For rows of area codes (channel/area_code.h), a = (1 + m/1024)·2^e: log2 a = e + log2(1 + m/1024)
   // (AreaCodeLog2) and a^α = 2^(αe)·(1 + m/1024)^α from two small tables, without a libm call.
+  const std::array<double, 1024>* code_log2_mantissa_ = &AreaCodeLog2Mantissas();  // AreaCodeLog2's
   std::vector<double> code_pow_mantissa_, code_pow_exponent_;
   // Per view (AddViewStats order), the constants of its entries' terms: log2 a_t and a_t^(1−α).
   struct ViewTerms {

@@ -509,12 +509,13 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   // Σ a·log2 a (PolygonalAccumulator::PrepareStats's sum, term for term: a value of 0 adds −0,
   // which changes no sum) are summed on the way.
   double partial[4] = {0, 0, 0, 0}, sum_alog = 0;
+  const std::array<double, 1024>& log2_mantissas = AreaCodeLog2Mantissas();
   const auto emit = [&](uint32_t t, double value) {
     out_ids[m] = t;
     out_areas[m] = value;
     out_codes[m] = AreaToCode(value);  // (meaningless for 0, which is not kept)
     partial[m & 3] += value;
-    sum_alog += value * AreaCodeLog2(value);
+    sum_alog += value * AreaCodeLog2(value, log2_mantissas);
     m += value > 0;
   };
   // Triangles of hidden clusters were never drawn (won and coverage are zero) and have no area
