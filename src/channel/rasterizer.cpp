@@ -100,7 +100,11 @@ inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area
     }
     for (int k = 0; k < 3; ++k) e_row[k] += dx[k] * kSub;
   }
-  if (buf.analytic) buf.coverage[id] += covered;
+  if (buf.analytic && covered > 0) {
+    uint32_t& count = buf.coverage[id];
+    if (count == 0) buf.covering.push_back(id);  // first centres of this view (a fan adds twice)
+    count += covered;
+  }
 }
 
 // Signed doubled area; with x right and y down, a triangle whose counter-clockwise side faces the
@@ -358,6 +362,7 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
     buf.surface.resize(n);  // valid only where items[] is set: never read elsewhere, not cleared
     // All zero between views: MeasureAnalytic clears each entry as it reads it.
     if (buf.coverage.size() != mesh_.triangles.size()) buf.coverage.assign(mesh_.triangles.size(), 0);
+    buf.covering.clear();
   }
   Draw(cam, buf);
 }
@@ -378,6 +383,7 @@ void Rasterizer::Cover(const Camera& cam, ItemBuffer& buf) {
   buf.analytic = true;
   buf.cover_only = true;
   if (buf.coverage.size() != mesh_.triangles.size()) buf.coverage.assign(mesh_.triangles.size(), 0);
+  buf.covering.clear();
   Draw(cam, buf);
   buf.cover_only = false;
 }
@@ -478,18 +484,41 @@ double ClippedArea(const double (&x)[3], const double (&y)[3], double w, double 
   return 0.5 * std::fabs(twice);
 }
 
+// MeasureAnalytic's output buffers. A row that fills at least half of the |Z|-sized scratch takes
+// the scratch itself (no copy: at 4M triangles 14 bytes per entry, 43 MB a view) and leaves its
+// own buffer as the next scratch; a smaller row gets a copy of its entries, so that a row never
+// holds more than twice its size. Resizing a buffer back to |Z| writes only the entries beyond
+// its current size.
+template <typename T>
+void TakeScratch(std::vector<T>& scratch, size_t n, std::vector<T>& row) {
+  if (scratch.size() >= n) return;  // kept from the last view
+  // The row's buffer still holds its previous entries: taking the larger leaves less to write.
+  if (row.capacity() > scratch.capacity()) scratch.swap(row);
+  scratch.resize(n);
+}
+
+template <typename T>
+void HandOver(std::vector<T>& scratch, size_t m, std::vector<T>& row) {
+  if (2 * m >= scratch.size()) {
+    row.swap(scratch);
+    row.resize(m);  // shrinks: no allocation, nothing written
+  } else {
+    row.assign(scratch.data(), scratch.data() + m);
+  }
+}
+
 }  // namespace
 
 void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
                                  ViewHits& hits) const {
-  hits.Clear();
   const auto& tris = mesh_.triangles;
   const size_t n = tris.size();
   // Written unconditionally and kept by advancing `m` (no unpredictable branch per triangle), into
-  // the worker's |Z|-sized scratch: a row in flight then holds only its m entries, not |Z|.
-  buf.scratch_ids.resize(n);
-  buf.scratch_areas.resize(n);
-  buf.scratch_codes.resize(n);
+  // the worker's |Z|-sized scratch, which the row then takes (see HandOver).
+  TakeScratch(buf.scratch_ids, n, hits.ids);
+  TakeScratch(buf.scratch_areas, n, hits.areas);
+  TakeScratch(buf.scratch_codes, n, hits.codes);
+  hits.Clear();
   uint32_t* out_ids = buf.scratch_ids.data();
   double* out_areas = buf.scratch_areas.data();
   uint16_t* out_codes = buf.scratch_codes.data();
@@ -518,13 +547,25 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     sum_alog += value * AreaCodeLog2(value, log2_mantissas);
     m += value > 0;
   };
-  // Triangles of hidden clusters were never drawn (won and coverage are zero) and have no area
-  // in the image: only the visible clusters' triangles are measured.
+  // Pixel counts and coverage are read, and cleared for the next view, only for the listed
+  // triangles (ascending, like t below): every other triangle has none. A listed triangle that
+  // is not measured (in a hidden cluster, given an item by an item source) is only cleared.
+  const uint32_t* listed = buf.covering.data();
+  const uint32_t* const listed_end = listed + buf.covering.size();
+  const auto clear_listed = [&](const uint32_t* end) {
+    for (; listed != end; ++listed) won[*listed] = 0, coverage[*listed] = 0;
+  };
+  // Triangles of hidden clusters were never drawn and have no area in the image: only the
+  // visible clusters' triangles are measured.
   for (const uint32_t c : visible_clusters_) {
    for (uint32_t t = c * kClusterSize, last = ClusterEnd(c); t < last; ++t) {
-    const uint32_t pixels = won[t], covered = coverage[t];
-    won[t] = 0;
-    coverage[t] = 0;  // cleared here for the next view instead of in Render
+    while (listed != listed_end && *listed < t) clear_listed(listed + 1);
+    uint32_t pixels = 0, covered = 0;
+    if (listed != listed_end && *listed == t) {
+      pixels = won[t];
+      covered = coverage[t];
+      clear_listed(listed + 1);
+    }
     const Projected& p0 = projected_[tris[t][0]];
     const Projected& p1 = projected_[tris[t][1]];
     const Projected& p2 = projected_[tris[t][2]];
@@ -626,9 +667,11 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     emit(t, value);
    }
   }
-  hits.ids.assign(out_ids, out_ids + m);
-  hits.areas.assign(out_areas, out_areas + m);
-  hits.codes.assign(out_codes, out_codes + m);
+  clear_listed(listed_end);
+  buf.covering.clear();
+  HandOver(buf.scratch_ids, m, hits.ids);
+  HandOver(buf.scratch_areas, m, hits.areas);
+  HandOver(buf.scratch_codes, m, hits.codes);
   hits.area_codes = true;  // every area went through QuantizeArea
   hits.total = (partial[0] + partial[1]) + (partial[2] + partial[3]);
   hits.area_log2_sum = sum_alog;
@@ -713,8 +756,16 @@ class ItemWorker : public EngineWorker {
       }
       for (uint32_t id : buffer_.items) {
         if (id == ItemBuffer::kEmpty) continue;
-        ++counts_[id];
-        if (source_) ++buffer_.coverage[id];
+        const uint32_t before = counts_[id]++;
+        if (source_) {
+          if (before == 0) buffer_.covering.push_back(id);  // perhaps not covered here
+          ++buffer_.coverage[id];
+        }
+      }
+      if (source_) {  // MeasureAnalytic reads the list ascending, each triangle once
+        std::vector<uint32_t>& list = buffer_.covering;
+        std::sort(list.begin(), list.end());
+        list.erase(std::unique(list.begin(), list.end()), list.end());
       }
       rasterizer_.MeasureAnalytic(buffer_, counts_, hits);
       return;

@@ -72,6 +72,11 @@ struct ItemBuffer {
   // Per triangle; Render adds to it and Rasterizer::MeasureAnalytic reads and re-zeroes it, so a
   // buffer rendered in analytic mode must be measured before it is rendered again.
   std::vector<uint32_t> coverage;
+  // The triangles whose coverage became positive in this view, ascending (drawing order), listed
+  // as drawing first adds to their coverage: MeasureAnalytic reads and re-zeroes coverage and
+  // the pixel counts only for these, not for every triangle. Whoever gives a triangle a pixel
+  // count or coverage otherwise (an item source) must list it too and keep the list ascending.
+  std::vector<uint32_t> covering;
   // Set only during Rasterizer::Cover: items are given; drawing counts coverage and fills
   // own_items (the rasterizer's own winners), inv_depth and surface.
   bool cover_only = false;
@@ -95,8 +100,9 @@ class Rasterizer {
   // projected area in pixels clipped to the image, times its visible fraction — pixels won over
   // pixel centres covered when it covers at least kCoveredMin centres, otherwise the share of
   // three screen-space sample points that pass a depth test against the visible surface's plane.
-  // `won` holds each triangle's pixel count; it and buffer.coverage are reset to zero here, ready
-  // for the next view. Triangles that cross the near
+  // `won` holds each triangle's pixel count, zero for every triangle not in buffer.covering; it
+  // and buffer.coverage are reset to zero here, ready for the next view (and buffer.covering
+  // emptied). Triangles that cross the near
   // plane or leave the guard band keep their pixel count.
   void MeasureAnalytic(ItemBuffer& buffer, std::vector<uint32_t>& won, ViewHits& hits) const;
   static constexpr uint32_t kCoveredMin = 1;

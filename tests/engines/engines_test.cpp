@@ -240,6 +240,45 @@ TEST_P(EachEngine, SameResultForAnyThreadCountInEveryAreaMode) {
   }
 }
 
+// One worker measures views of different sizes in turn (the whole terrain, a corner of it, a
+// view from inside it that crosses the near plane): each analytic row must equal, bit for bit, the
+// row a fresh worker gives for that view — nothing of an earlier view (pixel counts, coverage,
+// the reused buffers of a row) may leak into a later one.
+TEST_P(EachEngine, AnalyticRowsDoNotDependOnTheWorkersHistory) {
+  SKIP_WITHOUT_OSMESA(GetParam());
+  const Mesh mesh = test::SyntheticTerrain(80, 80, 1.0, 0.3);  // x, y in [−40, 40]
+  RasterOptions o;
+  o.area = ParseAreaSpec("analytic");
+  const auto engine = MakeEngine(GetParam(), mesh, o);
+  const float ground = mesh.vertices[40 * 81 + 40].z;  // the terrain at (0, 0)
+  const std::vector<Camera> views = {
+      LookAtCamera("whole", {0, 0, 150}, {0, 0, 0}, {0, 1, 0}, 40.0, 160, 120),
+      LookAtCamera("corner", {-30, -30, 25}, {-32, -32, 0}, {0, 1, 0}, 30.0, 160, 120),
+      LookAtCamera("inside", {0, 0, ground + 1.0}, {30, 5, ground - 2.0}, {0, 0, 1}, 100.0, 160, 120),
+      LookAtCamera("oblique", {-70, 0, 40}, {0, 0, 0}, {0, 0, 1}, 60.0, 160, 120),
+  };
+  const std::vector<size_t> order = {0, 1, 2, 0, 3, 1, 3, 2, 0};
+  const auto worker = engine->NewWorker();
+  std::vector<ViewHits> rows(2);  // reused in turn, as ForEachViewOrdered's pool reuses rows
+  size_t small = 0;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const Camera& cam = views[order[k]];
+    ViewHits& row = rows[k % 2];
+    worker->Render(cam, row);
+    ViewHits fresh;
+    engine->NewWorker()->Render(cam, fresh);
+    ASSERT_GT(fresh.size(), 0u) << cam.name;
+    if (2 * fresh.size() < mesh.NumTriangles()) ++small;
+    EXPECT_EQ(row.ids, fresh.ids) << cam.name << " after " << k << " views";
+    EXPECT_EQ(row.areas, fresh.areas) << cam.name;
+    EXPECT_EQ(row.codes, fresh.codes) << cam.name;
+    EXPECT_EQ(row.total, fresh.total) << cam.name;
+    EXPECT_EQ(row.area_log2_sum, fresh.area_log2_sum) << cam.name;
+  }
+  EXPECT_GT(small, 0u);  // rows that fill less than half the scratch (copied) and more (taken)
+  EXPECT_LT(small, order.size());
+}
+
 INSTANTIATE_TEST_SUITE_P(Kinds, EachEngine,
                          ::testing::Values(EngineKind::kRaster, EngineKind::kEmbree, EngineKind::kOsmesa),
                          [](const auto& p) { return std::string(EngineKindName(p.param)); });
