@@ -4,6 +4,13 @@
 #include <array>
 #include <cmath>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define TERRAINFO_X86_VECTOR 1
+#include <immintrin.h>
+#else
+#define TERRAINFO_X86_VECTOR 0
+#endif
+
 #include "channel/area_code.h"
 #include "core/error.h"
 #include "core/text.h"
@@ -192,6 +199,7 @@ void RasterOptions::Check() const {
 Rasterizer::Rasterizer(const Mesh& mesh, const RasterOptions& options)
     : mesh_(mesh), options_(options) {
   options_.Check();
+  vector_samples_ = options_.vector_samples && VectorSamplesAvailable();
   BuildClusters();
 }
 
@@ -507,7 +515,204 @@ void HandOver(std::vector<T>& scratch, size_t m, std::vector<T>& row) {
   }
 }
 
+// Triangles that cover no pixel centre, awaiting their visible fraction (MeasureAnalytic batches
+// a cluster's), by component so that the fractions can be computed several at a time.
+struct SampleBatch {
+  static constexpr int kCapacity = 128;
+  alignas(64) double x[3][kCapacity], y[3][kCapacity];  // vertices, pixels, positive area order
+  alignas(64) double iz[3][kCapacity];                  // their 1/z
+  alignas(64) uint32_t id[kCapacity];
+  alignas(64) int32_t one_pixel[kCapacity];  // 1: every vertex lies in one pixel
+  alignas(64) double fraction[kCapacity];    // the result
+  int count = 0;
+};
+
+// Share of the three samples that pass, by (tested, visible).
+constexpr double kShare[4][4] = {
+    {0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0.5, 1, 0}, {0, 1.0 / 3, 2.0 / 3, 1}};
+
+// The visible fraction of each triangle in the batch (none covers a pixel centre): three
+// screen-space samples (barycentric (2/3, 1/6, 1/6) and its permutations) are depth-tested against
+// the plane of the surface visible in their pixel, extended from the pixel centre; the tolerance
+// absorbs the curvature between neighbouring triangles of one surface. A sample on the pixel's
+// own item or on an empty pixel passes. A triangle inside one pixel (the most common case on a
+// dense mesh) has every sample in that pixel, inside the image (off-screen triangles are not
+// batched): if its first sample passes it is taken as wholly visible — its other samples would
+// be tested against the same plane — otherwise all three count.
+void SampleFractions(SampleBatch& b, const ItemBuffer& buf) {
+  const double width = buf.width, height = buf.height;
+  const uint32_t* items = buf.items.data();
+  const ItemBuffer::Surface* surfaces = buf.surface.data();
+  for (int c = 0; c < b.count; ++c) {
+    // Sample k: its position and its own 1/z.
+    const auto sample = [&](int k, double& sx, double& sy, double& own) {
+      const double w0 = k == 0 ? 2.0 / 3 : 1.0 / 6, w1 = k == 1 ? 2.0 / 3 : 1.0 / 6,
+                   w2 = k == 2 ? 2.0 / 3 : 1.0 / 6;
+      sx = w0 * b.x[0][c] + w1 * b.x[1][c] + w2 * b.x[2][c];
+      sy = w0 * b.y[0][c] + w1 * b.y[1][c] + w2 * b.y[2][c];
+      own = w0 * b.iz[0][c] + w1 * b.iz[1][c] + w2 * b.iz[2][c];
+    };
+    // A sample in pixel (i, j), not of the pixel's own item: in front of the pixel's surface?
+    const auto passes = [](const ItemBuffer::Surface& f, int64_t i, int64_t j, double sx,
+                           double sy, double own) {
+      const double gx = f.grad_x, gy = f.grad_y;
+      const double plane = f.inv_z + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
+      const double tolerance = 1e-5 * plane + 0.5 * (std::fabs(gx) + std::fabs(gy));
+      return own >= plane - tolerance;
+    };
+    const uint32_t t = b.id[c];
+    int tested = 0, visible = 0;
+    if (b.one_pixel[c]) {
+      // The pixel is read once; every test is evaluated and then selected, without a branch on
+      // its outcome (as good as random on a dense mesh). Where front is empty the surface is stale
+      // but never read for the result: its own item or an empty pixel makes the first sample pass.
+      double sx, sy, own;
+      sample(0, sx, sy, own);
+      const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
+      const size_t p = static_cast<size_t>(j) * buf.width + i;
+      const uint32_t front = items[p];
+      const ItemBuffer::Surface& f = surfaces[p];
+      const bool first = (front == t) | (front == ItemBuffer::kEmpty) | passes(f, i, j, sx, sy, own);
+      int later = 0;
+      for (int k = 1; k < 3; ++k) {
+        sample(k, sx, sy, own);
+        later += passes(f, i, j, sx, sy, own);
+      }
+      tested = first ? 1 : 3;
+      visible = first ? 1 : later;
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        double sx, sy, own;
+        sample(k, sx, sy, own);
+        if (!((sx >= 0) & (sx < width) & (sy >= 0) & (sy < height))) continue;
+        ++tested;
+        const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
+        const size_t p = static_cast<size_t>(j) * buf.width + i;
+        const uint32_t front = items[p];
+        visible += (front == t) | (front == ItemBuffer::kEmpty) ||
+                   passes(surfaces[p], i, j, sx, sy, own);
+      }
+    }
+    b.fraction[c] = kShare[tested][visible];
+  }
+}
+
+#if TERRAINFO_X86_VECTOR
+// (GCC 12 warns about the intrinsics' own deliberately undefined operands once inlined.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// w0·v0 + w1·v1 + w2·v2, in SampleFractions's order.
+__attribute__((target("avx512f,avx512vl"), always_inline)) inline __m512d Mix(
+    __m512d w0, __m512d w1, __m512d w2, const __m512d (&v)[3]) {
+  return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(w0, v[0]), _mm512_mul_pd(w1, v[1])),
+                       _mm512_mul_pd(w2, v[2]));
+}
+
+// SampleFractions eight triangles at a time with AVX-512: the same operations in the same order on
+// each lane (the file is compiled without contraction into fused multiply-adds), so the same bits.
+__attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBatch& b,
+                                                                        const ItemBuffer& buf) {
+  const __m512d width = _mm512_set1_pd(buf.width), height = _mm512_set1_pd(buf.height);
+  const __m512d zero = _mm512_setzero_pd(), half = _mm512_set1_pd(0.5);
+  const __m512d relative = _mm512_set1_pd(1e-5);
+  const __m512d major = _mm512_set1_pd(2.0 / 3), minor = _mm512_set1_pd(1.0 / 6);
+  const __m256i none = _mm256_setzero_si256(), one = _mm256_set1_epi32(1);
+  const __m256i empty = _mm256_set1_epi32(static_cast<int>(ItemBuffer::kEmpty));
+  const __m256i stride = _mm256_set1_epi32(buf.width);
+  const void* items = buf.items.data();
+  const float* surface = &buf.surface.data()->inv_z;  // three floats per pixel
+  for (int c = 0; c < b.count; c += 8) {
+    const __mmask8 lanes = b.count - c >= 8 ? 0xFF : static_cast<__mmask8>((1u << (b.count - c)) - 1);
+    __m512d x[3], y[3], iz[3];
+    for (int v = 0; v < 3; ++v) {
+      x[v] = _mm512_maskz_loadu_pd(lanes, &b.x[v][c]);
+      y[v] = _mm512_maskz_loadu_pd(lanes, &b.y[v][c]);
+      iz[v] = _mm512_maskz_loadu_pd(lanes, &b.iz[v][c]);
+    }
+    const __m256i id = _mm256_maskz_loadu_epi32(lanes, &b.id[c]);
+    const __mmask8 single = _mm256_mask_cmpneq_epi32_mask(lanes, _mm256_maskz_loadu_epi32(lanes, &b.one_pixel[c]), none);
+    __m256i tested = none, visible = none, i0 = none, j0 = none, front0 = none;
+    __m512d inv0 = zero, gx0 = zero, gy0 = zero;
+    __mmask8 first = 0;
+    for (int k = 0; k < 3; ++k) {
+      const __m512d w0 = k == 0 ? major : minor, w1 = k == 1 ? major : minor,
+                    w2 = k == 2 ? major : minor;
+      const __m512d sx = Mix(w0, w1, w2, x), sy = Mix(w0, w1, w2, y), own = Mix(w0, w1, w2, iz);
+      // Tested: every sample of a one-pixel triangle, the others' inside the image.
+      const __mmask8 in_image = _mm512_mask_cmp_pd_mask(lanes, sx, zero, _CMP_GE_OQ) &
+                                _mm512_cmp_pd_mask(sx, width, _CMP_LT_OQ) &
+                                _mm512_cmp_pd_mask(sy, zero, _CMP_GE_OQ) &
+                                _mm512_cmp_pd_mask(sy, height, _CMP_LT_OQ);
+      const __mmask8 in = static_cast<__mmask8>(single | (in_image & ~single));
+      __m256i i = _mm512_cvttpd_epi32(sx), j = _mm512_cvttpd_epi32(sy);
+      // A one-pixel triangle's samples all read sample 0's pixel.
+      const __mmask8 read = k == 0 ? in : static_cast<__mmask8>(in & ~single);
+      if (k > 0) {
+        i = _mm256_mask_blend_epi32(single, i, i0);
+        j = _mm256_mask_blend_epi32(single, j, j0);
+      }
+      const __m256i p = _mm256_add_epi32(_mm256_mullo_epi32(j, stride), i);
+      const __m256i p3 = _mm256_add_epi32(p, _mm256_add_epi32(p, p));
+      __m256i front = _mm256_mmask_i32gather_epi32(none, read, p, items, 4);
+      __m512d inv = _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface, 4));
+      __m512d gx = _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface + 1, 4));
+      __m512d gy = _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface + 2, 4));
+      if (k == 0) {
+        i0 = i, j0 = j, front0 = front, inv0 = inv, gx0 = gx, gy0 = gy;
+      } else {
+        front = _mm256_mask_blend_epi32(single, front, front0);
+        inv = _mm512_mask_blend_pd(single, inv, inv0);
+        gx = _mm512_mask_blend_pd(single, gx, gx0);
+        gy = _mm512_mask_blend_pd(single, gy, gy0);
+      }
+      const __m512d ci = _mm512_add_pd(_mm512_cvtepi32_pd(i), half);
+      const __m512d cj = _mm512_add_pd(_mm512_cvtepi32_pd(j), half);
+      const __m512d plane = _mm512_add_pd(_mm512_add_pd(inv, _mm512_mul_pd(gx, _mm512_sub_pd(sx, ci))),
+                                          _mm512_mul_pd(gy, _mm512_sub_pd(sy, cj)));
+      const __m512d tolerance = _mm512_add_pd(
+          _mm512_mul_pd(relative, plane), _mm512_mul_pd(half, _mm512_add_pd(_mm512_abs_pd(gx), _mm512_abs_pd(gy))));
+      const __mmask8 passes = _mm512_cmp_pd_mask(own, _mm512_sub_pd(plane, tolerance), _CMP_GE_OQ);
+      const __mmask8 mine = _mm256_cmpeq_epi32_mask(front, id) | _mm256_cmpeq_epi32_mask(front, empty);
+      const __mmask8 seen = in & (mine | passes);
+      if (k == 0) first = seen & single;
+      tested = _mm256_mask_add_epi32(tested, in, tested, one);
+      visible = _mm256_mask_add_epi32(visible, seen, visible, one);
+    }
+    // A one-pixel triangle whose first sample passes: wholly visible. One whose first sample
+    // fails: 3 tested, and its later samples see the same item (not its own, not empty).
+    tested = _mm256_mask_mov_epi32(tested, first, one);
+    visible = _mm256_mask_mov_epi32(visible, first, one);
+    const __m256i index = _mm256_add_epi32(_mm256_slli_epi32(tested, 2), visible);
+    _mm512_mask_storeu_pd(&b.fraction[c], lanes, _mm512_i32gather_pd(index, &kShare[0][0], 8));
+  }
+}
+
+#pragma GCC diagnostic pop
+
+bool HaveAvx512() {
+  static const bool have = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  return have;
+}
+#endif
+
+// SampleFractions with the vector kernel where there is one (same results).
+void SampleFractionsVector(SampleBatch& b, const ItemBuffer& buf) {
+#if TERRAINFO_X86_VECTOR
+  SampleFractionsAvx512(b, buf);
+#else
+  SampleFractions(b, buf);
+#endif
+}
+
 }  // namespace
+
+bool VectorSamplesAvailable() {
+#if TERRAINFO_X86_VECTOR
+  return HaveAvx512();
+#else
+  return false;
+#endif
+}
 
 void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
                                  ViewHits& hits) const {
@@ -526,13 +731,8 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   const int64_t w_fixed = int64_t{buf.width} * kSub, h_fixed = int64_t{buf.height} * kSub;
   const double width = buf.width, height = buf.height;
   const bool cull_back = options_.cull == CullMode::kBack;
-  const uint32_t* items = buf.items.data();
-  const ItemBuffer::Surface* surfaces = buf.surface.data();
   uint32_t* coverage = buf.coverage.data();
   constexpr double kPixelArea = 1.0 / double(kSub * kSub);
-  // Share of the three samples that pass, by (tested, visible).
-  static constexpr double kShare[4][4] = {
-      {0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0.5, 1, 0}, {0, 1.0 / 3, 2.0 / 3, 1}};
   // Each triangle's value is written unconditionally and kept by advancing m when positive. The
   // row's a_t(v) (four interleaved partial sums, by position in the row: a fixed order) and
   // Σ a·log2 a (PolygonalAccumulator::PrepareStats's sum, term for term: a value of 0 adds −0,
@@ -555,9 +755,24 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   const auto clear_listed = [&](const uint32_t* end) {
     for (; listed != end; ++listed) won[*listed] = 0, coverage[*listed] = 0;
   };
+  // A cluster at a time: each triangle's entry in order, those that cover no pixel centre waiting
+  // in `batch` for their visible fraction, which SampleFractions computes for the whole batch.
+  static_assert(SampleBatch::kCapacity >= kClusterSize);
+  struct Entry {
+    uint32_t t;
+    int32_t sampled;  // >= 0: `value` is the area, to be multiplied by batch.fraction[sampled]
+    double value;
+  };
+  std::array<Entry, SampleBatch::kCapacity> entries;
+  SampleBatch batch;
+  // (The vector kernel addresses pixels with 32-bit offsets, three floats per pixel.)
+  const bool vector_samples =
+      vector_samples_ && int64_t{buf.width} * buf.height * 3 < (int64_t{1} << 31);
   // Triangles of hidden clusters were never drawn and have no area in the image: only the
   // visible clusters' triangles are measured.
   for (const uint32_t c : visible_clusters_) {
+   int count = 0;
+   batch.count = 0;
    for (uint32_t t = c * kClusterSize, last = ClusterEnd(c); t < last; ++t) {
     while (listed != listed_end && *listed < t) clear_listed(listed + 1);
     uint32_t pixels = 0, covered = 0;
@@ -570,7 +785,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     const Projected& p1 = projected_[tris[t][1]];
     const Projected& p2 = projected_[tris[t][2]];
     if ((p0.flags | p1.flags | p2.flags) != 0) {  // near plane or guard band: pixel count
-      emit(t, QuantizeArea(pixels));
+      entries[count++] = {t, -1, QuantizeArea(pixels)};
       continue;
     }
     int64_t x0 = p0.x, x1 = p1.x, x2 = p2.x, y0 = p0.y, y1 = p1.y, y2 = p2.y;
@@ -599,72 +814,32 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
       area = ClippedArea(fx, fy, width, height);
     }
     // Visible fraction. Covering at least one pixel centre: pixels won over centres covered.
-    // Otherwise three screen-space samples (barycentric (2/3, 1/6, 1/6) and its permutations) are
-    // depth-tested against the plane of the surface visible in their pixel, extended from the pixel
-    // centre; the tolerance absorbs the curvature between neighbouring triangles of one surface.
-    double fraction;
+    // Otherwise from samples of the depth buffer (SampleFractions).
     if (covered >= kCoveredMin) {
-      fraction = double(std::min(pixels, covered)) / double(covered);  // (pixels <= covered)
+      const double fraction = double(std::min(pixels, covered)) / double(covered);  // (pixels <= covered)
+      // Rounded to 11 significant bits (area_code.h): the rows then store each area in 2 bytes.
+      entries[count++] = {t, -1, QuantizeArea(area * fraction)};
     } else {
-      const bool one_pixel = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
-                             ((min_y >> kSubBits) == (max_y >> kSubBits));
-      // Sample k: its position and its own 1/z.
-      const auto sample = [&](int k, double& sx, double& sy, double& own) {
-        const double w0 = k == 0 ? 2.0 / 3 : 1.0 / 6, w1 = k == 1 ? 2.0 / 3 : 1.0 / 6,
-                     w2 = k == 2 ? 2.0 / 3 : 1.0 / 6;
-        sx = w0 * fx0 + w1 * fx1 + w2 * fx2;
-        sy = w0 * fy0 + w1 * fy1 + w2 * fy2;
-        own = w0 * iz0 + w1 * iz1 + w2 * iz2;
-      };
-      // A sample in pixel (i, j), not of the pixel's own item: in front of the pixel's surface?
-      const auto passes = [](const ItemBuffer::Surface& f, int64_t i, int64_t j, double sx,
-                             double sy, double own) {
-        const double gx = f.grad_x, gy = f.grad_y;
-        const double plane = f.inv_z + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
-        const double tolerance = 1e-5 * plane + 0.5 * (std::fabs(gx) + std::fabs(gy));
-        return own >= plane - tolerance;
-      };
-      int tested = 0, visible = 0;
-      if (one_pixel) {
-        // (The most common case on a dense mesh.) Every sample lies in the triangle's one pixel,
-        // inside the image (off-screen triangles were rejected above): the pixel is read once. If
-        // the first sample passes the triangle is taken as wholly visible — its other samples
-        // would be tested against the same plane — otherwise all three count.
-        double sx, sy, own;
-        sample(0, sx, sy, own);
-        const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
-        const size_t p = static_cast<size_t>(j) * buf.width + i;
-        const uint32_t front = items[p];
-        // Every test is evaluated and then selected, without a branch on its outcome (as good as
-        // random on a dense mesh). Where front is empty the surface is stale but never read for
-        // the result: its own item or an empty pixel makes the first sample pass.
-        const ItemBuffer::Surface& f = surfaces[p];
-        const bool first = (front == t) | (front == ItemBuffer::kEmpty) | passes(f, i, j, sx, sy, own);
-        int later = 0;
-        for (int k = 1; k < 3; ++k) {
-          sample(k, sx, sy, own);
-          later += passes(f, i, j, sx, sy, own);
-        }
-        tested = first ? 1 : 3;
-        visible = first ? 1 : later;
-      } else {
-        for (int k = 0; k < 3; ++k) {
-          double sx, sy, own;
-          sample(k, sx, sy, own);
-          if (!((sx >= 0) & (sx < width) & (sy >= 0) & (sy < height))) continue;
-          ++tested;
-          const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
-          const size_t p = static_cast<size_t>(j) * buf.width + i;
-          const uint32_t front = items[p];
-          visible += (front == t) | (front == ItemBuffer::kEmpty) ||
-                     passes(surfaces[p], i, j, sx, sy, own);
-        }
-      }
-      fraction = kShare[tested][visible];
+      const int k = batch.count++;
+      batch.x[0][k] = fx0, batch.x[1][k] = fx1, batch.x[2][k] = fx2;
+      batch.y[0][k] = fy0, batch.y[1][k] = fy1, batch.y[2][k] = fy2;
+      batch.iz[0][k] = iz0, batch.iz[1][k] = iz1, batch.iz[2][k] = iz2;
+      batch.id[k] = t;
+      batch.one_pixel[k] = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
+                           ((min_y >> kSubBits) == (max_y >> kSubBits));
+      entries[count++] = {t, k, area};
     }
-    // Rounded to 11 significant bits (area_code.h): the rows then store each area in 2 bytes.
-    const double value = QuantizeArea(area * fraction);
-    emit(t, value);
+   }
+   if (batch.count > 0) {
+     if (vector_samples) {
+       SampleFractionsVector(batch, buf);
+     } else {
+       SampleFractions(batch, buf);
+     }
+   }
+   for (int k = 0; k < count; ++k) {
+     const Entry& e = entries[k];
+     emit(e.t, e.sampled < 0 ? e.value : QuantizeArea(e.value * batch.fraction[e.sampled]));
    }
   }
   clear_listed(listed_end);

@@ -50,10 +50,16 @@ struct AreaSpec {
 // "pixels", "analytic" or "supersample:K"; anything else throws InputError naming `--area`.
 AreaSpec ParseAreaSpec(const std::string& text);
 
+// True when this CPU can run the vector kernel of RasterOptions::vector_samples (AVX-512F/VL).
+bool VectorSamplesAvailable();
+
 struct RasterOptions {
   CullMode cull = CullMode::kBack;  // face handling (SPEC.md §3)
   double near_m = 1e-3;             // near-plane distance along the optical axis, metres (> 0)
   AreaSpec area;                    // how a_z(v) is measured
+  // Analytic mode: test the samples of sub-pixel triangles eight at a time (AVX-512) where the
+  // CPU can; the results are the same bit for bit (false: one at a time, for tests).
+  bool vector_samples = true;
   void Check() const;               // throws InputError naming the wrong field
 };
 
@@ -134,6 +140,7 @@ class Rasterizer {
   std::vector<uint32_t> stamp_;
   uint32_t epoch_ = 0;
   std::vector<Cluster> clusters_;
+  bool vector_samples_ = false;  // options_.vector_samples, and the CPU has the instructions
   std::vector<uint32_t> visible_clusters_;  // of the last Draw, for MeasureAnalytic
 };
 

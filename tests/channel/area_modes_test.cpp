@@ -158,6 +158,39 @@ TEST(AreaModes, AnalyticRowCarriesItsOwnSumsBitForBit) {
   EXPECT_EQ(again.area_log2_sum, hits.area_log2_sum);
 }
 
+// The vector kernel for the samples of sub-pixel triangles (RasterOptions::vector_samples) must
+// give the scalar kernel's rows bit for bit: dense terrains (most triangles inside one pixel, or
+// across a pixel border without covering a centre), views that cut the terrain at the image
+// border, and a view from inside the terrain (near-plane clipping).
+TEST(AreaModes, VectorSampleTestsGiveTheScalarRowsBitForBit) {
+  if (!VectorSamplesAvailable()) GTEST_SKIP() << "this CPU has no AVX-512F/VL";
+  const Mesh terrain = test::SyntheticTerrain(300, 300, 1.0, 0.3);  // x, y in [−150, 150]
+  const float ground = terrain.vertices[150 * 301 + 150].z;
+  const std::vector<Camera> views = {
+      LookAtCamera("oblique", {200, -240, 180}, {0, 0, 0}, {0, 0, 1}, 40.0, 96, 80),
+      LookAtCamera("border", {0, 0, 200}, {60, 40, 0}, {0, 1, 0}, 50.0, 101, 77),
+      LookAtCamera("grazing", {-260, 10, 25}, {0, 0, 0}, {0, 0, 1}, 70.0, 128, 64),
+      LookAtCamera("inside", {0, 0, ground + 1.0f}, {80, 20, ground - 5.0f}, {0, 0, 1}, 100.0, 90, 90),
+  };
+  size_t sampled = 0;
+  for (const Camera& cam : views) {
+    RasterOptions scalar, vector;
+    scalar.area = vector.area = ParseAreaSpec("analytic");
+    scalar.vector_samples = false;
+    ViewHits a, b;
+    RasterEngine(terrain, scalar).NewWorker()->Render(cam, a);
+    RasterEngine(terrain, vector).NewWorker()->Render(cam, b);
+    ASSERT_GT(a.size(), 100u) << cam.name;
+    EXPECT_EQ(a.ids, b.ids) << cam.name;
+    EXPECT_EQ(a.areas, b.areas) << cam.name;
+    EXPECT_EQ(a.codes, b.codes) << cam.name;
+    EXPECT_EQ(a.total, b.total) << cam.name;
+    EXPECT_EQ(a.area_log2_sum, b.area_log2_sum) << cam.name;
+    for (double v : a.areas) sampled += v < 0.5;  // (sub-pixel: most cover no centre)
+  }
+  EXPECT_GT(sampled, 20000u);
+}
+
 class IdentitiesInEveryMode : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(IdentitiesInEveryMode, DecompositionsHold) {
