@@ -531,7 +531,8 @@ struct SampleBatch {
 constexpr double kShare[4][4] = {
     {0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0.5, 1, 0}, {0, 1.0 / 3, 2.0 / 3, 1}};
 
-// The visible fraction of each triangle in the batch (none covers a pixel centre): three
+// The visible fraction of a triangle that covers no pixel centre (vertices x, y in pixels, in
+// positive-area order, and their 1/z): three
 // screen-space samples (barycentric (2/3, 1/6, 1/6) and its permutations) are depth-tested against
 // the plane of the surface visible in their pixel, extended from the pixel centre; the tolerance
 // absorbs the curvature between neighbouring triangles of one surface. A sample on the pixel's
@@ -539,76 +540,75 @@ constexpr double kShare[4][4] = {
 // dense mesh) has every sample in that pixel, inside the image (off-screen triangles are not
 // batched): if its first sample passes it is taken as wholly visible — its other samples would
 // be tested against the same plane — otherwise all three count.
-void SampleFractions(SampleBatch& b, const ItemBuffer& buf) {
+[[gnu::always_inline]] inline double SampleFraction(const double (&x)[3], const double (&y)[3],
+                                                   const double (&iz)[3], uint32_t t,
+                                                   bool one_pixel, const ItemBuffer& buf) {
   const double width = buf.width, height = buf.height;
   const uint32_t* items = buf.items.data();
   const ItemBuffer::Surface* surfaces = buf.surface.data();
-  for (int c = 0; c < b.count; ++c) {
-    // Sample k: its position and its own 1/z.
-    const auto sample = [&](int k, double& sx, double& sy, double& own) {
-      const double w0 = k == 0 ? 2.0 / 3 : 1.0 / 6, w1 = k == 1 ? 2.0 / 3 : 1.0 / 6,
-                   w2 = k == 2 ? 2.0 / 3 : 1.0 / 6;
-      sx = w0 * b.x[0][c] + w1 * b.x[1][c] + w2 * b.x[2][c];
-      sy = w0 * b.y[0][c] + w1 * b.y[1][c] + w2 * b.y[2][c];
-      own = w0 * b.iz[0][c] + w1 * b.iz[1][c] + w2 * b.iz[2][c];
-    };
-    // A sample in pixel (i, j), not of the pixel's own item: in front of the pixel's surface?
-    const auto passes = [](const ItemBuffer::Surface& f, int64_t i, int64_t j, double sx,
-                           double sy, double own) {
-      const double gx = f.grad_x, gy = f.grad_y;
-      const double plane = f.inv_z + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
-      const double tolerance = 1e-5 * plane + 0.5 * (std::fabs(gx) + std::fabs(gy));
-      return own >= plane - tolerance;
-    };
-    const uint32_t t = b.id[c];
-    int tested = 0, visible = 0;
-    if (b.one_pixel[c]) {
-      // The pixel is read once; every test is evaluated and then selected, without a branch on
-      // its outcome (as good as random on a dense mesh). Where front is empty the surface is stale
-      // but never read for the result: its own item or an empty pixel makes the first sample pass.
+  // Sample k: its position and its own 1/z.
+  const auto sample = [&](int k, double& sx, double& sy, double& own) {
+    const double w0 = k == 0 ? 2.0 / 3 : 1.0 / 6, w1 = k == 1 ? 2.0 / 3 : 1.0 / 6,
+                 w2 = k == 2 ? 2.0 / 3 : 1.0 / 6;
+    sx = w0 * x[0] + w1 * x[1] + w2 * x[2];
+    sy = w0 * y[0] + w1 * y[1] + w2 * y[2];
+    own = w0 * iz[0] + w1 * iz[1] + w2 * iz[2];
+  };
+  // A sample in pixel (i, j), not of the pixel's own item: in front of the pixel's surface?
+  const auto passes = [](const ItemBuffer::Surface& f, int64_t i, int64_t j, double sx,
+                         double sy, double own) {
+    const double gx = f.grad_x, gy = f.grad_y;
+    const double plane = f.inv_z + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
+    const double tolerance = 1e-5 * plane + 0.5 * (std::fabs(gx) + std::fabs(gy));
+    return own >= plane - tolerance;
+  };
+  int tested = 0, visible = 0;
+  if (one_pixel) {
+    // The pixel is read once; every test is evaluated and then selected, without a branch on
+    // its outcome (as good as random on a dense mesh). Where front is empty the surface is stale
+    // but never read for the result: its own item or an empty pixel makes the first sample pass.
+    double sx, sy, own;
+    sample(0, sx, sy, own);
+    const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
+    const size_t p = static_cast<size_t>(j) * buf.width + i;
+    const uint32_t front = items[p];
+    const ItemBuffer::Surface& f = surfaces[p];
+    const bool first = (front == t) | (front == ItemBuffer::kEmpty) | passes(f, i, j, sx, sy, own);
+    int later = 0;
+    for (int k = 1; k < 3; ++k) {
+      sample(k, sx, sy, own);
+      later += passes(f, i, j, sx, sy, own);
+    }
+    tested = first ? 1 : 3;
+    visible = first ? 1 : later;
+  } else {
+    for (int k = 0; k < 3; ++k) {
       double sx, sy, own;
-      sample(0, sx, sy, own);
+      sample(k, sx, sy, own);
+      if (!((sx >= 0) & (sx < width) & (sy >= 0) & (sy < height))) continue;
+      ++tested;
       const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
       const size_t p = static_cast<size_t>(j) * buf.width + i;
       const uint32_t front = items[p];
-      const ItemBuffer::Surface& f = surfaces[p];
-      const bool first = (front == t) | (front == ItemBuffer::kEmpty) | passes(f, i, j, sx, sy, own);
-      int later = 0;
-      for (int k = 1; k < 3; ++k) {
-        sample(k, sx, sy, own);
-        later += passes(f, i, j, sx, sy, own);
-      }
-      tested = first ? 1 : 3;
-      visible = first ? 1 : later;
-    } else {
-      for (int k = 0; k < 3; ++k) {
-        double sx, sy, own;
-        sample(k, sx, sy, own);
-        if (!((sx >= 0) & (sx < width) & (sy >= 0) & (sy < height))) continue;
-        ++tested;
-        const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
-        const size_t p = static_cast<size_t>(j) * buf.width + i;
-        const uint32_t front = items[p];
-        visible += (front == t) | (front == ItemBuffer::kEmpty) ||
-                   passes(surfaces[p], i, j, sx, sy, own);
-      }
+      visible += (front == t) | (front == ItemBuffer::kEmpty) ||
+                 passes(surfaces[p], i, j, sx, sy, own);
     }
-    b.fraction[c] = kShare[tested][visible];
   }
+  return kShare[tested][visible];
 }
 
 #if TERRAINFO_X86_VECTOR
 // (GCC 12 warns about the intrinsics' own deliberately undefined operands once inlined.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-// w0·v0 + w1·v1 + w2·v2, in SampleFractions's order.
+// w0·v0 + w1·v1 + w2·v2, in SampleFraction's order.
 __attribute__((target("avx512f,avx512vl"), always_inline)) inline __m512d Mix(
     __m512d w0, __m512d w1, __m512d w2, const __m512d (&v)[3]) {
   return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(w0, v[0]), _mm512_mul_pd(w1, v[1])),
                        _mm512_mul_pd(w2, v[2]));
 }
 
-// SampleFractions eight triangles at a time with AVX-512: the same operations in the same order on
+// SampleFraction of eight triangles at a time with AVX-512: the same operations in the same order on
 // each lane (the file is compiled without contraction into fused multiply-adds), so the same bits.
 __attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBatch& b,
                                                                         const ItemBuffer& buf) {
@@ -695,12 +695,13 @@ bool HaveAvx512() {
 }
 #endif
 
-// SampleFractions with the vector kernel where there is one (same results).
+// SampleFraction for every triangle of the batch, eight at a time: the vector kernel.
 void SampleFractionsVector(SampleBatch& b, const ItemBuffer& buf) {
 #if TERRAINFO_X86_VECTOR
   SampleFractionsAvx512(b, buf);
 #else
-  SampleFractions(b, buf);
+  (void)b, (void)buf;
+  throw Error("rasterizer: no vector kernel on this CPU");  // (vector_samples_ is false there)
 #endif
 }
 
@@ -755,8 +756,9 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   const auto clear_listed = [&](const uint32_t* end) {
     for (; listed != end; ++listed) won[*listed] = 0, coverage[*listed] = 0;
   };
-  // A cluster at a time: each triangle's entry in order, those that cover no pixel centre waiting
-  // in `batch` for their visible fraction, which SampleFractions computes for the whole batch.
+  // With the vector kernel, a cluster at a time: each triangle's entry in order, those that cover
+  // no pixel centre waiting in `batch` for their visible fraction, computed for the whole batch.
+  // Without it, each triangle is measured and emitted in turn.
   static_assert(SampleBatch::kCapacity >= kClusterSize);
   struct Entry {
     uint32_t t;
@@ -773,6 +775,13 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   for (const uint32_t c : visible_clusters_) {
    int count = 0;
    batch.count = 0;
+   const auto put = [&](uint32_t t, double value) {
+     if (vector_samples) {
+       entries[count++] = {t, -1, value};
+     } else {
+       emit(t, value);
+     }
+   };
    for (uint32_t t = c * kClusterSize, last = ClusterEnd(c); t < last; ++t) {
     while (listed != listed_end && *listed < t) clear_listed(listed + 1);
     uint32_t pixels = 0, covered = 0;
@@ -785,7 +794,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     const Projected& p1 = projected_[tris[t][1]];
     const Projected& p2 = projected_[tris[t][2]];
     if ((p0.flags | p1.flags | p2.flags) != 0) {  // near plane or guard band: pixel count
-      entries[count++] = {t, -1, QuantizeArea(pixels)};
+      put(t, QuantizeArea(pixels));
       continue;
     }
     int64_t x0 = p0.x, x1 = p1.x, x2 = p2.x, y0 = p0.y, y1 = p1.y, y2 = p2.y;
@@ -814,11 +823,16 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
       area = ClippedArea(fx, fy, width, height);
     }
     // Visible fraction. Covering at least one pixel centre: pixels won over centres covered.
-    // Otherwise from samples of the depth buffer (SampleFractions).
+    // Otherwise from samples of the depth buffer (SampleFraction).
     if (covered >= kCoveredMin) {
       const double fraction = double(std::min(pixels, covered)) / double(covered);  // (pixels <= covered)
       // Rounded to 11 significant bits (area_code.h): the rows then store each area in 2 bytes.
-      entries[count++] = {t, -1, QuantizeArea(area * fraction)};
+      put(t, QuantizeArea(area * fraction));
+    } else if (!vector_samples) {
+      const double x[3] = {fx0, fx1, fx2}, y[3] = {fy0, fy1, fy2}, iz[3] = {iz0, iz1, iz2};
+      const bool one_pixel = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
+                             ((min_y >> kSubBits) == (max_y >> kSubBits));
+      emit(t, QuantizeArea(area * SampleFraction(x, y, iz, t, one_pixel, buf)));
     } else {
       const int k = batch.count++;
       batch.x[0][k] = fx0, batch.x[1][k] = fx1, batch.x[2][k] = fx2;
@@ -830,13 +844,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
       entries[count++] = {t, k, area};
     }
    }
-   if (batch.count > 0) {
-     if (vector_samples) {
-       SampleFractionsVector(batch, buf);
-     } else {
-       SampleFractions(batch, buf);
-     }
-   }
+   if (batch.count > 0) SampleFractionsVector(batch, buf);
    for (int k = 0; k < count; ++k) {
      const Entry& e = entries[k];
      emit(e.t, e.sampled < 0 ? e.value : QuantizeArea(e.value * batch.fraction[e.sampled]));
