@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TERRAINFO_X86_VECTOR 1
@@ -601,6 +602,7 @@ constexpr double kShare[4][4] = {
 // (GCC 12 warns about the intrinsics' own deliberately undefined operands once inlined.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 // w0·v0 + w1·v1 + w2·v2, in SampleFraction's order.
 __attribute__((target("avx512f,avx512vl"), always_inline)) inline __m512d Mix(
     __m512d w0, __m512d w1, __m512d w2, const __m512d (&v)[3]) {
@@ -687,6 +689,93 @@ __attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBat
   }
 }
 
+// Eight consecutive triangles for MeasureAnalytic (lanes: how many exist): per lane, the scalar
+// path's tests and arithmetic in the same order. `tri` points at the first one's vertex indices,
+// `projected` at the projected vertices (x, y, 1/z as float bits, flags: 16 bytes each). Lanes
+// that are on screen, not degenerate, not culled, not flagged, not listed (covering no pixel
+// centre) and inside the image are `simple`: their area goes to out.area and their vertices to the
+// end of the batch, in lane order; the others that need measuring (clipped, flagged, listed)
+// are `special`, left to the scalar path.
+struct BlockLanes {
+  uint32_t simple = 0, special = 0;
+  alignas(64) double area[8];
+};
+
+__attribute__((target("avx512f,avx512vl"))) void MeasureBlockAvx512(
+    const uint32_t* tri, uint32_t first_id, int lanes, const int32_t* projected, int64_t w_fixed,
+    int64_t h_fixed, bool cull_back, uint32_t listed, SampleBatch& batch, BlockLanes& out) {
+  const __mmask8 active = static_cast<__mmask8>((1u << lanes) - 1);
+  const __m256i triple = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+  const __m256i zero = _mm256_setzero_si256();
+  __m256i x[3], y[3], iz_bits[3], flags = zero;
+  for (int k = 0; k < 3; ++k) {
+    const __m256i v = _mm256_mmask_i32gather_epi32(zero, active, _mm256_add_epi32(triple, _mm256_set1_epi32(k)), tri, 4);
+    const __m256i twice = _mm256_add_epi32(v, v);  // in 8-byte units: a vertex is two
+    const __m512i xy = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), active, twice, projected, 8);
+    const __m512i zf = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), active, twice, projected + 2, 8);
+    x[k] = _mm512_cvtepi64_epi32(xy);
+    y[k] = _mm512_cvtepi64_epi32(_mm512_srli_epi64(xy, 32));
+    iz_bits[k] = _mm512_cvtepi64_epi32(zf);
+    flags = _mm256_or_si256(flags, _mm512_cvtepi64_epi32(_mm512_srli_epi64(zf, 32)));
+  }
+  const __mmask8 flagged = _mm256_mask_cmpneq_epi32_mask(active, flags, zero);
+  const __m256i min_x = _mm256_min_epi32(_mm256_min_epi32(x[0], x[1]), x[2]);
+  const __m256i max_x = _mm256_max_epi32(_mm256_max_epi32(x[0], x[1]), x[2]);
+  const __m256i min_y = _mm256_min_epi32(_mm256_min_epi32(y[0], y[1]), y[2]);
+  const __m256i max_y = _mm256_max_epi32(_mm256_max_epi32(y[0], y[1]), y[2]);
+  // (x1 − x0)(y2 − y0) − (x2 − x0)(y1 − y0): differences below 2^31, products exact in 64 bits.
+  const __m512i area2 = _mm512_sub_epi64(
+      _mm512_mul_epi32(_mm512_cvtepi32_epi64(_mm256_sub_epi32(x[1], x[0])),
+                       _mm512_cvtepi32_epi64(_mm256_sub_epi32(y[2], y[0]))),
+      _mm512_mul_epi32(_mm512_cvtepi32_epi64(_mm256_sub_epi32(x[2], x[0])),
+                       _mm512_cvtepi32_epi64(_mm256_sub_epi32(y[1], y[0]))));
+  const __m256i wf = _mm256_set1_epi32(static_cast<int32_t>(w_fixed));
+  const __m256i hf = _mm256_set1_epi32(static_cast<int32_t>(h_fixed));
+  const __m512i zero64 = _mm512_setzero_si512();
+  __mmask8 rejected = _mm256_cmple_epi32_mask(max_x, zero) | _mm256_cmpge_epi32_mask(min_x, wf) |
+                      _mm256_cmple_epi32_mask(max_y, zero) | _mm256_cmpge_epi32_mask(min_y, hf) |
+                      _mm512_cmpeq_epi64_mask(area2, zero64);
+  if (cull_back) rejected |= _mm512_cmpgt_epi64_mask(area2, zero64);
+  const __mmask8 measured = static_cast<__mmask8>(active & ~flagged & ~rejected);
+  const __mmask8 inside = _mm256_cmpge_epi32_mask(min_x, zero) & _mm256_cmple_epi32_mask(max_x, wf) &
+                          _mm256_cmpge_epi32_mask(min_y, zero) & _mm256_cmple_epi32_mask(max_y, hf);
+  const __mmask8 simple = static_cast<__mmask8>(measured & inside & ~listed);
+  out.simple = simple;
+  out.special = static_cast<uint32_t>(((active & flagged) | (measured & ~simple) | (active & listed)) & 0xFF);
+  if (simple == 0) return;
+  // To positive area, as Orient does: vertices 1 and 2 swap where the area is negative.
+  const __mmask8 negative = _mm512_cmplt_epi64_mask(area2, zero64);
+  const __m256i x1 = _mm256_mask_blend_epi32(negative, x[1], x[2]), x2 = _mm256_mask_blend_epi32(negative, x[2], x[1]);
+  const __m256i y1 = _mm256_mask_blend_epi32(negative, y[1], y[2]), y2 = _mm256_mask_blend_epi32(negative, y[2], y[1]);
+  const __m256i z1 = _mm256_mask_blend_epi32(negative, iz_bits[1], iz_bits[2]);
+  const __m256i z2 = _mm256_mask_blend_epi32(negative, iz_bits[2], iz_bits[1]);
+  const __m512i positive = _mm512_abs_epi64(area2);
+  // double(area2) exactly (below 2^53 inside the image): its high and low 32 bits.
+  const __m512d high = _mm512_cvtepi32_pd(_mm512_cvtepi64_epi32(_mm512_srli_epi64(positive, 32)));
+  const __m512d low = _mm512_cvtepu32_pd(_mm512_cvtepi64_epi32(positive));
+  const double pixel_area = 0.5 / double(kSub * kSub);
+  const __m512d area = _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(high, _mm512_set1_pd(4294967296.0)), low),
+                                     _mm512_set1_pd(pixel_area));
+  _mm512_store_pd(out.area, area);
+  const __m512d unit = _mm512_set1_pd(1.0 / double(kSub));  // exact: a power of two
+  const int at = batch.count;
+  const __m256i xs[3] = {x[0], x1, x2}, ys[3] = {y[0], y1, y2}, zs[3] = {iz_bits[0], z1, z2};
+  for (int k = 0; k < 3; ++k) {
+    _mm512_mask_compressstoreu_pd(&batch.x[k][at], simple, _mm512_mul_pd(_mm512_cvtepi32_pd(xs[k]), unit));
+    _mm512_mask_compressstoreu_pd(&batch.y[k][at], simple, _mm512_mul_pd(_mm512_cvtepi32_pd(ys[k]), unit));
+    _mm512_mask_compressstoreu_pd(&batch.iz[k][at], simple, _mm512_cvtps_pd(_mm256_castsi256_ps(zs[k])));
+  }
+  const __m256i ids = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int32_t>(first_id)),
+                                       _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  _mm256_mask_compressstoreu_epi32(&batch.id[at], simple, ids);
+  const __m256i one_pixel = _mm256_maskz_mov_epi32(
+      _mm256_cmpeq_epi32_mask(_mm256_srai_epi32(min_x, kSubBits), _mm256_srai_epi32(max_x, kSubBits)) &
+          _mm256_cmpeq_epi32_mask(_mm256_srai_epi32(min_y, kSubBits), _mm256_srai_epi32(max_y, kSubBits)),
+      _mm256_set1_epi32(1));
+  _mm256_mask_compressstoreu_epi32(&batch.one_pixel[at], simple, one_pixel);
+  batch.count = at + __builtin_popcount(simple);
+}
+
 #pragma GCC diagnostic pop
 
 bool HaveAvx512() {
@@ -767,9 +856,14 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   };
   std::array<Entry, SampleBatch::kCapacity> entries;
   SampleBatch batch;
+  static_assert(sizeof(Projected) == 16 && offsetof(Projected, inv_z) == 8,
+                "MeasureBlockAvx512 reads projected vertices as two 8-byte halves");
   // (The vector kernel addresses pixels with 32-bit offsets, three floats per pixel.)
   const bool vector_samples =
       vector_samples_ && int64_t{buf.width} * buf.height * 3 < (int64_t{1} << 31);
+  // (The block kernel addresses vertices with 32-bit offsets of 8 bytes, two per vertex.)
+  const bool vector_blocks = vector_samples && mesh_.vertices.size() < (size_t{1} << 30) &&
+                             buf.width <= (1 << 20) && buf.height <= (1 << 20);
   // Triangles of hidden clusters were never drawn and have no area in the image: only the
   // visible clusters' triangles are measured.
   for (const uint32_t c : visible_clusters_) {
@@ -782,7 +876,8 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
        emit(t, value);
      }
    };
-   for (uint32_t t = c * kClusterSize, last = ClusterEnd(c); t < last; ++t) {
+   // One triangle, every case (MeasureBlock hands the uncommon ones here).
+   const auto measure = [&](uint32_t t) {
     while (listed != listed_end && *listed < t) clear_listed(listed + 1);
     uint32_t pixels = 0, covered = 0;
     if (listed != listed_end && *listed == t) {
@@ -795,7 +890,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     const Projected& p2 = projected_[tris[t][2]];
     if ((p0.flags | p1.flags | p2.flags) != 0) {  // near plane or guard band: pixel count
       put(t, QuantizeArea(pixels));
-      continue;
+      return;
     }
     int64_t x0 = p0.x, x1 = p1.x, x2 = p2.x, y0 = p0.y, y1 = p1.y, y2 = p2.y;
     const int64_t min_x = std::min({x0, x1, x2}), max_x = std::max({x0, x1, x2});
@@ -804,7 +899,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
     // Off screen, degenerate, or culled (front faces have negative signed area, see Orient).
     if ((max_x <= 0) | (min_x >= w_fixed) | (max_y <= 0) | (min_y >= h_fixed) | (area2 == 0) |
         (cull_back & (area2 > 0))) {
-      continue;
+      return;
     }
     double iz0 = p0.inv_z, iz1 = p1.inv_z, iz2 = p2.inv_z;
     if (area2 < 0) {  // to positive area, as Orient does
@@ -843,6 +938,36 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
                            ((min_y >> kSubBits) == (max_y >> kSubBits));
       entries[count++] = {t, k, area};
     }
+   };
+   const uint32_t first = c * kClusterSize, last = ClusterEnd(c);
+   if (!vector_blocks) {
+     for (uint32_t t = first; t < last; ++t) measure(t);
+   } else {
+#if TERRAINFO_X86_VECTOR
+     // Eight triangles at a time: the common ones (not listed, not clipped, inside the image)
+     // measured and batched by the vector kernel, the others here, each entry in triangle order.
+     for (uint32_t t0 = first; t0 < last; t0 += 8) {
+       const int lanes = static_cast<int>(std::min<uint32_t>(8, last - t0));
+       uint32_t listed_lanes = 0;
+       for (const uint32_t* q = listed; q != listed_end && *q < t0 + 8; ++q) {
+         if (*q >= t0) listed_lanes |= 1u << (*q - t0);
+       }
+       const int base = batch.count;
+       BlockLanes block;
+       MeasureBlockAvx512(&tris[t0][0], t0, lanes, &projected_[0].x, w_fixed, h_fixed,
+                          cull_back, listed_lanes, batch, block);
+       int rank = 0;
+       for (uint32_t todo = block.simple | block.special; todo != 0; todo &= todo - 1) {
+         const int lane = __builtin_ctz(todo);
+         const uint32_t t = t0 + static_cast<uint32_t>(lane);
+         if (block.simple & (1u << lane)) {
+           entries[count++] = {t, base + rank++, block.area[lane]};
+         } else {
+           measure(t);
+         }
+       }
+     }
+#endif
    }
    if (batch.count > 0) SampleFractionsVector(batch, buf);
    for (int k = 0; k < count; ++k) {

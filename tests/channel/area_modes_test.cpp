@@ -158,10 +158,11 @@ TEST(AreaModes, AnalyticRowCarriesItsOwnSumsBitForBit) {
   EXPECT_EQ(again.area_log2_sum, hits.area_log2_sum);
 }
 
-// The vector kernel for the samples of sub-pixel triangles (RasterOptions::vector_samples) must
-// give the scalar kernel's rows bit for bit: dense terrains (most triangles inside one pixel, or
-// across a pixel border without covering a centre), views that cut the terrain at the image
-// border, and a view from inside the terrain (near-plane clipping).
+// The vector kernels (RasterOptions::vector_samples: triangles measured eight at a time, and the
+// samples of sub-pixel triangles) must give the scalar path's rows bit for bit: dense terrains
+// (most triangles inside one pixel, or across a pixel border without covering a centre), views
+// that cut the terrain at the image border, a view from inside the terrain (near-plane clipping),
+// with and without back-face culling.
 TEST(AreaModes, VectorSampleTestsGiveTheScalarRowsBitForBit) {
   if (!VectorSamplesAvailable()) GTEST_SKIP() << "this CPU has no AVX-512F/VL";
   const Mesh terrain = test::SyntheticTerrain(300, 300, 1.0, 0.3);  // x, y in [−150, 150]
@@ -173,20 +174,23 @@ TEST(AreaModes, VectorSampleTestsGiveTheScalarRowsBitForBit) {
       LookAtCamera("inside", {0, 0, ground + 1.0f}, {80, 20, ground - 5.0f}, {0, 0, 1}, 100.0, 90, 90),
   };
   size_t sampled = 0;
-  for (const Camera& cam : views) {
-    RasterOptions scalar, vector;
-    scalar.area = vector.area = ParseAreaSpec("analytic");
-    scalar.vector_samples = false;
-    ViewHits a, b;
-    RasterEngine(terrain, scalar).NewWorker()->Render(cam, a);
-    RasterEngine(terrain, vector).NewWorker()->Render(cam, b);
-    ASSERT_GT(a.size(), 100u) << cam.name;
-    EXPECT_EQ(a.ids, b.ids) << cam.name;
-    EXPECT_EQ(a.areas, b.areas) << cam.name;
-    EXPECT_EQ(a.codes, b.codes) << cam.name;
-    EXPECT_EQ(a.total, b.total) << cam.name;
-    EXPECT_EQ(a.area_log2_sum, b.area_log2_sum) << cam.name;
-    for (double v : a.areas) sampled += v < 0.5;  // (sub-pixel: most cover no centre)
+  for (const CullMode cull : {CullMode::kBack, CullMode::kNone}) {
+    for (const Camera& cam : views) {
+      RasterOptions scalar, vector;
+      scalar.area = vector.area = ParseAreaSpec("analytic");
+      scalar.cull = vector.cull = cull;
+      scalar.vector_samples = false;
+      ViewHits a, b;
+      RasterEngine(terrain, scalar).NewWorker()->Render(cam, a);
+      RasterEngine(terrain, vector).NewWorker()->Render(cam, b);
+      ASSERT_GT(a.size(), 100u) << cam.name;
+      EXPECT_EQ(a.ids, b.ids) << cam.name;
+      EXPECT_EQ(a.areas, b.areas) << cam.name;
+      EXPECT_EQ(a.codes, b.codes) << cam.name;
+      EXPECT_EQ(a.total, b.total) << cam.name;
+      EXPECT_EQ(a.area_log2_sum, b.area_log2_sum) << cam.name;
+      for (double v : a.areas) sampled += v < 0.5;  // (sub-pixel: most cover no centre)
+    }
   }
   EXPECT_GT(sampled, 20000u);
 }
