@@ -876,7 +876,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
        emit(t, value);
      }
    };
-   // One triangle, every case (MeasureBlock hands the uncommon ones here).
+   // One triangle, every case (MeasureBlockAvx512 leaves the uncommon ones to this).
    const auto measure = [&](uint32_t t) {
     while (listed != listed_end && *listed < t) clear_listed(listed + 1);
     uint32_t pixels = 0, covered = 0;

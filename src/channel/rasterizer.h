@@ -57,8 +57,9 @@ struct RasterOptions {
   CullMode cull = CullMode::kBack;  // face handling (SPEC.md §3)
   double near_m = 1e-3;             // near-plane distance along the optical axis, metres (> 0)
   AreaSpec area;                    // how a_z(v) is measured
-  // Analytic mode: test the samples of sub-pixel triangles eight at a time (AVX-512) where the
-  // CPU can; the results are the same bit for bit (false: one at a time, for tests).
+  // Analytic mode: measure triangles, and test the samples of sub-pixel ones, eight at a time
+  // (AVX-512) where the CPU can; the results are the same bit for bit (false: one at a time, for
+  // tests).
   bool vector_samples = true;
   void Check() const;               // throws InputError naming the wrong field
 };
