@@ -538,9 +538,9 @@ constexpr double kShare[4][4] = {
 // the plane of the surface visible in their pixel, extended from the pixel centre; the tolerance
 // absorbs the curvature between neighbouring triangles of one surface. A sample on the pixel's
 // own item or on an empty pixel passes. A triangle inside one pixel (the most common case on a
-// dense mesh) has every sample in that pixel, inside the image (off-screen triangles are not
-// batched): if its first sample passes it is taken as wholly visible — its other samples would
-// be tested against the same plane — otherwise all three count.
+// dense mesh) has every sample in that pixel, inside the image (off-screen triangles never get
+// here): if its first sample passes it is taken as wholly visible — its other samples would be
+// tested against the same plane — otherwise all three count.
 [[gnu::always_inline]] inline double SampleFraction(const double (&x)[3], const double (&y)[3],
                                                    const double (&iz)[3], uint32_t t,
                                                    bool one_pixel, const ItemBuffer& buf) {
@@ -622,6 +622,7 @@ __attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBat
   const __m256i empty = _mm256_set1_epi32(static_cast<int>(ItemBuffer::kEmpty));
   const __m256i stride = _mm256_set1_epi32(buf.width);
   const void* items = buf.items.data();
+  static_assert(sizeof(ItemBuffer::Surface) == 3 * sizeof(float));
   const float* surface = &buf.surface.data()->inv_z;  // three floats per pixel
   for (int c = 0; c < b.count; c += 8) {
     const __mmask8 lanes = b.count - c >= 8 ? 0xFF : static_cast<__mmask8>((1u << (b.count - c)) - 1);
@@ -750,7 +751,8 @@ __attribute__((target("avx512f,avx512vl"))) void MeasureBlockAvx512(
   const __m256i z1 = _mm256_mask_blend_epi32(negative, iz_bits[1], iz_bits[2]);
   const __m256i z2 = _mm256_mask_blend_epi32(negative, iz_bits[2], iz_bits[1]);
   const __m512i positive = _mm512_abs_epi64(area2);
-  // double(area2) exactly (below 2^53 inside the image): its high and low 32 bits.
+  // double(area2), rounded as the scalar conversion rounds it: the high 32 bits times 2^32 plus
+  // the low 32 bits, both exact, so that the sum is the only rounding.
   const __m512d high = _mm512_cvtepi32_pd(_mm512_cvtepi64_epi32(_mm512_srli_epi64(positive, 32)));
   const __m512d low = _mm512_cvtepu32_pd(_mm512_cvtepi64_epi32(positive));
   const double pixel_area = 0.5 / double(kSub * kSub);
