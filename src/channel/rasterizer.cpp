@@ -790,9 +790,12 @@ bool HaveAvx512() {
 void SampleFractionsVector(SampleBatch& b, const ItemBuffer& buf) {
 #if TERRAINFO_X86_VECTOR
   SampleFractionsAvx512(b, buf);
-#else
-  (void)b, (void)buf;
-  throw Error("rasterizer: no vector kernel on this CPU");  // (vector_samples_ is false there)
+#else  // (not reached: vector_samples_ is false without the kernel)
+  for (int c = 0; c < b.count; ++c) {
+    const double x[3] = {b.x[0][c], b.x[1][c], b.x[2][c]}, y[3] = {b.y[0][c], b.y[1][c], b.y[2][c]};
+    const double iz[3] = {b.iz[0][c], b.iz[1][c], b.iz[2][c]};
+    b.fraction[c] = SampleFraction(x, y, iz, b.id[c], b.one_pixel[c] != 0, buf);
+  }
 #endif
 }
 
@@ -925,10 +928,12 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
       const double fraction = double(std::min(pixels, covered)) / double(covered);  // (pixels <= covered)
       // Rounded to 11 significant bits (area_code.h): the rows then store each area in 2 bytes.
       put(t, QuantizeArea(area * fraction));
-    } else if (!vector_samples) {
+      return;
+    }
+    const bool one_pixel = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
+                           ((min_y >> kSubBits) == (max_y >> kSubBits));
+    if (!vector_samples) {
       const double x[3] = {fx0, fx1, fx2}, y[3] = {fy0, fy1, fy2}, iz[3] = {iz0, iz1, iz2};
-      const bool one_pixel = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
-                             ((min_y >> kSubBits) == (max_y >> kSubBits));
       emit(t, QuantizeArea(area * SampleFraction(x, y, iz, t, one_pixel, buf)));
     } else {
       const int k = batch.count++;
@@ -936,8 +941,7 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
       batch.y[0][k] = fy0, batch.y[1][k] = fy1, batch.y[2][k] = fy2;
       batch.iz[0][k] = iz0, batch.iz[1][k] = iz1, batch.iz[2][k] = iz2;
       batch.id[k] = t;
-      batch.one_pixel[k] = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
-                           ((min_y >> kSubBits) == (max_y >> kSubBits));
+      batch.one_pixel[k] = one_pixel;
       entries[count++] = {t, k, area};
     }
    };
