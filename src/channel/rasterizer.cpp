@@ -706,11 +706,17 @@ __attribute__((target("avx512f,avx512vl"))) void MeasureBlockAvx512(
     const uint32_t* tri, uint32_t first_id, int lanes, const int32_t* projected, int64_t w_fixed,
     int64_t h_fixed, bool cull_back, uint32_t listed, SampleBatch& batch, BlockLanes& out) {
   const __mmask8 active = static_cast<__mmask8>((1u << lanes) - 1);
-  const __m256i triple = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+  const __m512i triple = _mm512_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21, 0, 0, 0, 0, 0, 0, 0, 0);
   const __m256i zero = _mm256_setzero_si256();
+  // The 3·lanes vertex indices, loaded as they lie (the 16 first, then the rest) and dealt out
+  // to the lanes: vertex k of lane l is index 3l + k of the 24.
+  const uint32_t words = 3u * static_cast<uint32_t>(lanes);
+  const __m512i first16 = _mm512_maskz_loadu_epi32(static_cast<__mmask16>(words >= 16 ? 0xFFFF : (1u << words) - 1), tri);
+  const __m512i last8 = _mm512_maskz_loadu_epi32(static_cast<__mmask16>(words > 16 ? (1u << (words - 16)) - 1 : 0), tri + 16);
   __m256i x[3], y[3], iz_bits[3], flags = zero;
   for (int k = 0; k < 3; ++k) {
-    const __m256i v = _mm256_mmask_i32gather_epi32(zero, active, _mm256_add_epi32(triple, _mm256_set1_epi32(k)), tri, 4);
+    const __m256i v = _mm512_castsi512_si256(
+        _mm512_permutex2var_epi32(first16, _mm512_add_epi32(triple, _mm512_set1_epi32(k)), last8));
     const __m256i twice = _mm256_add_epi32(v, v);  // in 8-byte units: a vertex is two
     const __m512i xy = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), active, twice, projected, 8);
     const __m512i zf = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), active, twice, projected + 2, 8);
@@ -953,6 +959,14 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
      // Eight triangles at a time: the common ones (not listed, not clipped, inside the image)
      // measured and batched by the vector kernel, the others here, each entry in triangle order.
      for (uint32_t t0 = first; t0 < last; t0 += 8) {
+       {  // (the kernel's loads wait on memory: the indices 256 triangles ahead, the vertices of
+          // one 32 ahead — on a grid-ordered mesh, its rows' vertices — are asked for now)
+         const char* ahead = reinterpret_cast<const char*>(tris.data() + std::min<size_t>(n - 1, t0 + 256));
+         __builtin_prefetch(ahead);
+         __builtin_prefetch(ahead + 64);
+         const auto& soon = tris[std::min<size_t>(n - 1, t0 + 32)];
+         for (int k = 0; k < 3; ++k) __builtin_prefetch(&projected_[soon[k]]);
+       }
        const int lanes = static_cast<int>(std::min<uint32_t>(8, last - t0));
        uint32_t listed_lanes = 0;
        for (const uint32_t* q = listed; q != listed_end && *q < t0 + 8; ++q) {
