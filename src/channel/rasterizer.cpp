@@ -712,7 +712,8 @@ __attribute__((target("avx512f,avx512vl"))) void MeasureBlockAvx512(
   // to the lanes: vertex k of lane l is index 3l + k of the 24.
   const uint32_t words = 3u * static_cast<uint32_t>(lanes);
   const __m512i first16 = _mm512_maskz_loadu_epi32(static_cast<__mmask16>(words >= 16 ? 0xFFFF : (1u << words) - 1), tri);
-  const __m512i last8 = _mm512_maskz_loadu_epi32(static_cast<__mmask16>(words > 16 ? (1u << (words - 16)) - 1 : 0), tri + 16);
+  const __m512i last8 = words > 16 ? _mm512_maskz_loadu_epi32(static_cast<__mmask16>((1u << (words - 16)) - 1), tri + 16)
+                                    : _mm512_setzero_si512();
   __m256i x[3], y[3], iz_bits[3], flags = zero;
   for (int k = 0; k < 3; ++k) {
     const __m256i v = _mm512_castsi512_si256(

@@ -193,6 +193,27 @@ TEST(AreaModes, VectorSampleTestsGiveTheScalarRowsBitForBit) {
     }
   }
   EXPECT_GT(sampled, 20000u);
+  // A mesh whose last block of eight is partial (the kernel's masked loads): 179 999 and 179 997
+  // triangles end the last cluster with 7 and 5 lanes. A view of that corner must see the last
+  // triangles, with the scalar path's entries.
+  for (const size_t dropped : {1u, 3u}) {
+    Mesh trimmed = terrain;
+    trimmed.triangles.resize(trimmed.triangles.size() - dropped);
+    const uint32_t last = static_cast<uint32_t>(trimmed.triangles.size() - 1);
+    const Camera corner = LookAtCamera("corner", {90, 90, 70}, {140, 140, 0}, {0, 0, 1}, 40.0, 120, 100);
+    RasterOptions scalar, vector;
+    scalar.area = vector.area = ParseAreaSpec("analytic");
+    scalar.vector_samples = false;
+    ViewHits a, b;
+    RasterEngine(trimmed, scalar).NewWorker()->Render(corner, a);
+    RasterEngine(trimmed, vector).NewWorker()->Render(corner, b);
+    size_t tail = 0;  // entries of the last cluster's last block
+    for (uint32_t id : a.ids) tail += id >= last - last % 8;
+    EXPECT_GT(tail, 2u) << dropped;
+    EXPECT_EQ(a.ids, b.ids) << dropped;
+    EXPECT_EQ(a.areas, b.areas) << dropped;
+    EXPECT_EQ(a.codes, b.codes) << dropped;
+  }
 }
 
 class IdentitiesInEveryMode : public ::testing::TestWithParam<const char*> {};
