@@ -173,16 +173,21 @@ TEST(AreaModes, VectorSampleTestsGiveTheScalarRowsBitForBit) {
       LookAtCamera("grazing", {-260, 10, 25}, {0, 0, 0}, {0, 0, 1}, 70.0, 128, 64),
       LookAtCamera("inside", {0, 0, ground + 1.0f}, {80, 20, ground - 5.0f}, {0, 0, 1}, 100.0, 90, 90),
   };
+  // One view's analytic row by the scalar path (a) and by the vector kernels (b).
+  const auto render_both = [](const Mesh& mesh, const Camera& cam, CullMode cull, ViewHits& a,
+                              ViewHits& b) {
+    RasterOptions scalar, vector;
+    scalar.area = vector.area = ParseAreaSpec("analytic");
+    scalar.cull = vector.cull = cull;
+    scalar.vector_samples = false;
+    RasterEngine(mesh, scalar).NewWorker()->Render(cam, a);
+    RasterEngine(mesh, vector).NewWorker()->Render(cam, b);
+  };
   size_t sampled = 0;
   for (const CullMode cull : {CullMode::kBack, CullMode::kNone}) {
     for (const Camera& cam : views) {
-      RasterOptions scalar, vector;
-      scalar.area = vector.area = ParseAreaSpec("analytic");
-      scalar.cull = vector.cull = cull;
-      scalar.vector_samples = false;
       ViewHits a, b;
-      RasterEngine(terrain, scalar).NewWorker()->Render(cam, a);
-      RasterEngine(terrain, vector).NewWorker()->Render(cam, b);
+      render_both(terrain, cam, cull, a, b);
       ASSERT_GT(a.size(), 100u) << cam.name;
       EXPECT_EQ(a.ids, b.ids) << cam.name;
       EXPECT_EQ(a.areas, b.areas) << cam.name;
@@ -201,12 +206,8 @@ TEST(AreaModes, VectorSampleTestsGiveTheScalarRowsBitForBit) {
     trimmed.triangles.resize(trimmed.triangles.size() - dropped);
     const uint32_t last = static_cast<uint32_t>(trimmed.triangles.size() - 1);
     const Camera corner = LookAtCamera("corner", {90, 90, 70}, {140, 140, 0}, {0, 0, 1}, 40.0, 120, 100);
-    RasterOptions scalar, vector;
-    scalar.area = vector.area = ParseAreaSpec("analytic");
-    scalar.vector_samples = false;
     ViewHits a, b;
-    RasterEngine(trimmed, scalar).NewWorker()->Render(corner, a);
-    RasterEngine(trimmed, vector).NewWorker()->Render(corner, b);
+    render_both(trimmed, corner, CullMode::kBack, a, b);
     size_t tail = 0;  // entries of the last cluster's last block
     for (uint32_t id : a.ids) tail += id >= last - last % 8;
     EXPECT_GT(tail, 2u) << dropped;
