@@ -16,6 +16,9 @@ option(TERRAINFO_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(TERRAINFO_CLANG_TIDY "Run clang-tidy while compiling" OFF)
 option(TERRAINFO_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 option(TERRAINFO_MPI "Run channel and bestviews across MPI ranks (Open MPI; docs/mpi.md)" OFF)
+# `bash setup.sh test` sets it: a test whose dependency setup.sh installs (Chromium, Node,
+# playwright-core, OSMesa, the assimp models) fails instead of skipping when that dependency is missing.
+option(TERRAINFO_REQUIRE_TEST_DEPS "Fail, not skip, the tests whose dependencies are missing" OFF)
 
 # Warnings apply to our own targets only (through this interface target), never to system headers.
 add_library(terrainfo_warnings INTERFACE)
@@ -72,6 +75,7 @@ if(TERRAINFO_MPI)
   add_subdirectory(src/mpi)  # channel and bestviews across MPI ranks (docs/mpi.md)
 endif()
 add_subdirectory(src/cli)
+include(cmake/install.cmake)  # install rules, the build tree's share/, man page, cpack -G DEB
 add_subdirectory(samples)  # the synthetic survey generator
 
 if(TERRAINFO_BUILD_TESTS)

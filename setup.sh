@@ -26,9 +26,15 @@ PACKAGES=(
   libexpat1-dev                   # Metashape camera XML
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   assimp-testmodels               # real OBJ/MTL/PLY models the mesh-import tests read (BSD-3)
+  help2man file                   # the man page (from --help); cpack -G DEB's dependency scan
 )
-# Only for `setup.sh test`: the browser test of the HTML report (docs/report.md) drives Chromium.
+# Only for `setup.sh test`: the browser test of the HTML report (docs/report.md) drives Debian's
+# Chromium with playwright-core, which npm installs (Node and npm: below).
 TEST_PACKAGES=(chromium)
+# Node and npm only where there are none: a machine may have another Node distribution (NodeSource,
+# /usr/local) whose package conflicts with Debian's npm, so the test is `command -v`, not dpkg.
+command -v node >/dev/null || TEST_PACKAGES+=(nodejs)
+command -v npm >/dev/null || TEST_PACKAGES+=(npm)
 JOBS=$(nproc 2>/dev/null || echo 2)
 # Only when asked (TERRAINFO_MPI=1): Open MPI for the distributed channel and bestviews.
 MPI_PACKAGES=() MPI_CMAKE=()
@@ -53,11 +59,10 @@ install_deps() {  # install_deps [extra packages...]
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
-# The report's JavaScript libraries (three.js, Chart.js, playwright-core), pinned by the lockfile.
-web_deps() {
-  if ! command -v npm >/dev/null; then
-    echo "setup: npm not found: reports will have no viewer (docs/report.md)"; return
-  fi
+# For the tests only: playwright-core (the browser test's driver) and the pinned three.js and
+# Chart.js that the vendored copies in src/report/web/vendor are checked against, from the lockfile.
+# Reports never need npm: their libraries are vendored (src/report/web/vendor/README.md).
+test_web_deps() {
   [ -f src/report/web/node_modules/three/build/three.min.js ] &&
     [ -d src/report/web/node_modules/playwright-core ] && return
   (cd src/report/web && npm ci --no-audit --no-fund)
@@ -75,23 +80,24 @@ run_tests() {  # run_tests DIR
 
 case "${1:-build}" in
   deps) install_deps "${MPI_PACKAGES[@]}" ;;
-  build) install_deps "${MPI_PACKAGES[@]}"; web_deps; build build -DCMAKE_BUILD_TYPE=Release "${MPI_CMAKE[@]}" ;;
+  build) install_deps "${MPI_PACKAGES[@]}"; build build -DCMAKE_BUILD_TYPE=Release "${MPI_CMAKE[@]}" ;;
   demo)
     install_deps "${MPI_PACKAGES[@]}"
-    web_deps
     build build -DCMAKE_BUILD_TYPE=Release -DTERRAINFO_BUILD_TESTS=OFF "${MPI_CMAKE[@]}"
-    ./build/src/cli/terrainfo demo --out terrainfo-demo
+    ./build/bin/terrainfo demo --out terrainfo-demo
     ;;
   test)
     install_deps "${TEST_PACKAGES[@]}" "${MPI_PACKAGES[@]}"
-    web_deps
-    # With TERRAINFO_MPI=1 the Release build runs the MPI test (tests/mpi); the sanitizer build
-    # below never links MPI (Open MPI's own allocations would trip LeakSanitizer).
-    build build -DCMAKE_BUILD_TYPE=Release "${MPI_CMAKE[@]}"
+    test_web_deps
+    # TERRAINFO_REQUIRE_TEST_DEPS: a test whose dependency this script installs fails, never skips,
+    # when that dependency is missing. With TERRAINFO_MPI=1 the Release build runs the MPI test
+    # (tests/mpi); the sanitizer build below never links MPI (Open MPI's own allocations would trip
+    # LeakSanitizer). The Release build's suite includes the install test (tests/install).
+    build build -DCMAKE_BUILD_TYPE=Release -DTERRAINFO_REQUIRE_TEST_DEPS=ON "${MPI_CMAKE[@]}"
     run_tests build
     echo "setup: test suite under AddressSanitizer + UndefinedBehaviorSanitizer"
     build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTERRAINFO_SANITIZE=ON \
-      -DTERRAINFO_BUILD_BENCH=OFF
+      -DTERRAINFO_BUILD_BENCH=OFF -DTERRAINFO_REQUIRE_TEST_DEPS=ON
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
       LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 run_tests build-asan

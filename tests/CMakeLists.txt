@@ -2,6 +2,15 @@ find_package(GTest REQUIRED)
 
 configure_file(test_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/test_config.h @ONLY)
 
+# TERRAINFO_REQUIRE_TEST_DEPS (bash setup.sh test): a missing dependency the set-up installs fails
+# the test that needs it (TERRAINFO_SKIP_MISSING_DEP in test_util.h, exit 1 in the scripts) instead
+# of a skip; in a plain build those tests skip, and say why.
+if(TERRAINFO_REQUIRE_TEST_DEPS)
+  set(TERRAINFO_TEST_ENV "TERRAINFO_REQUIRE_TEST_DEPS=1")
+else()
+  set(TERRAINFO_TEST_ENV "TERRAINFO_REQUIRE_TEST_DEPS=0")
+endif()
+
 # terrainfo_test(NAME source... LIBS lib...): one GoogleTest executable registered with CTest.
 function(terrainfo_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
@@ -9,7 +18,7 @@ function(terrainfo_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main terrainfo_warnings)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "TERRAINFO_CLI=$<TARGET_FILE:terrainfo>")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "TERRAINFO_CLI=$<TARGET_FILE:terrainfo>;${TERRAINFO_TEST_ENV}")
 endfunction()
 
 add_library(terrainfo_testutil STATIC test_util.cpp)
@@ -50,22 +59,54 @@ terrainfo_test(enhance_cli_test cli/enhance_cli_test.cpp
 add_dependencies(enhance_cli_test terrainfo)
 target_compile_definitions(enhance_cli_test PRIVATE TERRAINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# terrainfo report (docs/report.md): decimation and embedded data, the command end to end, and the
-# report of the sample in headless Chromium (skipped, exit 77, without Chromium or playwright-core).
+# terrainfo report (docs/report.md): decimation and embedded data, the command end to end, the
+# vendored libraries, and the report of the sample in headless Chromium.
 terrainfo_test(report_test report/decimate_test.cpp report/report_files_test.cpp report/base_colours_test.cpp
   LIBS terrainfo_report terrainfo_testutil)
 terrainfo_test(report_cli_test report/report_cli_test.cpp
   LIBS terrainfo_report terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json)
 add_dependencies(report_cli_test terrainfo)
+add_test(NAME report_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/check_vendor.sh
+  ${PROJECT_SOURCE_DIR}/src/report/web)
+set_tests_properties(report_vendor PROPERTIES ENVIRONMENT "${TERRAINFO_TEST_ENV}" SKIP_RETURN_CODE 77)
+# The browser test needs Node, Chromium and playwright-core (npm ci in src/report/web); setup.sh test
+# installs them. It is always registered: without Node it reports why (skip, or a failure under
+# TERRAINFO_REQUIRE_TEST_DEPS). The sanitizer build leaves it to the Release build (the page, not our
+# C++, is under test) and says so.
 find_program(TERRAINFO_NODE node)
-if(TERRAINFO_NODE AND NOT TERRAINFO_SANITIZE)  # the page, not our C++, is under test here
+if(TERRAINFO_REQUIRE_TEST_DEPS)
+  set(_missing_rc 1)
+else()
+  set(_missing_rc 77)
+endif()
+if(TERRAINFO_SANITIZE)
+  add_test(NAME report_browser COMMAND sh -c
+    "echo 'report_browser skipped: the sanitizer build leaves the browser test to the Release build'; exit 77")
+elseif(NOT TERRAINFO_NODE)
+  add_test(NAME report_browser COMMAND sh -c
+    "echo 'report_browser: node not found (apt-get install nodejs npm, or bash setup.sh test)'; exit ${_missing_rc}")
+else()
   add_test(NAME report_sample_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/make_sample_report.sh
     $<TARGET_FILE:terrainfo> ${TERRAINFO_SAMPLES_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_sample)
   set_tests_properties(report_sample_setup PROPERTIES FIXTURES_SETUP report_sample)
   add_test(NAME report_browser COMMAND ${TERRAINFO_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.mjs
     ${CMAKE_CURRENT_BINARY_DIR}/report_sample/report ${CMAKE_CURRENT_BINARY_DIR}/report_browser_screenshot.png)
-  set_tests_properties(report_browser PROPERTIES FIXTURES_REQUIRED report_sample SKIP_RETURN_CODE 77 TIMEOUT 300)
+  set_tests_properties(report_browser PROPERTIES FIXTURES_REQUIRED report_sample TIMEOUT 300)
 endif()
+set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${TERRAINFO_TEST_ENV}")
+
+# The install (docs/install.md): cmake --install into a prefix, the prefix moved, demo and report
+# run from there (the report then has its viewer, checked in the browser), and cpack -G DEB with its
+# contents and dependencies checked. The sanitizer build leaves it to the Release build.
+if(TERRAINFO_SANITIZE)
+  add_test(NAME install_relocated COMMAND sh -c
+    "echo 'install_relocated skipped: the sanitizer build leaves the install test to the Release build'; exit 77")
+else()
+  add_test(NAME install_relocated COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+  set_tests_properties(install_relocated PROPERTIES TIMEOUT 900)
+endif()
+set_tests_properties(install_relocated PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${TERRAINFO_TEST_ENV}")
 
 terrainfo_test(render_test render/render_test.cpp
   LIBS terrainfo_render terrainfo_channel terrainfo_testutil)

@@ -176,4 +176,9 @@ void WriteText(const std::filesystem::path& path, const std::string& text) {
   out << text;
 }
 
+bool RequireTestDeps() {
+  const char* v = std::getenv("TERRAINFO_REQUIRE_TEST_DEPS");
+  return v && std::string(v) == "1";
+}
+
 }  // namespace terrainfo::test

@@ -53,4 +53,17 @@ struct CliResult {
 };
 CliResult RunCli(const std::vector<std::string>& args);
 
+// True when $TERRAINFO_REQUIRE_TEST_DEPS is 1 (CMake -DTERRAINFO_REQUIRE_TEST_DEPS=ON, which
+// `bash setup.sh test` sets): a missing dependency that setup.sh installs is then a failure.
+bool RequireTestDeps();
+
 }  // namespace terrainfo::test
+
+// Skips the test with the reason (`why` may stream: "no GL: " << *reason), or fails it when the
+// set-up is responsible for the dependency (RequireTestDeps()), so that such a test never vanishes.
+// Use it inside braces: `if (missing) { TERRAINFO_SKIP_MISSING_DEP(...); }`.
+#define TERRAINFO_SKIP_MISSING_DEP(why)                                                         \
+  if (::terrainfo::test::RequireTestDeps()) {                                                  \
+    FAIL() << "a dependency bash setup.sh test installs is missing: " << why;                 \
+  } else                                                                                       \
+    GTEST_SKIP() << why

@@ -808,6 +808,8 @@ void SampleFractionsVector(SampleBatch& b, const ItemBuffer& buf) {
 
 }  // namespace
 
+bool VectorKernelsCompiled() { return TERRAINFO_X86_VECTOR != 0; }
+
 bool VectorSamplesAvailable() {
 #if TERRAINFO_X86_VECTOR
   return HaveAvx512();

@@ -52,6 +52,8 @@ AreaSpec ParseAreaSpec(const std::string& text);
 
 // True when this CPU can run the vector kernel of RasterOptions::vector_samples (AVX-512F/VL).
 bool VectorSamplesAvailable();
+// True when this build holds the AVX-512 kernels at all (x86-64 builds); they run where the CPU has them.
+bool VectorKernelsCompiled();
 
 struct RasterOptions {
   CullMode cull = CullMode::kBack;  // face handling (SPEC.md §3)

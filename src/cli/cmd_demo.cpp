@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/enhance.h"
 #include "core/error.h"
+#include "core/install_paths.h"
 
 namespace terrainfo::cli {
 
@@ -17,17 +18,11 @@ namespace {
 constexpr const char* kSampleDem = "jacksboro_fault_dem.tif";
 constexpr const char* kSampleOrthophoto = "jacksboro_orthophoto_utm.tif";  // synthetic, UTM 16N
 
-// $TERRAINFO_SAMPLES, then the source tree's samples/ (configured at build time).
-fs::path SamplesDir() {
-  if (const char* env = std::getenv("TERRAINFO_SAMPLES")) return env;
-  return TERRAINFO_SAMPLES_DIR;
-}
-
 int RunDemo(ChannelArgs args) {
   const fs::path dem = SamplesDir() / kSampleDem;
   if (!fs::exists(dem)) {
-    throw InputError(dem.string() + ": the bundled sample DEM is missing (set TERRAINFO_SAMPLES "
-                     "to the folder holding " + kSampleDem + ")");
+    throw InputError(dem.string() + ": the bundled sample DEM is missing (reinstall terrainfo, or "
+                     "set TERRAINFO_SAMPLES to the folder holding " + kSampleDem + ")");
   }
   args.input.dem = dem.string();
   // The sample orthophoto is draped on the DEM, so that the demo ends with an enhanced texture.

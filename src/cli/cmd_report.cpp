@@ -17,6 +17,7 @@
 #include "cli/outputs.h"
 #include "core/error.h"
 #include "core/output_dir.h"
+#include "core/progress.h"
 #include "core/text.h"
 #include "report/base_colours.h"
 #include "report/decimate.h"
@@ -603,8 +604,8 @@ int RunReport(const ReportArgs& a) {
   for (const char* f : {"index.html", "viewer.js", "report.css"}) CopyInto(out, web.dir / f, f);
   if (web.libraries_found) {
     for (const auto& [src, name] : web.library_files) CopyInto(out, src, name);
-  } else if (!a.quiet) {
-    std::fprintf(stderr, "terrainfo report: warning: %s\n", web.libraries_hint.c_str());
+  } else {
+    Warn("report: " + web.libraries_hint);  // not hidden by --quiet: the report lacks its viewer
   }
   json rj = {{"command", "report"}, {"terrainfo_version", TERRAINFO_VERSION},
              {"channel", fs::absolute(a.channel).string()}, {"mesh", meta["mesh"]},

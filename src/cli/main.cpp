@@ -3,13 +3,38 @@
 
 #include <cstdio>
 #include <exception>
+#include <functional>
+#include <string>
 
+#include "channel/rasterizer.h"
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "engines/engine_select.h"
+#include "terrainfo_build_info.h"
 #ifdef TERRAINFO_WITH_MPI
 #include "mpi/session.h"
 #endif
+
+namespace {
+// terrainfo --version: the version, the revision built from, and what this build holds.
+std::string VersionText() {
+  using namespace terrainfo;
+  std::string v = std::string("terrainfo ") + TERRAINFO_VERSION + " (git " + TERRAINFO_GIT_REVISION + ")\n";
+  v += "engines: raster, " + EngineLibraries() + "\n";
+#ifdef TERRAINFO_WITH_MPI
+  v += "MPI: yes\n";
+#else
+  v += "MPI: no (configure with -DTERRAINFO_MPI=ON)\n";
+#endif
+  if (VectorKernelsCompiled()) {
+    v += std::string("AVX-512 kernels: yes (this CPU: ") + (VectorSamplesAvailable() ? "yes" : "no, scalar path") + ")";
+  } else {
+    v += "AVX-512 kernels: no (not an x86-64 build)";
+  }
+  return v;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace terrainfo;
@@ -27,7 +52,8 @@ int main(int argc, char** argv) {
     return code;
   };
   CLI::App app{"Terrainfo: which parts of a terrain carry shape information, seen from which views."};
-  app.set_version_flag("--version", std::string("terrainfo ") + TERRAINFO_VERSION);
+  app.set_version_flag("--version", std::function<std::string()>(VersionText),
+                       "Print the version, the git revision and the features of this build");
   app.require_subcommand(1);
   cli::Action action;
   cli::AddChannelCommand(app, action);

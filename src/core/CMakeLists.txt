@@ -1,5 +1,6 @@
 add_library(terrainfo_core
   error.cpp
+  install_paths.cpp
   camera.cpp
   mesh.cpp
   output_dir.cpp

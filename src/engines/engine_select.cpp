@@ -1,5 +1,8 @@
 #include "engines/engine_select.h"
 
+#include <GL/osmesa.h>
+#include <embree3/rtcore.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -68,6 +71,11 @@ EngineChoice ChooseEngine(EngineKind requested, const Mesh& mesh, const AreaSpec
                                      " of the mesh each: the rasterizer skips the rest"};
   }
   return {EngineKind::kEmbree, "pixel counts on >= " + millions + " triangles, views framing " + share + " of the mesh each"};
+}
+
+std::string EngineLibraries() {
+  return std::string("Embree ") + RTC_VERSION_STRING + ", OSMesa " + std::to_string(OSMESA_MAJOR_VERSION) + "." +
+         std::to_string(OSMESA_MINOR_VERSION);
 }
 
 std::unique_ptr<VisibilityEngine> MakeEngine(EngineKind kind, const Mesh& mesh, const RasterOptions& options) {

@@ -36,6 +36,9 @@ struct EngineChoice {
 EngineChoice ChooseEngine(EngineKind requested, const Mesh& mesh, const AreaSpec& area,
                           const std::vector<Camera>& cameras);
 
+// The engines' libraries as built: e.g. "Embree 3.13.5, OSMesa 11.2" (terrainfo --version).
+std::string EngineLibraries();
+
 // The engine of `kind` (not kAuto) for `mesh`, which it borrows.
 std::unique_ptr<VisibilityEngine> MakeEngine(EngineKind kind, const Mesh& mesh, const RasterOptions& options);
 

@@ -4,10 +4,7 @@
 #include <cstring>
 
 #include "core/error.h"
-
-#ifndef TERRAINFO_REPORT_WEB_DIR
-#define TERRAINFO_REPORT_WEB_DIR ""
-#endif
+#include "core/install_paths.h"
 
 namespace terrainfo::report {
 
@@ -85,24 +82,29 @@ std::string DataScript(const std::string& meta_json, const std::vector<Buffer>& 
 
 WebAssets FindWebAssets() {
   WebAssets a;
-  const char* env = std::getenv("TERRAINFO_REPORT_WEB");
-  a.dir = env && *env ? fs::path(env) : fs::path(TERRAINFO_REPORT_WEB_DIR);
+  a.dir = ReportWebDir();
   for (const char* f : {"index.html", "viewer.js", "report.css"}) {
     if (!fs::is_regular_file(a.dir / f)) {
-      throw IoError((a.dir / f).string() + ": the report's web files are missing (set "
-                    "TERRAINFO_REPORT_WEB to the source tree's src/report/web)");
+      throw IoError((a.dir / f).string() + ": the report's web files are missing (reinstall terrainfo, "
+                    "or set TERRAINFO_REPORT_WEB to a folder holding index.html, viewer.js and report.css)");
     }
   }
-  const fs::path nm = a.dir / "node_modules";
-  a.library_files = {{nm / "three/build/three.min.js", "lib/three.min.js"},
-                     {nm / "three/LICENSE", "lib/LICENSE.three.txt"},
-                     {nm / "chart.js/dist/chart.umd.js", "lib/chart.umd.js"},
-                     {nm / "chart.js/LICENSE.md", "lib/LICENSE.chart.js.md"}};
+  const fs::path vendor = a.dir / "vendor";
+  a.library_files = {{vendor / "three.min.js", "lib/three.min.js"},
+                     {vendor / "LICENSE.three.txt", "lib/LICENSE.three.txt"},
+                     {vendor / "chart.umd.js", "lib/chart.umd.js"},
+                     {vendor / "LICENSE.chart.js.md", "lib/LICENSE.chart.js.md"}};
   a.libraries_found = true;
-  for (const auto& [src, name] : a.library_files) a.libraries_found &= fs::is_regular_file(src);
+  std::string missing;
+  for (const auto& [src, name] : a.library_files) {
+    if (!fs::is_regular_file(src)) {
+      a.libraries_found = false;
+      missing += (missing.empty() ? "" : ", ") + src.filename().string();
+    }
+  }
   if (!a.libraries_found) {
-    a.libraries_hint = nm.string() + ": three.js or Chart.js not installed (run `npm ci` in " +
-                       a.dir.string() + ", or bash setup.sh build); the report has no viewer or charts";
+    a.libraries_hint = vendor.string() + ": " + missing + " missing; the report has no 3-D viewer and "
+                       "no charts (reinstall terrainfo, or point TERRAINFO_REPORT_WEB at a complete web folder)";
   }
   return a;
 }

@@ -30,12 +30,12 @@ Buffer Uint8Buffer(const std::string& name, const std::vector<uint8_t>& values);
 // data.js text: `meta_json` (a JSON object's text) and the buffers, as described above.
 std::string DataScript(const std::string& meta_json, const std::vector<Buffer>& buffers);
 
-// The web assets the report needs, found at build time (CMake: TERRAINFO_REPORT_WEB_DIR) or through
-// $TERRAINFO_REPORT_WEB: the viewer's own files (index.html, viewer.js, report.css) and the npm
-// libraries under node_modules (three.min.js, chart.umd.js and their licences).
+// The web assets the report needs, in ReportWebDir() (PREFIX/share/terrainfo/web, or
+// $TERRAINFO_REPORT_WEB): the viewer's own files (index.html, viewer.js, report.css) and the vendored
+// libraries under vendor/ (three.min.js, chart.umd.js and their licences; vendor/README.md).
 struct WebAssets {
-  std::filesystem::path dir;        // the web folder (src/report/web)
-  bool libraries_found = false;     // node_modules holds both libraries
+  std::filesystem::path dir;        // the web folder
+  bool libraries_found = false;     // vendor/ holds both libraries and their licences
   std::string libraries_hint;       // why not, and how to fix it
   // (source, name in the report folder) pairs of the libraries and licences
   std::vector<std::pair<std::filesystem::path, std::string>> library_files;

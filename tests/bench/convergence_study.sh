@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD=${BUILD:-build}
 OUT=${1:-convergence-study}
-T=$BUILD/src/cli/terrainfo
+T=$BUILD/bin/terrainfo
 mkdir -p "$OUT"
 study() {  # study NAME DEM REFERENCE
   "$T" converge --dem "$2" --views hemisphere:642 --resolutions 160,320,640,1280,2560 \

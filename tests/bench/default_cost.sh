@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD=${BUILD:-build}
 OUT=${1:-default-cost}
-T=$BUILD/src/cli/terrainfo
+T=$BUILD/bin/terrainfo
 mkdir -p "$OUT"
 [ -f "$OUT/rough1m.tif" ] || "$BUILD/tests/bench/make_synthetic_dem" 708 708 "$OUT/rough1m.tif" rough
 [ -f "$OUT/rough4m.tif" ] || "$BUILD/tests/bench/make_synthetic_dem" 1414 1414 "$OUT/rough4m.tif" rough

@@ -138,16 +138,20 @@ TEST(CliUsage, HelpMentionsEveryOption) {
   EXPECT_NE(channel.stdout_text.find("640"), std::string::npos);
 }
 
-TEST(CliUsage, VersionPrintsAVersion) {
+TEST(CliUsage, VersionPrintsAVersionTheRevisionAndTheFeatures) {
   const test::CliResult r = test::RunCli({"--version"});
   EXPECT_EQ(r.exit_code, 0);
-  // "terrainfo MAJOR.MINOR.PATCH\n" (no std::regex: GCC 12 warns inside it under the sanitizers)
+  // "terrainfo MAJOR.MINOR.PATCH (git REV)\n" then one line per feature (docs/cli.md). No std::regex:
+  // GCC 12 warns inside it under the sanitizers.
   const std::string& v = r.stdout_text;
   const std::string prefix = "terrainfo ";
   ASSERT_EQ(v.rfind(prefix, 0), 0u) << v;
   ASSERT_FALSE(v.empty());
   EXPECT_EQ(v.back(), '\n') << v;
-  const std::string number = v.substr(prefix.size(), v.size() - prefix.size() - 1);
+  const std::string first = v.substr(0, v.find('\n'));
+  const size_t paren = first.find(" (git ");
+  ASSERT_NE(paren, std::string::npos) << first;
+  const std::string number = first.substr(prefix.size(), paren - prefix.size());
   int dots = 0;
   bool ok = !number.empty() && std::isdigit(static_cast<unsigned char>(number.front())) &&
             std::isdigit(static_cast<unsigned char>(number.back()));
@@ -156,6 +160,20 @@ TEST(CliUsage, VersionPrintsAVersion) {
     ok = ok && (ch == '.' || std::isdigit(static_cast<unsigned char>(ch)));
   }
   EXPECT_TRUE(ok && dots == 2) << "not a version: '" << number << "'";
+  // The revision: hex digits (optionally "-modified"), or "unknown" outside a git checkout.
+  std::string rev = first.substr(paren + 6);
+  ASSERT_FALSE(rev.empty());
+  EXPECT_EQ(rev.back(), ')') << first;
+  rev.pop_back();
+  if (rev != "unknown") {
+    const std::string hex = rev.substr(0, rev.find('-'));
+    EXPECT_GE(hex.size(), 7u) << rev;
+    EXPECT_EQ(hex.find_first_not_of("0123456789abcdef"), std::string::npos) << rev;
+    EXPECT_TRUE(rev.size() == hex.size() || rev.substr(hex.size()) == "-modified") << rev;
+  }
+  for (const char* feature : {"\nengines: raster, Embree 3.", ", OSMesa ", "\nMPI: ", "\nAVX-512 kernels: "}) {
+    EXPECT_NE(v.find(feature), std::string::npos) << "--version lacks '" << feature << "': " << v;
+  }
 }
 
 TEST(CliUsage, UsageErrorsExitTwo) {

@@ -31,7 +31,9 @@ TEST_F(RenderCli, FreeCameraWritesAPngOfTheRequestedSize) {
   const auto r = test::RunCli({"render", "--dem", tmp_.File("dem.tif"), "--eye", "500100,5199900,300", "--target",
                                "500100,5199900,0", "--up", "0,1,0", "--fov", "60", "--size", "160x120", "--legend",
                                "--headlight", "--out", tmp_.File("out"), "-q"});
-  if (r.exit_code == 1 && r.stderr_text.find("OSMesa") != std::string::npos) GTEST_SKIP() << r.stderr_text;
+  if (r.exit_code == 1 && r.stderr_text.find("OSMesa") != std::string::npos) {
+    TERRAINFO_SKIP_MISSING_DEP(r.stderr_text);
+  }
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const std::string png = tmp_.File("out/render_free.png");
   ASSERT_TRUE(fs::exists(png));
@@ -64,7 +66,9 @@ TEST_F(RenderCli, MeasureOfAChannelFromANamedViewAndTheViewSphere) {
   const auto r = test::RunCli({"render", "--channel", tmp_.File("ch"), "--measure", "i2", "--power", "2",
                                "--views", "hemisphere:42", "--view", "hemisphere42_0000", "--size", "96x96",
                                "--out", tmp_.File("m"), "-q"});
-  if (r.exit_code == 1 && r.stderr_text.find("OSMesa") != std::string::npos) GTEST_SKIP() << r.stderr_text;
+  if (r.exit_code == 1 && r.stderr_text.find("OSMesa") != std::string::npos) {
+    TERRAINFO_SKIP_MISSING_DEP(r.stderr_text);
+  }
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const std::string measure_png = tmp_.File("m/render_hemisphere42_0000.png");
   ASSERT_TRUE(fs::exists(measure_png)) << test::ListFiles(tmp_.File("m")).size();

@@ -31,7 +31,7 @@ bool HaveOsmesa() { return !OsmesaEngineUnavailable().has_value(); }
 
 #define SKIP_WITHOUT_OSMESA(kind)                                                        \
   if ((kind) == EngineKind::kOsmesa && !HaveOsmesa()) {                                  \
-    GTEST_SKIP() << "no OSMesa core 4.5 context here: " << *OsmesaEngineUnavailable(); \
+    TERRAINFO_SKIP_MISSING_DEP("no OSMesa core 4.5 context here: " << *OsmesaEngineUnavailable()); \
   }
 
 ViewHits RenderWith(EngineKind kind, const Mesh& mesh, const Camera& cam, const RasterOptions& o) {
@@ -284,7 +284,9 @@ INSTANTIATE_TEST_SUITE_P(Kinds, EachEngine,
                          [](const auto& p) { return std::string(EngineKindName(p.param)); });
 
 TEST(OsmesaEngine, EqualDepthGoesToTheLowerIdAsInTheRasterizer) {
-  if (!HaveOsmesa()) GTEST_SKIP() << *OsmesaEngineUnavailable();
+  if (!HaveOsmesa()) {
+    TERRAINFO_SKIP_MISSING_DEP(*OsmesaEngineUnavailable());
+  }
   Mesh m;  // the same square twice, ids 0-1 and 2-3
   m.vertices = {{-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0.5f, 0.5f, 0}, {-0.5f, 0.5f, 0}};
   m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 1, 2}, {0, 2, 3}};
@@ -298,7 +300,9 @@ TEST(OsmesaEngine, EqualDepthGoesToTheLowerIdAsInTheRasterizer) {
 }
 
 TEST(OsmesaEngine, TriangleIdsBeyondFloatPrecisionAreExact) {
-  if (!HaveOsmesa()) GTEST_SKIP() << *OsmesaEngineUnavailable();
+  if (!HaveOsmesa()) {
+    TERRAINFO_SKIP_MISSING_DEP(*OsmesaEngineUnavailable());
+  }
   // 2^24 + 3 triangles, all degenerate but the last two: ids 16,777,217 and 16,777,218 are not
   // floats (an item buffer of floats would give 16,777,216 for both).
   const uint32_t n = (1u << 24) + 3;

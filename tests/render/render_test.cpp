@@ -10,12 +10,16 @@
 #include "core/error.h"
 #include "render/render_internal.h"
 #include "render/renderer.h"
+#include "test_util.h"
 
 namespace terrainfo {
 namespace {
 
 #define SKIP_WITHOUT_OSMESA()                                                          \
-  if (const auto why = OffscreenUnavailable()) GTEST_SKIP() << "no offscreen GL here: " << *why
+  if (const auto why = OffscreenUnavailable()) {                                       \
+    TERRAINFO_SKIP_MISSING_DEP("no offscreen GL here: " << *why);                      \
+  }                                                                                    \
+  static_assert(true)
 
 // Camera at (0.5, 0.5, h) looking down: x_c = X, y_c = −Y, z_c = −Z (image top = +Y).
 Camera DownCamera(double h, double fx, int w, int hpx, double cx, double cy) {

@@ -1,18 +1,21 @@
 // Browser test of a terrainfo report (docs/report.md): Debian's Chromium, headless, driven by
 // playwright-core. Usage: node browser_test.mjs REPORT_DIR [SCREENSHOT.png]
 // Exit 0 pass, 1 fail, 77 skipped (no Chromium or no playwright-core; CTest SKIP_RETURN_CODE).
+// With TERRAINFO_REQUIRE_TEST_DEPS=1 (bash setup.sh test) a missing Chromium or playwright-core is a
+// failure: the set-up installs them.
 import fs from 'node:fs';
 import path from 'node:path';
 import { createRequire } from 'node:module';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
-const SKIP = 77;
+const SKIP = process.env.TERRAINFO_REQUIRE_TEST_DEPS === '1' ? 1 : 77;
+const SKIP_WORD = SKIP === 1 ? 'FAIL (required by bash setup.sh test)' : 'SKIP';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const chromiumPath = process.env.TERRAINFO_CHROMIUM || '/usr/bin/chromium';
 const [reportDir, shotArg] = process.argv.slice(2);
 if (!reportDir) { console.error('usage: node browser_test.mjs REPORT_DIR [SCREENSHOT.png]'); process.exit(2); }
 if (!fs.existsSync(chromiumPath)) {
-  console.log(`SKIP: ${chromiumPath} not installed (apt-get install chromium, or bash setup.sh test)`);
+  console.log(`${SKIP_WORD}: ${chromiumPath} not installed (apt-get install chromium, or bash setup.sh test)`);
   process.exit(SKIP);
 }
 let chromium;
@@ -20,7 +23,7 @@ try {
   const require = createRequire(path.join(here, '../../src/report/web/package.json'));
   ({ chromium } = require('playwright-core'));
 } catch (e) {
-  console.log('SKIP: playwright-core not installed (npm ci in src/report/web): ' + e.message);
+  console.log(SKIP_WORD + ': playwright-core not installed (npm ci in src/report/web): ' + e.message);
   process.exit(SKIP);
 }
 
@@ -42,13 +45,16 @@ try {
   const timings = await page.evaluate(() => window.terrainfoViewer.timings);
   console.log(`page ready after ${loadS.toFixed(2)} s; first frame drawn ${((timings.first_frame || 0) / 1000).toFixed(2)} s ` +
               `after navigation; timings (ms since navigation): ${JSON.stringify(timings)}`);
-  await page.waitForFunction(() => window.terrainfoViewer.galleryReady || !window.terrainfoViewer.setMode, null, { timeout: 60000 });
+  await page.waitForFunction(() => window.terrainfoViewer.galleryReady, null, { timeout: 60000 });
   // Texture images (data: URLs) decode asynchronously.
   await page.waitForFunction(() => !window.terrainfoViewer.setMode || window.terrainfoViewer.texturesReady, null, { timeout: 60000 });
   check(await page.evaluate(() => document.querySelectorAll('#gallery img').length ===
         window.terrainfoViewer.frustumCount()), 'gallery holds one render per best view');
   check(errors.length === 0, 'no console errors' + (errors.length ? ': ' + errors.join(' | ') : ''));
+  check(await page.evaluate(() => window.terrainfoViewer.missingLibraries.length === 0), 'three.js and Chart.js loaded from lib/');
   check(await page.evaluate(() => typeof window.terrainfoViewer.setMode === 'function'), 'viewer started (WebGL)');
+  const charts = await page.evaluate(() => window.terrainfoViewer.chartCount);
+  check(charts > 1, `charts drawn (${charts}: gain/coverage and the histograms)`);
 
   // Pixel statistics of the WebGL canvas (preserveDrawingBuffer keeps the last frame readable).
   const pixels = () => page.evaluate(() => {
@@ -89,7 +95,9 @@ try {
   }
 
   const n = await page.evaluate(() => window.terrainfoViewer.frustumCount());
-  check(n > 0, `best views shown as frusta (${n})`);
+  const hasBest = await page.evaluate(() => !!window.TERRAINFO_DATA.meta.bestviews);
+  if (hasBest) check(n > 0, `best views shown as frusta (${n})`);
+  else console.log('note: this report has no best views (terrainfo report without --bestviews)');
   if (n > 0) {
     await page.click('#overview');
     const before = await page.evaluate(() => window.terrainfoViewer.cameraPosition());
@@ -107,6 +115,27 @@ try {
   await page.locator('#viewer').screenshot({ path: shot });
   console.log('screenshot: ' + path.resolve(shot));
   check(errors.length === 0, 'still no console errors' + (errors.length ? ': ' + errors.join(' | ') : ''));
+
+  // The same report without three.js: the gallery (bestviews' own renders, or placeholders) and the
+  // charts must still be there, with the viewer's warning.
+  const bare = fs.mkdtempSync(path.join(path.dirname(path.resolve(reportDir)), 'no-three-'));
+  fs.cpSync(reportDir, bare, { recursive: true });
+  fs.rmSync(path.join(bare, 'lib', 'three.min.js'));
+  const page2 = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+  const jsErrors = [];
+  page2.on('pageerror', (e) => jsErrors.push(String(e)));
+  await page2.goto(pathToFileURL(path.join(bare, 'index.html')).href, { waitUntil: 'load' });
+  await page2.waitForFunction(() => window.terrainfoViewer && window.terrainfoViewer.ready &&
+                              window.terrainfoViewer.galleryReady, null, { timeout: 60000 });
+  const w = await page2.evaluate(() => ({ missing: window.terrainfoViewer.missingLibraries,
+    charts: window.terrainfoViewer.chartCount, figures: window.terrainfoViewer.galleryCount(),
+    best: window.terrainfoViewer.bestCount(), note: document.getElementById('mesh-note').textContent }));
+  check(JSON.stringify(w.missing) === '["three.js"]' && /no 3-D viewer/.test(w.note),
+        `without three.js the page says so (${JSON.stringify(w.missing)}: "${w.note}")`);
+  check(w.charts === charts, `without three.js the charts are still drawn (${w.charts})`);
+  check((w.best > 0 || !hasBest) && w.figures === w.best, `without three.js the gallery still lists the best views (${w.figures} of ${w.best})`);
+  check(jsErrors.length === 0, 'without three.js no script errors' + (jsErrors.length ? ': ' + jsErrors.join(' | ') : ''));
+  fs.rmSync(bare, { recursive: true, force: true });
 } finally {
   await browser.close();
 }

@@ -579,8 +579,8 @@ const fs::path kAssimp = "/usr/share/assimp/models";
 
 #define REQUIRE_ASSIMP_MODELS()                                                              \
   if (!fs::exists(kAssimp / "OBJ" / "spider.obj")) {                                          \
-    GTEST_SKIP() << kAssimp << " is missing: install the Debian package assimp-testmodels "   \
-                               "(bash setup.sh deps) to test the readers on real models";    \
+    TERRAINFO_SKIP_MISSING_DEP(kAssimp << " is missing: install the Debian package "         \
+                               "assimp-testmodels (bash setup.sh deps) to test the readers"); \
   }
 
 TEST(RealModels, SpiderObjWithFiveTexturedMaterials) {

@@ -314,28 +314,17 @@
     place();
     mark('first_frame');
 
-    // The gallery: each best view rendered from its camera, in rank order (click to jump there);
-    // after the first frame, so that the page shows the model first.
-    function gallery() {
-    const saved = { ...orbit, fov: camera.fov };
-    frustumGroup.visible = false;
-    const box = $('gallery');
-    frusta.forEach((f, i) => {
-      // terrainfo bestviews' own offscreen render when there is one, else this viewer's.
-      const own = (meta.bestviews.renders || {})[String(f.view.rank)];
-      if (!own) setCamera(f);
-      const fig = document.createElement('figure');
-      fig.innerHTML = '<img alt="view ' + esc(f.view.name) + '" src="' + (own ? esc(own) : canvas.toDataURL('image/png')) + '"><figcaption>#' +
-        f.view.rank + ' ' + esc(f.view.name) + '<br>gain ' + fmt(f.view.gain) + ', coverage ' + fmt(f.view.coverage) + '</figcaption>';
-      fig.addEventListener('click', () => { jump(i); canvas.scrollIntoView(); });
-      box.appendChild(fig);
-    });
-    frustumGroup.visible = true;
-    Object.assign(orbit, saved); camera.fov = saved.fov; place();
-    mark('gallery');
-    api.galleryReady = true;
+    // For the gallery (below): each best view drawn from its camera into an image.
+    function snapshots(fn) {
+      const saved = { ...orbit, fov: camera.fov };
+      frustumGroup.visible = false;
+      try {
+        return fn((i) => { setCamera(frusta[i]); return canvas.toDataURL('image/png'); });
+      } finally {
+        frustumGroup.visible = $('show-frusta').checked;
+        Object.assign(orbit, saved); camera.fov = saved.fov; place();
+      }
     }
-    setTimeout(gallery, 0);
 
     Object.assign(api, {
       setMode(m) { $('mode').value = m; paint(); },
@@ -352,11 +341,38 @@
       cameraPosition: () => camera.position.toArray(),
       viewPosition: (i) => frusta[i].apex.toArray(),
     });
+    return { snapshots, jump: (i) => { jump(i); canvas.scrollIntoView(); } };
+  }
+
+  // ---- gallery -----------------------------------------------------------------------------
+  // Each best view in rank order: terrainfo bestviews' own offscreen render when there is one, else
+  // the viewer's render from that camera (when three.js is there); a click jumps the viewer there.
+  // After the first frame, so that the page shows the model first.
+  function gallery(view) {
+    const bv = meta.bestviews;
+    const best = bv && !bv.compare ? bv.sets[0].views : [];
+    const box = $('gallery');
+    const draw = (shot) => best.forEach((v, i) => {
+      const own = (bv.renders || {})[String(v.rank)];
+      const src = own || (shot ? shot(i) : null);
+      const fig = document.createElement('figure');
+      fig.innerHTML = (src ? '<img alt="view ' + esc(v.name) + '" src="' + esc(src) + '">'
+                           : '<div class="no-render">no render (no 3-D viewer)</div>') +
+        '<figcaption>#' + v.rank + ' ' + esc(v.name) + '<br>gain ' + fmt(v.gain) + ', coverage ' + fmt(v.coverage) + '</figcaption>';
+      if (view) fig.addEventListener('click', () => view.jump(i));
+      box.appendChild(fig);
+    });
+    if (view) view.snapshots(draw); else draw(null);
+    api.galleryCount = () => box.querySelectorAll('figure').length;
+    api.bestCount = () => best.length;
+    mark('gallery');
+    api.galleryReady = true;
   }
 
   // ---- charts ------------------------------------------------------------------------------
   function charts() {
     const Chart = window.Chart;
+    api.chartCount = 0;
     const bv = meta.bestviews;
     if (bv) {
       const palette = [['#c0392b', '#e59866'], ['#2471a3', '#85c1e9']];
@@ -365,6 +381,7 @@
         datasets.push({ label: 'gain (' + s.label + ')', data: s.views.map((v) => ({ x: v.rank, y: v.gain })), borderColor: palette[k][0], yAxisID: 'y' });
         datasets.push({ label: 'coverage (' + s.label + ')', data: s.views.map((v) => ({ x: v.rank, y: v.coverage })), borderColor: palette[k][1], yAxisID: 'y2', borderDash: [5, 3] });
       });
+      api.chartCount++;
       new Chart($('gain-chart'), { type: 'line', data: { datasets }, options: { animation: false, parsing: true,
         scales: { x: { type: 'linear', title: { display: true, text: 'rank' } },
                   y: { title: { display: true, text: 'gain' } },
@@ -381,6 +398,7 @@
       const div = document.createElement('div'); div.className = 'chart';
       const c = document.createElement('canvas'); div.appendChild(c); box.appendChild(div);
       const w = (h.hi - h.lo) / h.counts.length;
+      api.chartCount++;
       new Chart(c, { type: 'bar', data: { labels: h.counts.map((_, k) => (h.lo + (k + 0.5) * w).toPrecision(3)),
         datasets: [{ label: name + ' (triangles per bin)', data: h.counts, backgroundColor: '#5d6d7e' }] },
         options: { animation: false, plugins: { legend: { display: true } } } });
@@ -396,11 +414,21 @@
 
   summary();
   rasters();
-  if (window.THREE && window.Chart) {
-    viewer();
+  // Each part runs with what it needs: the viewer with three.js, the charts with Chart.js, the
+  // gallery with either its offscreen renders or the viewer.
+  const missing = [window.THREE ? null : 'three.js', window.Chart ? null : 'Chart.js'].filter((x) => x);
+  let view = null;
+  if (window.THREE) {
+    view = viewer();
+  } else {
+    $('mesh-note').innerHTML = '<span class="warning">three.js was not in this report\'s lib/ folder; no 3-D viewer.</span>';
+  }
+  if (window.Chart) {
     charts();
   } else {
-    $('mesh-note').innerHTML = '<span class="warning">three.js / Chart.js were not installed when this report was written (npm ci in src/report/web); no viewer.</span>';
+    $('histograms').innerHTML = '<p class="warning">Chart.js was not in this report\'s lib/ folder; no charts.</p>';
   }
+  api.missingLibraries = missing;
+  setTimeout(() => gallery(view), 0);
   api.ready = true;
 })();

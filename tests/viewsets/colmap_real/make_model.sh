@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Rebuilds model.tar.xz: a real COLMAP 3.8 reconstruction of 40 renders of the sample survey.
-#   bash tests/viewsets/colmap_real/make_model.sh build/src/cli/terrainfo WORKDIR
+#   bash tests/viewsets/colmap_real/make_model.sh build/bin/terrainfo WORKDIR
 # Needs Debian's colmap, openimageio-tools (oiiotool) and gdal-bin; not run by the build or tests.
 # COLMAP's RANSAC is randomised, so a rebuild gives a slightly different model (and the counts
 # asserted in tests/cli/colmap_real_test.cpp change with it).
