@@ -25,7 +25,7 @@ add_library(terrainfo_testutil STATIC test_util.cpp)
 target_include_directories(terrainfo_testutil PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(terrainfo_testutil PUBLIC terrainfo_core GTest::gtest PRIVATE GDAL::GDAL terrainfo_warnings)
 
-terrainfo_test(core_test core/mesh_test.cpp core/camera_test.cpp core/text_test.cpp core/output_dir_test.cpp core/tasks_test.cpp
+terrainfo_test(core_test core/mesh_test.cpp core/camera_test.cpp core/text_test.cpp core/output_dir_test.cpp core/output_commit_test.cpp core/tasks_test.cpp
   core/stats_test.cpp
   LIBS terrainfo_core terrainfo_testutil)
 terrainfo_test(terrain_test terrain/dem_test.cpp terrain/export_test.cpp terrain/export_vtp_test.cpp
@@ -43,7 +43,7 @@ terrainfo_test(engines_test engines/engines_test.cpp
   LIBS terrainfo_engines terrainfo_channel terrainfo_viewsets terrainfo_testutil nlohmann_json::nlohmann_json)
 add_dependencies(engines_test terrainfo)
 terrainfo_test(cli_test cli/cli_test.cpp cli/cli_errors_test.cpp cli/converge_test.cpp cli/views_cli_test.cpp cli/mesh_cli_test.cpp cli/bestviews_cli_test.cpp
-  cli/colmap_real_test.cpp
+  cli/colmap_real_test.cpp cli/output_safety_test.cpp
   LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json PkgConfig::OIIO)
 add_dependencies(cli_test terrainfo)
 target_compile_definitions(cli_test PRIVATE TERRAINFO_CMAKE_COMMAND="${CMAKE_COMMAND}")  # cmake -E tar

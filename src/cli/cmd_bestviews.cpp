@@ -478,6 +478,10 @@ int RunCompare(const BestviewsArgs& a, const BestViewsOptions& o) {
 }
 
 int RunBestviews(const BestviewsArgs& a) {
+  NamedInputs inputs = {{"--channel", a.channel}};
+  for (const std::string& c : a.compare) inputs.emplace_back("--compare", c);
+  for (const auto& i : RecordedInputs("--channel", a.channel)) inputs.push_back(i);
+  GuardOutput(a.out, inputs);
   const BestViewsOptions o = MakeOptions(a);
   if (a.tour_stop != -1 && !(a.tour_stop >= 0 && a.tour_stop < 1)) {
     throw InputError("--tour-stop " + FormatDouble(a.tour_stop) + ": expected a fraction in [0, 1)");

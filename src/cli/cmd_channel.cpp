@@ -237,6 +237,9 @@ PolygonalTable ReadPolygonalFrom(const std::string& dir, const JobInput& input, 
 }
 
 int RunChannelJob(const ChannelArgs& given) {
+  GuardOutput(given.out, {{"--dem", given.input.dem}, {"--mesh", given.input.mesh},
+                          {"--views", ViewSpecPath(given.views)}, {"--texture", given.texture},
+                          {"--polygonal-from", given.polygonal_from}});
   ChannelArgs args = WithDefaultResolution(given);  // cmd_views.cpp: 640, or 1024 for photos
   const auto t_start = std::chrono::steady_clock::now();
 #ifdef TERRAINFO_WITH_MPI

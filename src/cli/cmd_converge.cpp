@@ -271,6 +271,7 @@ void WritePlot(const std::string& path, const std::vector<AreaSpec>& areas,
 
 int RunConverge(const ConvergeArgs& args) {
   const auto t_start = std::chrono::steady_clock::now();
+  GuardOutput(args.out, {{"--dem", args.input.dem}, {"--mesh", args.input.mesh}, {"--views", ViewSpecPath(args.views)}});
   // Every input is validated before any output exists.
   const std::vector<int> resolutions = ParseResolutions(args.resolutions);
   const std::vector<AreaSpec> areas = ParseAreaList(args.area);

@@ -7,6 +7,7 @@
 #include "cli/enhance.h"
 #include "core/error.h"
 #include "core/install_paths.h"
+#include "core/output_dir.h"
 
 namespace terrainfo::cli {
 
@@ -32,32 +33,38 @@ int RunDemo(ChannelArgs args) {
     std::fprintf(stderr, "terrainfo demo: %s (USGS NED, Jacksboro Fault, Tennessee; see "
                  "samples/README.md)\n", args.input.dem.c_str());
   }
+  // The three steps (channel, enhance, report) stage into one folder, committed once at the end:
+  // the demo's folder appears whole or not at all (docs/cli.md).
+  const fs::path out = fs::absolute(args.out).lexically_normal();
+  const fs::path enhanced = out / "enhanced";
+  OutputGroup group(out);
   const int rc = RunChannelJob(args);
-  if (rc == kExitOk) {
-    const fs::path out = fs::absolute(args.out);
-    std::printf("terrainfo demo: outputs written to %s\n", out.c_str());
-    for (const char* f : {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json", "polygonal.ply",
-                          "polygonal.vtp", "i1.tif", "i2.tif", "i3.tif", "i2_grey.png"}) {
-      std::printf("  %s\n", (out / f).c_str());
-    }
-    // Then the enhanced model (docs/enhance.md): I2 blended into the draped orthophoto, baked and
-    // exported as OBJ/PLY/glb and an enhanced orthophoto GeoTIFF.
-    const fs::path enhanced = out / "enhanced";
-    const int enhance_rc = RunEnhanceOfChannel(out.string(), enhanced.string(), args.quiet);
-    if (enhance_rc != kExitOk) return enhance_rc;
-    std::printf("terrainfo demo: enhanced model written to %s\n", enhanced.c_str());
-    for (const char* f : {"enhanced.obj", "enhanced.glb", "enhanced.ply", "orthophoto_enhanced.tif"}) {
-      if (fs::exists(enhanced / f)) std::printf("  %s\n", (enhanced / f).c_str());
-    }
-    // The demo ends with the HTML report of the run (docs/report.md); RunReport prints its path.
-    ReportArgs report;
-    report.channel = out.string();
-    report.enhance = enhanced.string();
-    report.out = (out / "report").string();
-    report.quiet = args.quiet;
-    return RunReport(report);
+  if (rc != kExitOk) return rc;
+  // Then the enhanced model (docs/enhance.md): I2 blended into the draped orthophoto, baked and
+  // exported as OBJ/PLY/glb and an enhanced orthophoto GeoTIFF.
+  const int enhance_rc = RunEnhanceOfChannel(group.Staged(out).string(), enhanced.string(), args.quiet);
+  if (enhance_rc != kExitOk) return enhance_rc;
+  // The demo ends with the HTML report of the run (docs/report.md).
+  ReportArgs report;
+  report.channel = group.Staged(out).string();
+  report.enhance = group.Staged(enhanced).string();
+  report.out = (out / "report").string();
+  report.quiet = args.quiet;
+  report.print_path = false;
+  const int report_rc = RunReport(report);
+  if (report_rc != kExitOk) return report_rc;
+  group.Commit();
+  std::printf("terrainfo demo: outputs written to %s\n", out.c_str());
+  for (const char* f : {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json", "polygonal.ply",
+                        "polygonal.vtp", "i1.tif", "i2.tif", "i3.tif", "i2_grey.png"}) {
+    std::printf("  %s\n", (out / f).c_str());
   }
-  return rc;
+  std::printf("terrainfo demo: enhanced model written to %s\n", enhanced.c_str());
+  for (const char* f : {"enhanced.obj", "enhanced.glb", "enhanced.ply", "orthophoto_enhanced.tif"}) {
+    if (fs::exists(enhanced / f)) std::printf("  %s\n", (enhanced / f).c_str());
+  }
+  std::printf("terrainfo report: %s\n", (out / "report" / "index.html").c_str());
+  return kExitOk;
 }
 
 }  // namespace

@@ -306,7 +306,7 @@ Source LoadFromChannelFolder(const EnhanceArgs& a) {
   if (a.measure != "obscurance") {
     s.values = ReadMeasureColumn(dir / "polygonal.csv", a.measure, s.input.mesh().NumTriangles());
   }
-  s.channel = {{"folder", fs::absolute(dir).string()},
+  s.channel = {{"folder", RecordedPath(dir).string()},
                {"view_set", summary.value("view_set", json::object()).value("spec", std::string())},
                {"resolution", summary.value("resolution", json())},
                {"area_mode", summary.value("area_mode", json())}};
@@ -342,6 +342,10 @@ Source LoadByRunningChannel(const EnhanceArgs& a, const fs::path& dir) {
 
 int RunEnhance(const EnhanceArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
+  NamedInputs inputs = {{"--channel", a.channel_dir}, {"--dem", a.channel.input.dem}, {"--mesh", a.channel.input.mesh},
+                        {"--views", ViewSpecPath(a.channel.views)}, {"--texture", a.texture}};
+  for (const auto& i : RecordedInputs("--channel", a.channel_dir)) inputs.push_back(i);
+  GuardOutput(a.channel.out, inputs);
   const Checked checked = CheckOptions(a);
   const bool direct = a.channel_dir.empty();
   std::optional<OutputDir> out;

@@ -292,6 +292,10 @@ std::vector<Camera> Cameras(const RenderArgs& a, const Model& m, const std::vect
 
 int RunRender(const RenderArgs& a) {
   CheckArgs(a);
+  NamedInputs inputs = {{"--dem", a.input.dem}, {"--mesh", a.input.mesh}, {"--enhanced", a.enhanced},
+                        {"--channel", a.channel}, {"--views", ViewSpecPath(a.views)}};
+  for (const auto& i : RecordedInputs("--channel", a.channel)) inputs.push_back(i);
+  GuardOutput(a.out, inputs);
   const auto bg = ParseNumbers(a.background, 3, "--background");
   RenderOptions ro;
   for (size_t k = 0; k < 3; ++k) {

@@ -470,7 +470,7 @@ json FileLinks(const std::string& dir, const json& summary) {
   if (!summary.contains("outputs")) return links;
   for (const auto& f : summary["outputs"]) {
     if (!f.is_string()) continue;
-    const fs::path p = fs::absolute(fs::path(dir) / f.get<std::string>());
+    const fs::path p = RecordedPath(fs::path(dir) / f.get<std::string>());
     links.push_back({{"name", f.get<std::string>()}, {"href", "file://" + p.string()}});
   }
   return links;
@@ -482,6 +482,10 @@ int RunReport(const ReportArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   if (a.channel.empty()) throw InputError("--channel: required (a folder written by terrainfo channel)");
   if (a.out.empty()) throw InputError("--out: required");
+  NamedInputs inputs = {{"--channel", a.channel}, {"--enhance", a.enhance}, {"--bestviews", a.bestviews},
+                        {"--texture", a.texture}};
+  for (const auto& i : RecordedInputs("--channel", a.channel)) inputs.push_back(i);
+  GuardOutput(a.out, inputs);
   const json channel = ReadSummary(a.channel, "--channel", "channel");
   const json enhance = a.enhance.empty() ? json() : ReadSummary(a.enhance, "--enhance", "enhance");
   const json bestviews = a.bestviews.empty() ? json() : ReadSummary(a.bestviews, "--bestviews", "bestviews");
@@ -541,7 +545,7 @@ int RunReport(const ReportArgs& a) {
   json meta;
   meta["terrainfo_version"] = TERRAINFO_VERSION;
   meta["channel"] = channel;
-  meta["channel_folder"] = fs::absolute(a.channel).string();
+  meta["channel_folder"] = RecordedPath(a.channel).string();
   meta["channel_files"] = FileLinks(a.channel, channel);
   meta["enhance"] = enhance;
   if (!enhance.is_null()) meta["enhance_files"] = FileLinks(a.enhance, enhance);
@@ -608,15 +612,15 @@ int RunReport(const ReportArgs& a) {
     Warn("report: " + web.libraries_hint);  // not hidden by --quiet: the report lacks its viewer
   }
   json rj = {{"command", "report"}, {"terrainfo_version", TERRAINFO_VERSION},
-             {"channel", fs::absolute(a.channel).string()}, {"mesh", meta["mesh"]},
+             {"channel", RecordedPath(a.channel).string()}, {"mesh", meta["mesh"]},
              {"libraries", web.libraries_found},
              {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
-  if (!a.enhance.empty()) rj["enhance"] = fs::absolute(a.enhance).string();
-  if (!a.bestviews.empty()) rj["bestviews"] = fs::absolute(a.bestviews).string();
+  if (!a.enhance.empty()) rj["enhance"] = RecordedPath(a.enhance).string();
+  if (!a.bestviews.empty()) rj["bestviews"] = RecordedPath(a.bestviews).string();
   WriteTextFile(out.File("report.json").string(), rj.dump(2) + "\n");
   out.Commit();
-  const fs::path index = fs::absolute(fs::path(a.out) / "index.html");
-  std::printf("terrainfo report: %s\n", index.c_str());
+  const fs::path index = RecordedPath(fs::path(a.out) / "index.html");
+  if (a.print_path) std::printf("terrainfo report: %s\n", index.c_str());
   if (!a.quiet) {
     std::fprintf(stderr, "terrainfo report: %zu triangles in the viewer (of %zu%s)\n", d.mesh.NumTriangles(),
                  mesh.NumTriangles(), d.decimated ? ", decimated by vertex clustering" : "");

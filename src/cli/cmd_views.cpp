@@ -167,6 +167,7 @@ double Extent(const std::vector<Camera>& cams, const Mesh* mesh) {
 }
 
 int RunViews(const ViewsArgs& a) {
+  GuardOutput(a.out, {{"--dem", a.input.dem}, {"--mesh", a.input.mesh}, {"--views", ViewSpecPath(a.views)}});
   const bool photos = IsPoseSpec(a.views);
   // Photos are exported at their own size; generated sets at --resolution.
   ViewSourceOptions options =

@@ -60,6 +60,7 @@ struct ReportArgs {
   double obscurance_distance = 0.25;   // --obscurance-distance (fraction of the bounding radius)
   int threads = 0;
   bool quiet = false;
+  bool print_path = true;  // print "terrainfo report: INDEX" (the demo prints it after its commit)
   std::string out;
 };
 void AddReportCommand(CLI::App& app, Action& action);

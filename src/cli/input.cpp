@@ -1,6 +1,10 @@
 #include "cli/input.h"
 
+#include "core/output_dir.h"
+#include "viewsets/poses.h"
+
 #include <chrono>
+#include <fstream>
 #include <filesystem>
 #include <set>
 
@@ -141,6 +145,42 @@ json JobInput::Json() const {
 
 std::vector<std::string> JobInput::Warnings() const {
   return meshed ? meshed->warnings : std::vector<std::string>{};
+}
+
+std::string ViewSpecPath(const std::string& spec) {
+  if (!IsPoseSpec(spec)) return "";
+  std::error_code ec;
+  if (std::filesystem::exists(spec, ec)) return spec;
+  const size_t colon = spec.find(':');
+  return colon == std::string::npos ? spec : spec.substr(colon + 1);
+}
+
+NamedInputs RecordedInputs(const std::string& flag, const std::string& dir) {
+  NamedInputs out;
+  std::error_code ec;
+  const std::filesystem::path s = std::filesystem::path(dir) / "summary.json";
+  if (dir.empty() || !std::filesystem::is_regular_file(s, ec)) return out;
+  std::ifstream in(s);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (!j.is_object() || !j.contains("input") || !j["input"].is_object()) return out;
+  const nlohmann::json& i = j["input"];
+  for (const char* k : {"dem", "mesh"}) {
+    if (i.contains(k) && i[k].is_string()) out.emplace_back(flag + " " + dir + "'s input", i[k].get<std::string>());
+  }
+  if (i.contains("texture") && i["texture"].is_object() && i["texture"].contains("path") && i["texture"]["path"].is_string()) {
+    out.emplace_back(flag + " " + dir + "'s texture", i["texture"]["path"].get<std::string>());
+  }
+  return out;
+}
+
+void GuardOutput(const std::string& out, const NamedInputs& inputs) {
+  if (out.empty()) return;  // the command's own check reports the missing --out
+  std::vector<std::pair<std::string, std::filesystem::path>> named;
+  for (const auto& [what, path] : inputs) {
+    if (!path.empty()) named.emplace_back(what, path);
+  }
+  CheckOutputAgainstInputs("--out", out, named);
+  OutputDir::CheckDestination(out);
 }
 
 }  // namespace terrainfo::cli

@@ -47,4 +47,15 @@ struct JobInput {
 // Reads the DEM or the mesh; InputError (exit 3) for bad input.
 JobInput LoadInput(const InputArgs& args);
 
+// (flag, path) pairs of a command's inputs, for GuardOutput.
+using NamedInputs = std::vector<std::pair<std::string, std::string>>;
+// The file or folder a --views SPEC names ("" for generated sets such as hemisphere:642).
+std::string ViewSpecPath(const std::string& spec);
+// The inputs a terrainfo output folder records in its summary.json (the DEM or mesh, the draped
+// texture), named "FLAG's input" for messages; none when it has no readable summary.
+NamedInputs RecordedInputs(const std::string& flag, const std::string& dir);
+// Refuses, before any work (InputError, exit 3), an --out that is an input folder or holds an
+// input: replacing it would delete that input (core/output_dir.h).
+void GuardOutput(const std::string& out, const NamedInputs& inputs);
+
 }  // namespace terrainfo::cli

@@ -296,15 +296,27 @@ TEST(CliBadInput, ExistingOutputFolderIsUntouchedOnFailure) {
   const std::string dem = tmp.File("dem.tif");
   WriteGoodDem(dem);
   fs::create_directory(tmp.path() / "out");
-  WriteText(tmp.path() / "out" / "keep.txt", "an earlier result\n");
+  WriteText(tmp.path() / "out" / "summary.json", "an earlier result\n");
   WriteText(tmp.File("notes.tif"), "not a raster\n");
-  const FileStamp keep = Stamp(tmp.path() / "out" / "keep.txt");
+  const FileStamp keep = Stamp(tmp.path() / "out" / "summary.json");
   std::vector<float> flat(20 * 20, 100.0f);
   test::WriteRaster(tmp.File("flat.tif"), 20, 20, flat, kUtmGrid, 32633, true, kNodata);
   ExpectBadInput(tmp, Channel(tmp, tmp.File("notes.tif")), tmp.File("notes.tif"), {});
   ExpectBadInput(tmp, Channel(tmp, dem, {"--views", "sphere:100"}), "--views sphere:100", {});
   ExpectBadInput(tmp, Channel(tmp, tmp.File("flat.tif"), {"--views", "cap:162:-90:-30:0:360"}),
                  tmp.File("flat.tif"), {"no view"});
+  EXPECT_EQ(test::ListFiles(tmp.path() / "out"), std::vector<std::string>{"summary.json"});
+  EXPECT_TRUE(Stamp(tmp.path() / "out" / "summary.json") == keep);
+}
+
+TEST(CliBadInput, AnOutputFolderOfOtherFilesIsRefusedBeforeAnyWork) {
+  test::TempDir tmp;
+  const std::string dem = tmp.File("dem.tif");
+  WriteGoodDem(dem);
+  fs::create_directory(tmp.path() / "out");
+  WriteText(tmp.path() / "out" / "keep.txt", "the user's own file\n");
+  const FileStamp keep = Stamp(tmp.path() / "out" / "keep.txt");
+  ExpectBadInput(tmp, Channel(tmp, dem), tmp.File("out"), {"not an earlier terrainfo output"});
   EXPECT_EQ(test::ListFiles(tmp.path() / "out"), std::vector<std::string>{"keep.txt"});
   EXPECT_TRUE(Stamp(tmp.path() / "out" / "keep.txt") == keep);
 }

@@ -140,7 +140,7 @@ TEST_F(ColmapReal, TxtAndBundlerGiveTheSameCamerasAndReproduceColmapsReprojectio
   const auto txt = Views({"--views", "colmap:" + (Dir() / "colmap_txt").string()}, "txt");
   // model_converter's Bundler export: PREFIX.bundle.out beside PREFIX.list.txt, no image sizes.
   const auto bundler =
-      Views({"--views", (Dir() / "bundler" / "bundle.bundle.out").string(), "--image-size", "1024x683"}, "bundler");
+      Views({"--views", (Dir() / "bundler" / "bundle.bundle.out").string(), "--image-size", "1024x683"}, "bundler_views");
   ASSERT_EQ(txt.size(), 33u);
   ASSERT_EQ(bundler.size(), txt.size());
   for (const auto& [name, a] : txt) {
