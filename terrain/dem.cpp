@@ -283,6 +283,8 @@ struct CellStats {
   double z_min = std::numeric_limits<double>::infinity();
 };
 
+constexpr double kMaxPlausibleElevation = 1e5;  // metres, after --z-scale
+
 // Reads cell row r as double and turns it into scaled elevations, NaN for invalid cells.
 void ReadRow(const std::string& path, GDALRasterBand& band, int r, const NodataRule& rule,
              double z_scale, std::vector<double>& row, CellStats& stats,
@@ -293,11 +295,19 @@ void ReadRow(const std::string& path, GDALRasterBand& band, int r, const NodataR
     ThrowInput(path, "cannot read row " + std::to_string(r) +
                          " of the raster (corrupt or truncated file?)" + errors.Suffix());
   }
-  for (double& v : row) {
+  for (size_t c = 0; c < row.size(); ++c) {
+    double& v = row[c];
     const double z = v * z_scale;
     if (!rule.Valid(v) || !std::isfinite(z)) {
       v = kNaN;
       continue;
+    }
+    // No terrain on Earth lies 100 km from sea level: such a value is an undeclared nodata marker
+    // (3.4e38, -3.4e38, 1e30), which would otherwise become a spike that hides the whole terrain.
+    if (std::abs(z) > kMaxPlausibleElevation) {
+      ThrowInput(path, "cell (column " + std::to_string(c) + ", row " + std::to_string(r) + ") holds " +
+                           FormatDouble(v) + ", which is no elevation (more than 100 km from sea level): "
+                           "an undeclared nodata value? Set the band's nodata (gdal_edit.py -a_nodata)");
     }
     v = z;
     ++stats.valid;

@@ -11,6 +11,8 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
+#include "core/progress.h"
 #include "terrain/gdal_scope.h"
 
 namespace terrainfo {
@@ -94,10 +96,23 @@ GDALDatasetUniquePtr MemDataset(int w, int h, int bands, GDALDataType type, cons
   return ds;
 }
 
+// GDAL's warp progress (0 to 1) as the project's progress lines (done, rate, ETA) on stderr.
+int CPL_STDCALL WarpProgress(double complete, const char*, void* arg) {
+  auto* p = static_cast<std::pair<Progress*, size_t>*>(arg);
+  const size_t now = static_cast<size_t>(std::clamp(complete, 0.0, 1.0) * 1000.0);
+  if (now > p->second) {
+    p->first->Add(now - p->second);
+    p->second = now;
+  }
+  return TRUE;
+}
+
 // Warps bands `src_bands` of src into bands 1.. of dst (with dst_alpha, 0 = none).
 void Warp(const std::string& path, GDALDataset& src, GDALDataset& dst, const std::vector<int>& src_bands,
           int src_alpha, int dst_alpha, const std::vector<double>& src_nodata, GDALResampleAlg alg,
-          bool init_nodata, gdal::ErrorScope& errors) {
+          bool init_nodata, gdal::ErrorScope& errors, const std::string& label, bool quiet) {
+  Progress progress(label, 1000, quiet, "permille");
+  std::pair<Progress*, size_t> state{&progress, 0};
   GDALWarpOptions* wo = GDALCreateWarpOptions();
   wo->hSrcDS = GDALDataset::ToHandle(&src);
   wo->hDstDS = GDALDataset::ToHandle(&dst);
@@ -126,12 +141,15 @@ void Warp(const std::string& path, GDALDataset& src, GDALDataset& dst, const std
     ThrowInput(path, "cannot transform between the orthophoto's and the DEM's CRS" + errors.Suffix());
   }
   wo->pfnTransformer = GDALGenImgProjTransform;
+  wo->pfnProgress = WarpProgress;
+  wo->pProgressArg = &state;
   GDALWarpOperation op;
   CPLErr err = op.Initialize(wo);
   if (err == CE_None) err = op.ChunkAndWarpImage(0, 0, dst.GetRasterXSize(), dst.GetRasterYSize());
   GDALDestroyGenImgProjTransformer(wo->pTransformerArg);
   GDALDestroyWarpOptions(wo);
   if (err != CE_None) ThrowInput(path, "GDAL cannot warp the orthophoto onto the DEM" + errors.Suffix());
+  progress.Finish();
 }
 
 std::vector<double> SourceNodata(GDALDataset& ds, int bands) {
@@ -155,6 +173,20 @@ double OrthoPixelInDemCrs(const std::string& path, GDALDataset& src, const std::
   return std::abs(gt[1]);
 }
 
+// The enhanced orthophoto is written at the orthophoto's own resolution: its float grey, the
+// image and the result, checked against the memory budget from the header alone (docs/cli.md,
+// "Limits"), before any warp reads the pixels.
+void CheckOrthoBudget(const std::string& path, GDALDataset& ds) {
+  const double w = ds.GetRasterXSize(), h = ds.GetRasterYSize(), nb = ds.GetRasterCount();
+  const double bytes = w * h * (4.0 + 2.0 * nb);
+  if (bytes > double(MemoryBudgetBytes())) {
+    ThrowInput(path, "the orthophoto is " + std::to_string(ds.GetRasterXSize()) + " x " +
+                         std::to_string(ds.GetRasterYSize()) + " pixels; enhancing it at that resolution needs " +
+                         FormatBytes(bytes) + ", above " + MemoryBudgetText() +
+                         " (resample it first, e.g. gdalwarp -tr)");
+  }
+}
+
 }  // namespace
 
 void OrthoOptions::Check() const {
@@ -168,6 +200,7 @@ DrapedTexture DrapeOrthophoto(const std::string& path, const DemGrid& grid, cons
   gdal::ErrorScope errors;
   Ortho o = OpenOrtho(path, errors);
   CheckCrs(path, o, grid);
+  CheckOrthoBudget(path, *o.ds);
   DrapedTexture d;
   d.ortho_width = o.ds->GetRasterXSize();
   d.ortho_height = o.ds->GetRasterYSize();
@@ -185,7 +218,8 @@ DrapedTexture DrapeOrthophoto(const std::string& path, const DemGrid& grid, cons
   const std::array<double, 6> tgt = {g[0], g[1] * grid.width / tw, 0.0, g[3], 0.0, g[5] * grid.height / th};
   GDALDatasetUniquePtr dst = MemDataset(tw, th, 4, GDT_Byte, tgt, grid.crs_wkt);
   std::vector<int> bands = o.bands == 3 ? std::vector<int>{1, 2, 3} : std::vector<int>{1};
-  Warp(path, *o.ds, *dst, bands, o.alpha_band, 4, SourceNodata(*o.ds, o.bands), GRA_Bilinear, false, errors);
+  Warp(path, *o.ds, *dst, bands, o.alpha_band, 4, SourceNodata(*o.ds, o.bands), GRA_Bilinear, false, errors,
+       "terrainfo: draping the orthophoto", options.quiet);
   d.image.width = tw;
   d.image.height = th;
   d.image.channels = 4;
@@ -231,10 +265,11 @@ void DemUvs(const DemGrid& grid, size_t triangles, std::vector<std::array<float,
 EnhancedOrtho WriteEnhancedOrthophoto(const std::string& ortho_path, const DemGrid& grid,
                                       const std::vector<double>& grey, bool smooth,
                                       const std::function<void(Image8&, const std::vector<float>&)>& blend,
-                                      const std::string& out_path) {
+                                      const std::string& out_path, bool quiet) {
   gdal::ErrorScope errors;
   Ortho o = OpenOrtho(ortho_path, errors);
   CheckCrs(ortho_path, o, grid);
+  CheckOrthoBudget(ortho_path, *o.ds);
   const int gw = grid.width + (smooth ? 1 : 0), gh = grid.height + (smooth ? 1 : 0);
   if (grey.size() != static_cast<size_t>(gw) * static_cast<size_t>(gh)) throw Error("WriteEnhancedOrthophoto: grey size");
   std::array<double, 6> ggt = grid.geotransform;
@@ -250,7 +285,8 @@ EnhancedOrtho WriteEnhancedOrthophoto(const std::string& ortho_path, const DemGr
   const int ow = o.ds->GetRasterXSize(), oh = o.ds->GetRasterYSize(), nb = o.ds->GetRasterCount();
   GDALDatasetUniquePtr dst = MemDataset(ow, oh, 1, GDT_Float32, o.gt, o.wkt);
   dst->GetRasterBand(1)->SetNoDataValue(kNoData);
-  Warp(ortho_path, *src, *dst, {1}, 0, 0, {kNoData}, smooth ? GRA_Bilinear : GRA_NearestNeighbour, true, errors);
+  Warp(ortho_path, *src, *dst, {1}, 0, 0, {kNoData}, smooth ? GRA_Bilinear : GRA_NearestNeighbour, true, errors,
+       "terrainfo: the grey on the orthophoto's grid", quiet);
   std::vector<float> g(static_cast<size_t>(ow) * static_cast<size_t>(oh));
   if (dst->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, ow, oh, g.data(), ow, oh, GDT_Float32, 0, 0, nullptr) != CE_None) {
     throw Error("cannot read the warped grey raster" + errors.Suffix());

@@ -26,6 +26,7 @@ namespace terrainfo {
 
 struct OrthoOptions {
   int max_texture_side = 8192;  // texels, 16 to 32768
+  bool quiet = true;            // false: the warp's progress on stderr
   void Check() const;
 };
 
@@ -61,6 +62,6 @@ struct EnhancedOrtho {
 EnhancedOrtho WriteEnhancedOrthophoto(
     const std::string& ortho_path, const DemGrid& grid, const std::vector<double>& grey,
     bool smooth, const std::function<void(Image8&, const std::vector<float>&)>& blend,
-    const std::string& out_path);
+    const std::string& out_path, bool quiet = true);
 
 }  // namespace terrainfo

@@ -34,7 +34,7 @@ terrainfo_test(terrain_test terrain/dem_test.cpp terrain/export_test.cpp terrain
 terrainfo_test(viewsets_test viewsets/viewsets_test.cpp viewsets/poses_test.cpp
   viewsets/load_views_test.cpp
   LIBS terrainfo_viewsets terrainfo_testutil)
-terrainfo_test(texture_test texture/shading_test.cpp texture/svg_plot_test.cpp
+terrainfo_test(texture_test texture/shading_test.cpp texture/svg_plot_test.cpp texture/image_limits_test.cpp
   LIBS terrainfo_texture terrainfo_testutil PkgConfig::OIIO)
 terrainfo_test(channel_test channel/rasterizer_test.cpp channel/measures_test.cpp channel/channel_test.cpp
   channel/sparse_store_test.cpp channel/area_modes_test.cpp channel/area_code_test.cpp
@@ -43,7 +43,7 @@ terrainfo_test(engines_test engines/engines_test.cpp
   LIBS terrainfo_engines terrainfo_channel terrainfo_viewsets terrainfo_testutil nlohmann_json::nlohmann_json)
 add_dependencies(engines_test terrainfo)
 terrainfo_test(cli_test cli/cli_test.cpp cli/cli_errors_test.cpp cli/converge_test.cpp cli/views_cli_test.cpp cli/mesh_cli_test.cpp cli/bestviews_cli_test.cpp
-  cli/colmap_real_test.cpp cli/output_safety_test.cpp
+  cli/colmap_real_test.cpp cli/output_safety_test.cpp cli/hostile_input_test.cpp
   LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json PkgConfig::OIIO)
 add_dependencies(cli_test terrainfo)
 target_compile_definitions(cli_test PRIVATE TERRAINFO_CMAKE_COMMAND="${CMAKE_COMMAND}")  # cmake -E tar

@@ -5,18 +5,73 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <filesystem>
+#include <memory>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
 
 namespace terrainfo {
 
+namespace {
+// libpng and libjpeg print their own "libpng error: ..." lines on stderr before OpenImageIO returns
+// the error, which we report in one line of our own: stderr is closed around the decoder's calls.
+// (Textures are read on the main thread; nothing else prints meanwhile.)
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+// A whole JPEG ends with the end-of-image marker FF D9 (trailing zero padding allowed).
+bool EndsWithJpegEoi(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  std::fseek(f, 0, SEEK_END);
+  const long size = std::ftell(f);
+  const long tail = std::min<long>(size, 4096);
+  std::string buf(static_cast<size_t>(tail), '\0');
+  std::fseek(f, size - tail, SEEK_SET);
+  const size_t got = std::fread(buf.data(), 1, buf.size(), f);
+  std::fclose(f);
+  buf.resize(got);
+  while (!buf.empty() && (buf.back() == '\0' || buf.back() == '\n' || buf.back() == '\r' || buf.back() == ' ')) buf.pop_back();
+  return buf.size() >= 2 && static_cast<unsigned char>(buf[buf.size() - 2]) == 0xFF &&
+         static_cast<unsigned char>(buf.back()) == 0xD9;
+}
+}  // namespace
+
 Image8 ReadImage(const std::string& path) {
   if (!std::filesystem::exists(path)) ThrowInput(path, "texture image not found");
-  auto in = OIIO::ImageInput::open(path);
+  std::unique_ptr<OIIO::ImageInput> in;
+  {
+    QuietStderr quiet;
+    in = OIIO::ImageInput::open(path);
+  }
   if (!in) {
     ThrowInput(path, "is not an image OpenImageIO can read (expected PNG, JPEG or TIFF) (" +
                          OIIO::geterror() + ")");
@@ -32,16 +87,43 @@ Image8 ReadImage(const std::string& path) {
   if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1) {
     ThrowInput(path, "unsupported image shape (expected a 2-D image)");
   }
+  // The header's size is checked before anything is allocated (docs/cli.md, "Limits").
+  const double pixels = double(spec.width) * double(spec.height);
+  const double bytes = pixels * spec.nchannels;
+  const std::string size = std::to_string(spec.width) + " x " + std::to_string(spec.height);
+  if (pixels > kMaxTexturePixels) {
+    ThrowInput(path, "the header says " + size + " pixels, above the texture limit of " +
+                         std::to_string(kMaxTexturePixels) + " pixels (16384 x 16384)");
+  }
+  if (bytes > double(MemoryBudgetBytes())) {
+    ThrowInput(path, "the header says " + size + " pixels (" + FormatBytes(bytes) + "), above " + MemoryBudgetText());
+  }
+  std::error_code ec;
+  const double file_bytes = double(std::filesystem::file_size(path, ec));
+  // Deflate cannot compress by more than about 1032:1: a PNG smaller than that is not whole.
+  if (!ec && std::string(in->format_name()) == "png" && file_bytes * 1032.0 < bytes * (integer16 ? 2 : 1)) {
+    ThrowInput(path, "the header says " + size + " pixels, but the file holds only " +
+                         std::to_string(static_cast<long long>(file_bytes)) + " bytes (corrupt or truncated)");
+  }
   Image8 image;
   image.width = spec.width;
   image.height = spec.height;
   image.channels = spec.nchannels;
   image.pixels.resize(image.NumPixels() * static_cast<size_t>(image.channels));
-  if (!in->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data())) {
-    ThrowInput(path, "cannot read the image's pixels (corrupt or truncated file?) (" +
-                         in->geterror() + ")");
+  bool read = false;
+  {
+    QuietStderr quiet;
+    read = in->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data()) && !in->has_error();
   }
+  if (!read) {
+    ThrowInput(path, "cannot read the image's pixels (corrupt or truncated file) (" + in->geterror() + ")");
+  }
+  const std::string format = in->format_name();
   in->close();
+  // libjpeg takes a JPEG that ends early for a warning and fills the rest with grey: refused.
+  if (format == "jpeg" && !EndsWithJpegEoi(path)) {
+    ThrowInput(path, "truncated JPEG (no end-of-image marker): part of the image is missing");
+  }
   return image;
 }
 

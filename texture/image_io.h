@@ -11,6 +11,8 @@ namespace terrainfo {
 // unreadable file and for an unsupported pixel format (floating point, signed, more than 4
 // channels), naming the format found.
 Image8 ReadImage(const std::string& path);
+// The largest texture ReadImage accepts, in pixels (16384 x 16384); also within the memory budget.
+constexpr double kMaxTexturePixels = 16384.0 * 16384.0;
 
 // Writes an 8-bit PNG (any channel count 1 to 4). IoError on failure.
 void WritePng(const std::string& path, const Image8& image);

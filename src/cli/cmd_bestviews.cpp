@@ -370,8 +370,17 @@ void RunCandidates(OutputDir& out, const LoadedChannel& c, const JobInput& input
   ca.views = a.candidates;
   ca.resolution_px = raster_meta.value("resolution", 640);
   ca.distance_factor = c.meta["views"].value("distance_factor", 3.0);
-  const ViewSourceOptions vo = MakeViewSourceOptions(ca);
-  const ViewSet cands = LoadChannelViews(ca, mesh, vo);
+  ViewSet cands;
+  try {
+    cands = LoadChannelViews(ca, mesh, MakeViewSourceOptions(ca));
+  } catch (const InputError& e) {
+    // The view readers name --views; here the set is --candidates.
+    std::string what = e.what();
+    for (size_t at = what.find("--views"); at != std::string::npos; at = what.find("--views", at + 12)) {
+      what.replace(at, 7, "--candidates");
+    }
+    throw InputError(what);
+  }
   RasterOptions raster;
   raster.area = ParseAreaSpec(raster_meta.value("area", "analytic"));
   raster.cull = ParseCullMode(raster_meta.value("cull", "back"));

@@ -11,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <thread>
 
 #include "channel/agreement.h"
 #include "channel/channel.h"
@@ -18,6 +19,7 @@
 #include "cli/commands.h"
 #include "cli/outputs.h"
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "core/output_dir.h"
 #include "core/progress.h"
 #include "core/tasks.h"
@@ -42,6 +44,36 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
+
+// The render buffers of one worker (item ids and depth; the analytic surface gradients too) for the
+// largest view, checked against the memory budget before anything is drawn (docs/cli.md,
+// "Limits"). One worker over the budget is an InputError naming --resolution; with --threads 0
+// the worker count is lowered to what fits (a warning); an explicit --threads that does not fit is
+// an InputError.
+int FitRenderThreads(const std::vector<Camera>& cameras, const AreaSpec& area, int requested, int resolution) {
+  double pixels = 0;
+  for (const Camera& c : cameras) pixels = std::max(pixels, double(c.width) * double(c.height));
+  const double per_worker = pixels * (area.mode == AreaMode::kAnalytic ? 20.0 : 8.0);
+  const double budget = double(MemoryBudgetBytes());
+  const std::string at = "--resolution " + std::to_string(resolution);
+  if (per_worker > budget) {
+    throw InputError(at + ": one view's render buffers need " + FormatBytes(per_worker) + ", above " +
+                     MemoryBudgetText() + "; lower --resolution");
+  }
+  const int hw = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = requested > 0 ? requested : hw;
+  const int fit = static_cast<int>(std::min<double>(budget / std::max(per_worker, 1.0), 1e6));
+  if (threads <= fit) return requested;
+  if (requested > 0) {
+    throw InputError("--threads " + std::to_string(requested) + " at " + at + ": the render buffers need " +
+                     FormatBytes(per_worker * threads) + ", above " + MemoryBudgetText() + "; use --threads " +
+                     std::to_string(fit) + " or fewer");
+  }
+  Warn(std::to_string(fit) + " worker threads instead of " + std::to_string(threads) + ": at " + at +
+       " each needs " + FormatBytes(per_worker) + " of render buffers, and " + std::to_string(fit) +
+       " fit within " + MemoryBudgetText());
+  return fit;
+}
 
 double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -293,6 +325,7 @@ int RunChannelJob(const ChannelArgs& given) {
   // --texture: the orthophoto is draped (checked) now and recorded for enhance (cmd_enhance.cpp).
   const json texture_json = args.texture.empty() ? json() : CheckDrapedTexture(args.texture, input);
   if (args.resolution_px == 0) args.resolution_px = LongestSide(views.cameras);  // "full"
+  channel_options.threads = FitRenderThreads(views.cameras, raster.area, channel_options.threads, args.resolution_px);
   if (!args.quiet) {
     std::fprintf(stderr, "terrainfo: %s: %s; %zu views (%s) at %d px\n", input.path.c_str(),
                  input.Describe().c_str(), views.cameras.size(), views.spec.c_str(),

@@ -314,7 +314,11 @@ int RunConverge(const ConvergeArgs& args) {
   // Engines: the reference (pixels) and one per area mode; their construction refuses modes this
   // build cannot run, before the output folder exists.
   RasterOptions reference_options = raster;
-  reference_options.area = ParseAreaSpec(args.reference);
+  try {
+    reference_options.area = ParseAreaSpec(args.reference);
+  } catch (const InputError&) {
+    throw InputError("--reference " + args.reference + ": expected pixels, analytic or supersample:K (K from 2 to 16)");
+  }
   const EngineKind engine_kind = ParseEngineKind(args.engine);
   const EngineChoice reference_choice =
       ChooseEngine(engine_kind, mesh, reference_options.area, view_sets.back().cameras);

@@ -367,6 +367,7 @@ int RunEnhance(const EnhanceArgs& a) {
   if (!src.texture.empty()) {
     OrthoOptions oo;
     oo.max_texture_side = a.texture_size;
+    oo.quiet = a.channel.quiet;
     drape = DrapeOrthophoto(src.texture, input.dem->grid, oo);
   }
   json obscurance_json;
@@ -512,7 +513,7 @@ int RunEnhance(const EnhanceArgs& a) {
             image = BlendImage(image, g, blend, threads);
           }
         },
-        out->File("orthophoto_enhanced.tif").string());
+        out->File("orthophoto_enhanced.tif").string(), a.channel.quiet);
     ortho_json = {{"source", fs::absolute(src.texture).string()}, {"output", "orthophoto_enhanced.tif"},
                   {"pixels", r.pixels}, {"enhanced_pixels", r.enhanced_pixels},
                   {"outside_pixels", r.outside_pixels}};

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -316,10 +317,12 @@ int RunRender(const RenderArgs& a) {
   const std::vector<Camera> cams = Cameras(a, *m, m->scene.markers);
   OutputDir out(a.out);
   json renders = json::array();
+  std::set<std::string> taken;  // "sub/a.JPG" and "sub_a.JPG" must not share a file
   for (const Camera& cam : cams) {
     RenderResult r = RenderView(m->scene, cam, ro);
     if (a.legend) DrawLegend(r.image, a.colormap == "thermal" || !a.view_sphere.empty());
-    const std::string file = "render_" + SafeName(cam.name) + ".png";
+    std::string file = "render_" + SafeName(cam.name) + ".png";
+    for (int k = 2; !taken.insert(file).second; ++k) file = "render_" + SafeName(cam.name) + "-" + std::to_string(k) + ".png";
     WritePng(out.File(file).string(), r.image);
     for (const std::string& n : r.notes) notes.push_back(n);
     renders.push_back({{"file", file}, {"view", cam.name}, {"width", cam.width}, {"height", cam.height},

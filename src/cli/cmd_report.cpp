@@ -332,6 +332,7 @@ std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& chan
   }
   OrthoOptions oo;
   oo.max_texture_side = 4096;  // per-triangle means need no more than the DEM's own resolution
+  oo.quiet = a.quiet;
   DrapedTexture d = DrapeOrthophoto(ortho, dem->grid, oo);
   BaseColours b;
   ColourSources& src = b.sources;
@@ -639,7 +640,9 @@ void AddReportCommand(CLI::App& app, Action& action) {
   cmd->add_option("--channel", a->channel, "Folder written by terrainfo channel")->required();
   cmd->add_option("--enhance", a->enhance, "Folder written by terrainfo enhance (optional)");
   cmd->add_option("--bestviews", a->bestviews, "Folder written by terrainfo bestviews (optional)");
-  cmd->add_option("--max-triangles", a->max_triangles, "Triangle budget of the viewer")->capture_default_str();
+  cmd->add_option("--max-triangles", a->max_triangles, "Triangle budget of the viewer (100 to 100000000)")
+      ->check(CLI::Range(size_t{100}, size_t{100'000'000}))
+      ->capture_default_str();
   cmd->add_option("--texture", a->texture,
                   "DEM inputs: orthophoto shown as the original texture (default: the one the channel or "
                   "enhance run draped)");

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <cerrno>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,7 @@ using json = nlohmann::json;
 namespace {
 
 constexpr int kDefaultGeneratedSide = 640;
+constexpr long kMinResolution = 16, kMaxResolution = 16384;  // --resolution (docs/cli.md)
 constexpr int kDefaultPhotoSide = 1024;
 constexpr int kFootprintSamples = 16;
 
@@ -245,8 +248,25 @@ int RunViews(const ViewsArgs& a) {
 }  // namespace
 
 void AddResolutionOption(CLI::App& cmd, int& resolution_px, const std::string& what) {
+  // "full" (the photos' own size, stored as 0) or a side from 16 to 32768 px; anything else, 0 and
+  // negatives included, is a usage error naming the value.
   cmd.add_option("--resolution", resolution_px, what)
-      ->transform(CLI::Transformer(std::map<std::string, std::string>{{"full", "0"}}));
+      ->transform(CLI::Validator(
+          [](std::string& v) -> std::string {
+            if (v == "full") {
+              v = "0";
+              return "";
+            }
+            char* end = nullptr;
+            errno = 0;
+            const long n = std::strtol(v.c_str(), &end, 10);
+            if (v.empty() || *end != '\0' || errno != 0 || n < kMinResolution || n > kMaxResolution) {
+              return "expected a side in pixels from " + std::to_string(kMinResolution) + " to " +
+                     std::to_string(kMaxResolution) + ", or full (got " + v + ")";
+            }
+            return "";
+          },
+          "PIXELS|full"));
 }
 
 ChannelArgs WithDefaultResolution(const ChannelArgs& given) {

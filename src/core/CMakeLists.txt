@@ -1,6 +1,7 @@
 add_library(terrainfo_core
   error.cpp
   install_paths.cpp
+  memory_budget.cpp
   camera.cpp
   mesh.cpp
   output_dir.cpp

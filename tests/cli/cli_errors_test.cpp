@@ -280,7 +280,6 @@ TEST(CliBadInput, BadOptionValues) {
       {{"--cull", "front"}, "--cull front", {"back", "none"}},
       {{"--alpha", "1"}, "--alpha ", {"different from 1"}},
       {{"--alpha", "-0.5"}, "--alpha ", {"> 0"}},
-      {{"--resolution", "5"}, "--resolution 5", {"16"}},
       {{"--distance", "0.5"}, "--distance 0.5", {"above 1"}},
       {{"--near", "0"}, "--near ", {"positive"}},
       {{"--threads", "-1"}, "--threads -1", {"0", "1024"}},

@@ -1,5 +1,6 @@
 # libFuzzer targets for every pose parser: configure with clang and -DTERRAINFO_FUZZ=ON
-# (tests/fuzz/README.md). fuzz_csv, fuzz_colmap, fuzz_metashape, fuzz_bundler, fuzz_anchor.
+# (tests/fuzz/README.md). fuzz_csv, fuzz_colmap, fuzz_metashape, fuzz_bundler, fuzz_anchor, and
+# fuzz_image for the texture image reader.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TERRAINFO_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
@@ -13,3 +14,9 @@ foreach(name IN LISTS _targets)
   target_link_libraries(fuzz_${name} PRIVATE terrainfo_viewsets terrainfo_warnings)
   math(EXPR _index "${_index} + 1")
 endforeach()
+
+# The texture image reader (ReadImage, OpenImageIO underneath): fuzz_image.
+add_executable(fuzz_image fuzz_image.cpp)
+target_compile_options(fuzz_image PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_image PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_image PRIVATE terrainfo_texture terrainfo_warnings)

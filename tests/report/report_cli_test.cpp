@@ -303,7 +303,6 @@ TEST_F(ReportCli, BadInputsWriteNothing) {
       {{"--channel", bad.File("notchannel")}, "field command"},
       {{"--channel", bad.File("broken")}, "polygonal.csv"},
       {{"--channel", tmp_->File("ch"), "--bestviews", tmp_->File("en")}, "field command"},
-      {{"--channel", tmp_->File("ch"), "--max-triangles", "0"}, "max_triangles"},
       {{"--channel", tmp_->File("ch"), "--texture", bad.File("none.tif")}, "--texture"},
       {{"--channel", tmp_->File("ch"), "--obscurance-rays", "-1"}, "obscurance"},
       {{"--channel", tmp_->File("cap"), "--bestviews", tmp_->File("bv")}, "viewpoints.csv"}};
@@ -315,6 +314,13 @@ TEST_F(ReportCli, BadInputsWriteNothing) {
     EXPECT_EQ(r.exit_code, 3) << message << ": " << r.stderr_text;
     EXPECT_NE(r.stderr_text.find(message), std::string::npos) << r.stderr_text;
     EXPECT_FALSE(fs::exists(bad.path() / "out")) << message;
+  }
+  // Out-of-range budgets are usage errors naming the flag (no wrap of -1 to 2^64 - 1).
+  for (const char* n : {"0", "-1", "99", "1e12"}) {
+    const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--max-triangles", n, "--out", bad.File("out"), "-q"});
+    EXPECT_EQ(r.exit_code, 2) << n << ": " << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find("--max-triangles"), std::string::npos) << r.stderr_text;
+    EXPECT_FALSE(fs::exists(bad.path() / "out")) << n;
   }
 }
 
