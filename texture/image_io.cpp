@@ -3,6 +3,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <fcntl.h>
@@ -10,10 +11,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "core/error.h"
 #include "core/memory_budget.h"
@@ -47,6 +51,82 @@ class QuietStderr {
   int saved_ = -1;
 };
 
+// A PNG's chunks, walked by their headers only: a chunk longer than what is left of the file
+// makes libpng allocate its declared length (found by fuzz_image: 383 bytes asked for 1.9 GB), so
+// it is refused before the decoder sees the file. Returns "" or what is wrong.
+std::string PngChunkProblem(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return "";
+  unsigned char sig[8];
+  if (std::fread(sig, 1, 8, f) != 8 || std::memcmp(sig, "\x89PNG\r\n\x1a\n", 8) != 0) {
+    std::fclose(f);
+    return "";  // not a PNG: the decoder says what it is
+  }
+  std::fseek(f, 0, SEEK_END);
+  const long size = std::ftell(f);
+  long at = 8;
+  std::string problem;
+  while (at + 12 <= size) {
+    unsigned char h[8];
+    std::fseek(f, at, SEEK_SET);
+    if (std::fread(h, 1, 8, f) != 8) break;
+    const uint64_t len = uint64_t{h[0]} << 24 | uint64_t{h[1]} << 16 | uint64_t{h[2]} << 8 | h[3];
+    const std::string type(reinterpret_cast<const char*>(h + 4), 4);
+    if (len > 0x7FFFFFFFu || static_cast<uint64_t>(at) + 12 + len > static_cast<uint64_t>(size)) {
+      problem = "chunk '" + type + "' at byte " + std::to_string(at) + " declares " + std::to_string(len) +
+                " bytes, more than the file holds (corrupt or truncated)";
+      break;
+    }
+    at += static_cast<long>(12 + len);
+    if (type == "IEND") break;
+  }
+  std::fclose(f);
+  return problem;
+}
+
+// The JPEG with its metadata segments left out (APP1 Exif/XMP, APP3-APP13 such as IPTC, COM),
+// which a texture does not need and which OpenImageIO 2.4's metadata decoders read out of bounds on
+// malformed input (found by fuzz_image: a heap-buffer-overflow in decode_iptc_iim). APP0 (JFIF),
+// APP2 (ICC) and APP14 (Adobe colour transform) are kept. Empty when `bytes` is not a JPEG; throws
+// InputError for a segment that runs past the file.
+std::vector<unsigned char> JpegWithoutMetadata(const std::string& path, const std::vector<unsigned char>& b) {
+  std::vector<unsigned char> out;
+  if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return out;
+  out.insert(out.end(), b.begin(), b.begin() + 2);
+  size_t at = 2;
+  while (at + 1 < b.size()) {
+    if (b[at] != 0xFF) ThrowInput(path, "corrupt JPEG: no marker at byte " + std::to_string(at));
+    size_t m = at + 1;
+    while (m < b.size() && b[m] == 0xFF) ++m;  // fill bytes
+    if (m >= b.size()) break;
+    const unsigned char marker = b[m];
+    if (marker == 0xD9 || marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) {  // no length
+      out.insert(out.end(), {0xFF, marker});
+      at = m + 1;
+      if (marker == 0xD9) break;
+      continue;
+    }
+    if (m + 2 >= b.size()) ThrowInput(path, "corrupt or truncated JPEG: marker segment past the end of the file");
+    const size_t len = size_t{b[m + 1]} << 8 | b[m + 2];
+    if (len < 2 || m + 1 + len > b.size()) {
+      ThrowInput(path, "corrupt or truncated JPEG: a marker segment at byte " + std::to_string(at) +
+                           " runs past the end of the file");
+    }
+    if (marker == 0xDA) {  // start of scan: the entropy-coded data and the rest, as they are
+      out.push_back(0xFF);
+      out.insert(out.end(), b.begin() + static_cast<long>(m), b.end());
+      return out;
+    }
+    const bool metadata = marker == 0xE1 || (marker >= 0xE3 && marker <= 0xED) || marker == 0xEF || marker == 0xFE;
+    if (!metadata) {
+      out.push_back(0xFF);
+      out.insert(out.end(), b.begin() + static_cast<long>(m), b.begin() + static_cast<long>(m + 1 + len));
+    }
+    at = m + 1 + len;
+  }
+  return out;
+}
+
 // A whole JPEG ends with the end-of-image marker FF D9 (trailing zero padding allowed).
 bool EndsWithJpegEoi(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
@@ -67,10 +147,29 @@ bool EndsWithJpegEoi(const std::string& path) {
 
 Image8 ReadImage(const std::string& path) {
   if (!std::filesystem::exists(path)) ThrowInput(path, "texture image not found");
+  if (const std::string problem = PngChunkProblem(path); !problem.empty()) ThrowInput(path, problem);
+  // JPEGs reach the decoder from memory, without their metadata segments (see JpegWithoutMetadata).
+  std::vector<unsigned char> jpeg;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    unsigned char head[2] = {0, 0};
+    const bool is_jpeg = f && std::fread(head, 1, 2, f) == 2 && head[0] == 0xFF && head[1] == 0xD8;
+    if (is_jpeg) {
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(path, ec);
+      if (!ec && double(size) > double(MemoryBudgetBytes())) ThrowInput(path, "file larger than " + MemoryBudgetText());
+      std::vector<unsigned char> bytes(ec ? 0 : size);
+      std::fseek(f, 0, SEEK_SET);
+      bytes.resize(std::fread(bytes.data(), 1, bytes.size(), f));
+      jpeg = JpegWithoutMetadata(path, bytes);
+    }
+    if (f) std::fclose(f);
+  }
+  OIIO::Filesystem::IOMemReader memory(jpeg.data(), jpeg.size());
   std::unique_ptr<OIIO::ImageInput> in;
   {
     QuietStderr quiet;
-    in = OIIO::ImageInput::open(path);
+    in = jpeg.empty() ? OIIO::ImageInput::open(path) : OIIO::ImageInput::open(path, nullptr, &memory);
   }
   if (!in) {
     ThrowInput(path, "is not an image OpenImageIO can read (expected PNG, JPEG or TIFF) (" +

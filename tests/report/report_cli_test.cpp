@@ -3,6 +3,8 @@
 // budget, and bad inputs (exit 3, one line, nothing written).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -75,10 +77,10 @@ TEST_F(ReportCli, FolderContentsAndBuffers) {
     EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
   }
   const json report = json::parse(ReadFile(fs::path(out) / "report.json"));
-  if (report["libraries"].get<bool>()) {
-    for (const char* f : {"lib/three.min.js", "lib/chart.umd.js", "lib/LICENSE.three.txt", "lib/LICENSE.chart.js.md"}) {
-      EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
-    }
+  // The libraries are vendored (src/report/web/vendor): every report has them.
+  EXPECT_TRUE(report["libraries"].get<bool>());
+  for (const char* f : {"lib/three.min.js", "lib/chart.umd.js", "lib/LICENSE.three.txt", "lib/LICENSE.chart.js.md"}) {
+    EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
   }
   const json data = ReadData(out);
   const json& meta = data["meta"];
@@ -287,6 +289,28 @@ TEST_F(ReportCli, CompareGivesTwoSets) {
   EXPECT_TRUE(bv["compare"].get<bool>());
   ASSERT_EQ(bv["sets"].size(), 2u);
   for (const auto& set : bv["sets"]) EXPECT_GE(set["views"].size(), 1u);
+}
+
+TEST_F(ReportCli, WithoutItsLibrariesTheReportSaysSoEvenWhenQuiet) {
+  // A web folder without vendor/ (as a damaged install would have).
+  const fs::path web = fs::path(std::getenv("TERRAINFO_CLI")).parent_path() / ".." / "share" / "terrainfo" / "web";
+  ASSERT_TRUE(fs::is_regular_file(web / "vendor" / "three.min.js")) << web;
+  const fs::path bare = tmp_->File("web-without-vendor");
+  fs::create_directories(bare);
+  for (const char* f : {"index.html", "viewer.js", "report.css"}) fs::copy_file(web / f, bare / f);
+  ::setenv("TERRAINFO_REPORT_WEB", bare.c_str(), 1);
+  const std::string out = tmp_->File("report-bare");
+  const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--out", out, "-q"});
+  ::unsetenv("TERRAINFO_REPORT_WEB");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("warning: report: " + (bare / "vendor").string() +
+                               ": three.min.js, LICENSE.three.txt, chart.umd.js, LICENSE.chart.js.md missing"),
+            std::string::npos)
+      << r.stderr_text;
+  const json report = json::parse(ReadFile(fs::path(out) / "report.json"));
+  EXPECT_FALSE(report["libraries"].get<bool>());
+  EXPECT_FALSE(fs::exists(fs::path(out) / "lib"));
+  EXPECT_TRUE(fs::is_regular_file(fs::path(out) / "index.html"));
 }
 
 TEST_F(ReportCli, BadInputsWriteNothing) {

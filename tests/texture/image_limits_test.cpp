@@ -145,5 +145,39 @@ TEST(ImageLimits, MutatedImagesAreReadOrRefusedNeverCrash) {
   EXPECT_GT(refused, 0);
 }
 
+// An input fuzz_image found (kept in tests/fuzz/corpus/image): a PNG chunk declaring 1.9 GB in a
+// 383-byte file, which libpng allocated. Refused from the chunk headers, quickly.
+TEST(ImageLimits, APngChunkLongerThanTheFileIsRefused) {
+  const std::string dir = std::string(TERRAINFO_TESTS_DIR) + "/fuzz/corpus/image/";
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string m = Message(dir + "regress_chunk_length.png");
+  EXPECT_NE(m.find("declares 1879048305 bytes, more than the file holds"), std::string::npos) << m;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
+
+// JPEGs are decoded without their metadata segments (fuzz_image found OpenImageIO 2.4's IPTC
+// decoder reading past its buffer): the same pixels with Exif, IPTC and comment segments as
+// without, and a segment that runs past the file is refused.
+TEST(ImageLimits, JpegMetadataIsLeftOutNotDecoded) {
+  test::TempDir tmp;
+  WriteJpeg(tmp.File("a.jpg"), Checker(64, 48), 90);
+  const std::string plain = test::ReadFile(tmp.path() / "a.jpg");
+  const auto segment = [](unsigned char marker, const std::string& body) {
+    const size_t n = body.size() + 2;
+    return std::string{char(0xFF), char(marker), char(n >> 8), char(n & 0xFF)} + body;
+  };
+  const std::string iptc = std::string("Photoshop 3.0\0", 14) + "8BIM\x04\x04" + std::string(2, '\0') +
+                           std::string("\0\0\0\x4b", 4) + "\x1c\x02\x78\x00\x46" + "short";
+  const std::string with = plain.substr(0, 2) + segment(0xE1, std::string("Exif\0\0MM", 8)) + segment(0xED, iptc) +
+                           segment(0xFE, "a comment") + plain.substr(2);
+  test::WriteText(tmp.path() / "meta.jpg", with);
+  const Image8 a = ReadImage(tmp.File("a.jpg")), b = ReadImage(tmp.File("meta.jpg"));
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_TRUE(a.pixels == b.pixels);
+  test::WriteText(tmp.path() / "long.jpg", plain.substr(0, 2) + std::string{char(0xFF), char(0xED), char(0x7F), 0} + "x" +
+                                                 plain.substr(2));
+  EXPECT_NE(Message(tmp.File("long.jpg")).find("runs past the end of the file"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace terrainfo
