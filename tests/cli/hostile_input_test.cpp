@@ -1,8 +1,10 @@
 // Nothing silently accepted, sizes checked before allocation, messages that name the user's flag
 // (docs/cli.md, "Limits" and "Exit codes"): each case a real run of the CLI.
+#include <gdal_priv.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -111,6 +113,38 @@ TEST(HostileInput, AnOrthophotoTooLargeToEnhanceIsRefusedFromItsHeader) {
   ExpectOneLine(r, 3, kOrtho + ": the orthophoto is ");
   EXPECT_NE(r.stderr_text.find("above the memory budget of 1 MB"), std::string::npos) << r.stderr_text;
   EXPECT_FALSE(fs::exists(tmp.path() / "out"));
+}
+
+TEST(HostileInput, ASparse100000SquaredOrthophotoIsRefusedFromItsHeaderAtOnce) {
+  test::TempDir tmp;
+  // The sample orthophoto's extent and CRS, declared at 100000 x 100000 pixels in a sparse GeoTIFF
+  // of a few kB (no block written).
+  GDALAllRegister();
+  GDALDatasetUniquePtr src(GDALDataset::Open(kOrtho.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  ASSERT_TRUE(src);
+  double gt[6];
+  ASSERT_EQ(src->GetGeoTransform(gt), CE_None);
+  gt[1] *= double(src->GetRasterXSize()) / 100000.0;
+  gt[5] *= double(src->GetRasterYSize()) / 100000.0;
+  const std::string sparse = tmp.File("sparse.tif");
+  {
+    const char* opts[] = {"TILED=YES", "SPARSE_OK=TRUE", "COMPRESS=DEFLATE", nullptr};
+    GDALDatasetUniquePtr dst(GetGDALDriverManager()->GetDriverByName("GTiff")->Create(
+        sparse.c_str(), 100000, 100000, 3, GDT_Byte, const_cast<char**>(opts)));
+    ASSERT_TRUE(dst);
+    dst->SetGeoTransform(gt);
+    dst->SetProjection(src->GetProjectionRef());
+  }
+  EXPECT_LT(fs::file_size(sparse), 4'000'000u);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const char* cmd : {"enhance", "channel"}) {
+    SCOPED_TRACE(cmd);
+    const auto r = test::RunCli({cmd, "--dem", kDem, "--texture", sparse, "--views", "hemisphere:12", "--resolution",
+                                 "64", "--out", tmp.File("out"), "-q"});
+    ExpectOneLine(r, 3, sparse + ": the orthophoto is 100000 x 100000 pixels; enhancing it at that resolution needs 100.0 GB");
+    EXPECT_FALSE(fs::exists(tmp.path() / "out"));
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
 }
 
 TEST(HostileInput, ALongOutputNameWorks) {
