@@ -84,8 +84,8 @@ std::string State(const fs::path& dest) {
   return s;
 }
 
-// Runs f in a child process; returns its wait status.
-int InChild(const std::function<void()>& f) {
+// Starts f in a child process (exit 0 when it returns, 3 when it throws); returns its pid.
+pid_t Spawn(const std::function<void()>& f) {
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -97,6 +97,12 @@ int InChild(const std::function<void()>& f) {
     }
     ::_exit(0);
   }
+  return pid;
+}
+
+// Runs f in a child process; returns its wait status.
+int InChild(const std::function<void()>& f) {
+  const pid_t pid = Spawn(f);
   int status = 0;
   ::waitpid(pid, &status, 0);
   return status;
@@ -165,17 +171,7 @@ TEST(OutputCommit, KillsAtRandomInstantsNeverLeaveAMix) {
   for (int trial = 0; trial < 80; ++trial) {
     fs::remove_all(dest);
     MakeOld(dest);
-    std::fflush(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      MuteWarnings(true);
-      try {
-        run();
-      } catch (...) {
-        ::_exit(3);
-      }
-      ::_exit(0);
-    }
+    const pid_t pid = Spawn(run);
     ::usleep(static_cast<useconds_t>(delay(rng)));
     ::kill(pid, SIGKILL);
     int status = 0;
