@@ -272,6 +272,7 @@ TEST(OutputCommit, AKillDuringAnInPlaceCommitIsRolledBackOrCompleted) {
 }
 
 TEST(OutputCommit, ASymlinkOntoAnotherFilesystemIsCommittedThere) {
+  if (!std::getenv("TERRAINFO_CLI")) GTEST_SKIP() << "needs the CLI: run through ctest (TERRAINFO_CLI)";
   test::TempDir tmp;
   const fs::path mnt = tmp.path() / "mnt";
   RUN_ON_TMPFS(mnt, [&]() -> std::string {
@@ -285,8 +286,6 @@ TEST(OutputCommit, ASymlinkOntoAnotherFilesystemIsCommittedThere) {
     }
     if (State(mnt / "real") != "new") return "after the commit: " + State(mnt / "real");
     if (!fs::is_symlink(tmp.path() / "out")) return "the symlink was replaced";
-    const std::string cli = std::getenv("TERRAINFO_CLI") ? std::getenv("TERRAINFO_CLI") : "";
-    if (cli.empty()) return "";
     // The whole CLI into the mount point and through the symlink (the case of `-v host:/out`).
     for (const fs::path& out : {mnt / "channel", tmp.path() / "out"}) {
       const test::CliResult run = test::RunCli({"channel", "--dem", std::string(TERRAINFO_SAMPLES_DIR) +
@@ -302,11 +301,10 @@ TEST(OutputCommit, ASymlinkOntoAnotherFilesystemIsCommittedThere) {
 }
 
 TEST(OutputCommit, AFullDiskFailsTheRunAndLeavesNothing) {
+  if (!std::getenv("TERRAINFO_CLI")) GTEST_SKIP() << "needs the CLI: run through ctest (TERRAINFO_CLI)";
   test::TempDir tmp;
   const fs::path mnt = tmp.path() / "mnt";
   RUN_ON_TMPFS(mnt, [&]() -> std::string {
-    const char* cli = std::getenv("TERRAINFO_CLI");
-    if (!cli) return "";
     for (const char* cmd : {"channel", "demo"}) {
       std::vector<std::string> args = {cmd, "--views", "hemisphere:12", "--resolution", "64", "--out",
                                        (mnt / "out").string(), "-q"};
