@@ -99,7 +99,7 @@ GDALDatasetUniquePtr MemDataset(int w, int h, int bands, GDALDataType type, cons
 // GDAL's warp progress (0 to 1) as the project's progress lines (done, rate, ETA) on stderr.
 int CPL_STDCALL WarpProgress(double complete, const char*, void* arg) {
   auto* p = static_cast<std::pair<Progress*, size_t>*>(arg);
-  const size_t now = static_cast<size_t>(std::clamp(complete, 0.0, 1.0) * 1000.0);
+  const size_t now = static_cast<size_t>(std::clamp(complete, 0.0, 1.0) * 100.0);
   if (now > p->second) {
     p->first->Add(now - p->second);
     p->second = now;
@@ -111,7 +111,7 @@ int CPL_STDCALL WarpProgress(double complete, const char*, void* arg) {
 void Warp(const std::string& path, GDALDataset& src, GDALDataset& dst, const std::vector<int>& src_bands,
           int src_alpha, int dst_alpha, const std::vector<double>& src_nodata, GDALResampleAlg alg,
           bool init_nodata, gdal::ErrorScope& errors, const std::string& label, bool quiet) {
-  Progress progress(label, 1000, quiet, "permille");
+  Progress progress(label, 100, quiet, "%");
   std::pair<Progress*, size_t> state{&progress, 0};
   GDALWarpOptions* wo = GDALCreateWarpOptions();
   wo->hSrcDS = GDALDataset::ToHandle(&src);
