@@ -128,20 +128,10 @@ std::vector<unsigned char> JpegWithoutMetadata(const std::string& path, const st
 }
 
 // A whole JPEG ends with the end-of-image marker FF D9 (trailing zero padding allowed).
-bool EndsWithJpegEoi(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return false;
-  std::fseek(f, 0, SEEK_END);
-  const long size = std::ftell(f);
-  const long tail = std::min<long>(size, 4096);
-  std::string buf(static_cast<size_t>(tail), '\0');
-  std::fseek(f, size - tail, SEEK_SET);
-  const size_t got = std::fread(buf.data(), 1, buf.size(), f);
-  std::fclose(f);
-  buf.resize(got);
-  while (!buf.empty() && (buf.back() == '\0' || buf.back() == '\n' || buf.back() == '\r' || buf.back() == ' ')) buf.pop_back();
-  return buf.size() >= 2 && static_cast<unsigned char>(buf[buf.size() - 2]) == 0xFF &&
-         static_cast<unsigned char>(buf.back()) == 0xD9;
+bool EndsWithJpegEoi(const std::vector<unsigned char>& b) {
+  size_t n = b.size();
+  while (n > 0 && (b[n - 1] == '\0' || b[n - 1] == '\n' || b[n - 1] == '\r' || b[n - 1] == ' ')) --n;
+  return n >= 2 && b[n - 2] == 0xFF && b[n - 1] == 0xD9;
 }
 }  // namespace
 
@@ -150,6 +140,7 @@ Image8 ReadImage(const std::string& path) {
   if (const std::string problem = PngChunkProblem(path); !problem.empty()) ThrowInput(path, problem);
   // JPEGs reach the decoder from memory, without their metadata segments (see JpegWithoutMetadata).
   std::vector<unsigned char> jpeg;
+  bool jpeg_whole = true;
   {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     unsigned char head[2] = {0, 0};
@@ -162,6 +153,7 @@ Image8 ReadImage(const std::string& path) {
       std::fseek(f, 0, SEEK_SET);
       bytes.resize(std::fread(bytes.data(), 1, bytes.size(), f));
       jpeg = JpegWithoutMetadata(path, bytes);
+      jpeg_whole = EndsWithJpegEoi(bytes);
     }
     if (f) std::fclose(f);
   }
@@ -220,7 +212,7 @@ Image8 ReadImage(const std::string& path) {
   const std::string format = in->format_name();
   in->close();
   // libjpeg takes a JPEG that ends early for a warning and fills the rest with grey: refused.
-  if (format == "jpeg" && !EndsWithJpegEoi(path)) {
+  if (format == "jpeg" && !jpeg_whole) {
     ThrowInput(path, "truncated JPEG (no end-of-image marker): part of the image is missing");
   }
   return image;

@@ -248,6 +248,23 @@ bool Replaceable(const fs::path& dir, bool in_place) {
   return empty;
 }
 
+// An existing target is replaced entry by entry, in place, when it cannot be renamed: the root, a
+// mount point (another device than its parent's), or a folder whose parent is not writable.
+bool ReplacedInPlace(const fs::path& target) {
+  struct stat ts {}, ps {};
+  const fs::path parent = target.parent_path();
+  return target == target.root_path() || ::stat(target.c_str(), &ts) != 0 || ::stat(parent.c_str(), &ps) != 0 ||
+         ts.st_dev != ps.st_dev || ::access(parent.c_str(), W_OK) != 0;
+}
+
+void RequireReplaceable(const fs::path& destination, const fs::path& target, bool in_place) {
+  if (!Replaceable(target, in_place)) {
+    ThrowInput(destination.string(), "the output folder exists and holds files that are not an earlier "
+               "terrainfo output (no summary.json or report.json); terrainfo replaces its output folder "
+               "as a whole, so choose a new or empty folder");
+  }
+}
+
 // The in-place commit's journal: the old entries' names, NUL-separated.
 constexpr const char* kJournal = ".journal";
 constexpr const char* kDone = ".done";
@@ -305,14 +322,7 @@ void OutputDir::CheckDestination(const fs::path& destination) {
   const fs::file_status st = fs::status(target, ec);
   if (!fs::exists(st)) return;
   if (!fs::is_directory(st)) ThrowInput(destination.string(), "output path exists and is not a folder");
-  struct stat ts {}, ps {};
-  const bool in_place = target == target.root_path() || ::stat(target.c_str(), &ts) != 0 ||
-                        ::stat(target.parent_path().c_str(), &ps) != 0 || ts.st_dev != ps.st_dev;
-  if (!Replaceable(target, in_place)) {
-    ThrowInput(destination.string(), "the output folder exists and holds files that are not an earlier "
-               "terrainfo output (no summary.json or report.json); terrainfo replaces its output folder "
-               "as a whole, so choose a new or empty folder");
-  }
+  RequireReplaceable(destination, target, ReplacedInPlace(target));
 }
 
 OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
@@ -333,9 +343,7 @@ OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
   }
   const fs::path parent = target_.parent_path();
   if (exists) {
-    struct stat ts {}, ps {};
-    in_place_ = target_ == target_.root_path() || ::stat(target_.c_str(), &ts) != 0 ||
-                ::stat(parent.c_str(), &ps) != 0 || ts.st_dev != ps.st_dev || ::access(parent.c_str(), W_OK) != 0;
+    in_place_ = ReplacedInPlace(target_);
   } else {
     // Remember the missing ancestors we create, so that a failed run removes them again.
     for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
@@ -403,9 +411,7 @@ OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
   }
   if (fs::is_directory(target_) && !Replaceable(target_, in_place_)) {
     Release();
-    ThrowInput(destination_.string(), "the output folder exists and holds files that are not an earlier "
-               "terrainfo output (no summary.json or report.json); terrainfo replaces its output folder "
-               "as a whole, so choose a new or empty folder");
+    RequireReplaceable(destination_, target_, in_place_);
   }
   fs::remove_all(staging_, ec);
   fs::create_directory(staging_, ec);
