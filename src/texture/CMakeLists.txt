@@ -6,7 +6,7 @@ add_library(terrainfo_texture
   atlas_bake.cpp
   image_io.cpp
   obscurance.cpp)
-target_include_directories(terrainfo_texture PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(terrainfo_texture PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(terrainfo_texture
   PUBLIC terrainfo_core Threads::Threads
   PRIVATE PkgConfig::OIIO terrainfo_warnings)

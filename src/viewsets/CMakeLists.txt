@@ -15,7 +15,7 @@ add_library(terrainfo_viewsets
   georef.cpp
   raycast.cpp
   load_views.cpp)
-target_include_directories(terrainfo_viewsets PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(terrainfo_viewsets PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(terrainfo_viewsets PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(terrainfo_viewsets
   PUBLIC terrainfo_core
