@@ -5,7 +5,8 @@
 // photos are written as
 //   poses.csv             generic CSV, WGS84 lat/lon/ellipsoidal h, yaw/pitch/roll (NED), mm focal
 //   colmap/*.txt          COLMAP text model (cameras.txt, images.txt, points3D.txt), in the
-//                         terrain's local east-north-up frame (the frame `terrainfo` meshes the DEM in)
+//                         terrain's local east-north-up frame (the frame `terrainfo` meshes the DEM
+//                         in)
 //   metashape.xml         Metashape cameras XML, georeferenced chunk (chunk transform to ECEF)
 // Usage: terrainfo_make_survey DEM OUT_DIR
 #include <array>
@@ -30,9 +31,9 @@ using namespace terrainfo;
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct Line {
-  double offset_m;     // across the line (towards azimuth 145°, away from the mountain)
-  double height_m;     // above the ground under the camera
-  double pitch_deg;    // camera tilt (negative = down)
+  double offset_m;   // across the line (towards azimuth 145°, away from the mountain)
+  double height_m;   // above the ground under the camera
+  double pitch_deg;  // camera tilt (negative = down)
 };
 
 constexpr Line kLines[] = {{-2000, 600, -12}, {-4000, 900, -18}, {-6000, 1200, -24}};
@@ -105,14 +106,15 @@ void Write(const std::filesystem::path& p, const std::string& text) {
 }
 
 std::string Csv(const std::vector<Camera>& cams, const Frame& frame) {
-  std::string s = "# SYNTHETIC helicopter survey over samples/jacksboro_fault_dem.tif "
-                  "(samples/make_survey.cpp); WGS84 lat/lon, height in the DEM's vertical datum\n"
-                  "name,lat,lon,h,yaw,pitch,roll,focal_mm,sensor_width_mm,width,height\n";
+  std::string s =
+      "# SYNTHETIC helicopter survey over samples/jacksboro_fault_dem.tif "
+      "(samples/make_survey.cpp); WGS84 lat/lon, height in the DEM's vertical datum\n"
+      "name,lat,lon,h,yaw,pitch,roll,focal_mm,sensor_width_mm,width,height\n";
   const Mat3 mesh_from_ecef = EnuFromEcef(frame.enu_lat0_deg, frame.enu_lon0_deg);
   for (const Camera& c : cams) {
     const Vec3d g = MeshToGis(frame, c.center);  // lon, lat, h
-    const Mat3 cam_local = Multiply(Multiply(c.cam_from_world, mesh_from_ecef),
-                                    Transpose(EnuFromEcef(g.y, g.x)));
+    const Mat3 cam_local =
+        Multiply(Multiply(c.cam_from_world, mesh_from_ecef), Transpose(EnuFromEcef(g.y, g.x)));
     const auto ypr = ToYpr(cam_local);
     s += c.name + "," + F(g.y) + "," + F(g.x) + "," + F(g.z) + "," + F(ypr[0]) + "," + F(ypr[1]) +
          "," + F(ypr[2]) + "," + F(kFocalMm) + "," + F(kSensorWidthMm) + "," +
@@ -124,15 +126,17 @@ std::string Csv(const std::vector<Camera>& cams, const Frame& frame) {
 void WriteColmap(const std::filesystem::path& dir, const std::vector<Camera>& cams) {
   std::filesystem::create_directories(dir);
   const Camera& c0 = cams.front();
-  Write(dir / "cameras.txt", "# Camera list with one line of data per camera:\n"
-                             "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n# Number of cameras: 1\n"
-                             "1 PINHOLE " + std::to_string(c0.width) + " " +
-                                 std::to_string(c0.height) + " " + F(c0.fx) + " " + F(c0.fy) +
-                                 " " + F(c0.cx) + " " + F(c0.cy) + "\n");
-  std::string s = "# Image list with two lines of data per image:\n"
-                  "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
-                  "#   POINTS2D[] as (X, Y, POINT3D_ID)\n# Number of images: " +
-                  std::to_string(cams.size()) + ", mean observations per image: 0\n";
+  Write(dir / "cameras.txt",
+        "# Camera list with one line of data per camera:\n"
+        "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n# Number of cameras: 1\n"
+        "1 PINHOLE " +
+            std::to_string(c0.width) + " " + std::to_string(c0.height) + " " + F(c0.fx) + " " +
+            F(c0.fy) + " " + F(c0.cx) + " " + F(c0.cy) + "\n");
+  std::string s =
+      "# Image list with two lines of data per image:\n"
+      "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
+      "#   POINTS2D[] as (X, Y, POINT3D_ID)\n# Number of images: " +
+      std::to_string(cams.size()) + ", mean observations per image: 0\n";
   for (size_t i = 0; i < cams.size(); ++i) {
     const Camera& c = cams[i];
     const auto q = Quaternion(c.cam_from_world);
@@ -141,9 +145,10 @@ void WriteColmap(const std::filesystem::path& dir, const std::vector<Camera>& ca
          " " + F(t.x) + " " + F(t.y) + " " + F(t.z) + " 1 " + c.name + "\n\n";
   }
   Write(dir / "images.txt", s);
-  Write(dir / "points3D.txt", "# 3D point list with one line of data per point:\n"
-                              "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, "
-                              "POINT2D_IDX)\n# Number of points: 0, mean track length: 0\n");
+  Write(dir / "points3D.txt",
+        "# 3D point list with one line of data per point:\n"
+        "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, "
+        "POINT2D_IDX)\n# Number of points: 0, mean track length: 0\n");
 }
 
 // Georeferenced chunk: chunk coordinates = the terrain's ENU frame, chunk transform to ECEF.
@@ -153,20 +158,30 @@ std::string Metashape(const std::vector<Camera>& cams, const Frame& frame) {
   const Camera& c0 = cams.front();
   std::string s =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<!-- SYNTHETIC helicopter survey over samples/jacksboro_fault_dem.tif (samples/make_survey.cpp) -->\n"
+      "<!-- SYNTHETIC helicopter survey over samples/jacksboro_fault_dem.tif "
+      "(samples/make_survey.cpp) -->\n"
       "<document version=\"1.5.0\">\n  <chunk label=\"Synthetic survey\" enabled=\"true\">\n"
       "    <sensors next_id=\"1\">\n      <sensor id=\"0\" label=\"35 mm\" type=\"frame\">\n"
-      "        <resolution width=\"" + std::to_string(c0.width) + "\" height=\"" +
-      std::to_string(c0.height) + "\"/>\n"
-      "        <property name=\"pixel_width\" value=\"" + F(kSensorWidthMm / kWidth) + "\"/>\n"
-      "        <property name=\"pixel_height\" value=\"" + F(kSensorWidthMm / kWidth) + "\"/>\n"
-      "        <property name=\"focal_length\" value=\"" + F(kFocalMm) + "\"/>\n"
+      "        <resolution width=\"" +
+      std::to_string(c0.width) + "\" height=\"" + std::to_string(c0.height) +
+      "\"/>\n"
+      "        <property name=\"pixel_width\" value=\"" +
+      F(kSensorWidthMm / kWidth) +
+      "\"/>\n"
+      "        <property name=\"pixel_height\" value=\"" +
+      F(kSensorWidthMm / kWidth) +
+      "\"/>\n"
+      "        <property name=\"focal_length\" value=\"" +
+      F(kFocalMm) +
+      "\"/>\n"
       "        <calibration type=\"frame\" class=\"adjusted\">\n"
-      "          <resolution width=\"" + std::to_string(c0.width) + "\" height=\"" +
-      std::to_string(c0.height) + "\"/>\n          <f>" + F(c0.fx) + "</f>\n"
+      "          <resolution width=\"" +
+      std::to_string(c0.width) + "\" height=\"" + std::to_string(c0.height) +
+      "\"/>\n          <f>" + F(c0.fx) +
+      "</f>\n"
       "          <cx>0</cx>\n          <cy>0</cy>\n        </calibration>\n      </sensor>\n"
-      "    </sensors>\n    <cameras next_id=\"" + std::to_string(cams.size()) +
-      "\" next_group_id=\"0\">\n";
+      "    </sensors>\n    <cameras next_id=\"" +
+      std::to_string(cams.size()) + "\" next_group_id=\"0\">\n";
   for (size_t i = 0; i < cams.size(); ++i) {
     const Camera& c = cams[i];
     const Mat3 chunk_from_cam = Transpose(c.cam_from_world);  // chunk = ENU frame
@@ -184,9 +199,10 @@ std::string Metashape(const std::vector<Camera>& cams, const Frame& frame) {
   s += "    </cameras>\n"
        "    <reference>GEOGCS[\"WGS 84\",DATUM[\"World Geodetic System 1984\",SPHEROID[\"WGS 84\","
        "6378137,298.257223563]],PRIMEM[\"Greenwich\",0],UNIT[\"degree\",0.0174532925199433]]"
-       "</reference>\n    <transform>\n      <rotation locked=\"false\">" + rot +
-       "</rotation>\n      <translation locked=\"false\">" + F(x0.x) + " " + F(x0.y) + " " +
-       F(x0.z) + "</translation>\n      <scale locked=\"true\">1</scale>\n    </transform>\n"
+       "</reference>\n    <transform>\n      <rotation locked=\"false\">" +
+       rot + "</rotation>\n      <translation locked=\"false\">" + F(x0.x) + " " + F(x0.y) + " " +
+       F(x0.z) +
+       "</translation>\n      <scale locked=\"true\">1</scale>\n    </transform>\n"
        "  </chunk>\n</document>\n";
   return s;
 }

@@ -69,8 +69,8 @@ void WriteRgbRaster(const std::string& path, int width, int height,
                     const std::function<std::array<uint8_t, 3>(int x, int y)>& colour,
                     const std::array<double, 6>& geotransform, int epsg) {
   GDALAllRegister();
-  GDALDataset* ds =
-      GetGDALDriverManager()->GetDriverByName("GTiff")->Create(path.c_str(), width, height, 3, GDT_Byte, nullptr);
+  GDALDataset* ds = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(
+      path.c_str(), width, height, 3, GDT_Byte, nullptr);
   if (!ds) throw std::runtime_error("cannot create " + path);
   std::array<double, 6> gt = geotransform;
   ds->SetGeoTransform(gt.data());
@@ -82,10 +82,11 @@ void WriteRgbRaster(const std::string& path, int width, int height,
   std::vector<uint8_t> px(static_cast<size_t>(width) * static_cast<size_t>(height));
   for (int b = 0; b < 3; ++b) {
     for (int y = 0; y < height; ++y) {
-      for (int x = 0; x < width; ++x) px[static_cast<size_t>(y) * width + x] = colour(x, y)[static_cast<size_t>(b)];
+      for (int x = 0; x < width; ++x)
+        px[static_cast<size_t>(y) * width + x] = colour(x, y)[static_cast<size_t>(b)];
     }
-    if (ds->GetRasterBand(b + 1)->RasterIO(GF_Write, 0, 0, width, height, px.data(), width, height, GDT_Byte, 0, 0,
-                                           nullptr) != CE_None) {
+    if (ds->GetRasterBand(b + 1)->RasterIO(GF_Write, 0, 0, width, height, px.data(), width, height,
+                                           GDT_Byte, 0, 0, nullptr) != CE_None) {
       throw std::runtime_error("RasterIO failed");
     }
   }

@@ -62,8 +62,8 @@ bool RequireTestDeps();
 // Skips the test with the reason (`why` may stream: "no GL: " << *reason), or fails it when the
 // set-up is responsible for the dependency (RequireTestDeps()), so that such a test never vanishes.
 // Use it inside braces: `if (missing) { TERRAINFO_SKIP_MISSING_DEP(...); }`.
-#define TERRAINFO_SKIP_MISSING_DEP(why)                                                         \
-  if (::terrainfo::test::RequireTestDeps()) {                                                  \
-    FAIL() << "a dependency bash setup.sh test installs is missing: " << why;                 \
-  } else                                                                                       \
+#define TERRAINFO_SKIP_MISSING_DEP(why)                                       \
+  if (::terrainfo::test::RequireTestDeps()) {                                 \
+    FAIL() << "a dependency bash setup.sh test installs is missing: " << why; \
+  } else                                                                      \
     GTEST_SKIP() << why

@@ -24,15 +24,13 @@ std::optional<AgreementEstimate> Interpolate(std::span<const StudyPoint> table, 
   if (x <= table.front().x || x >= table.back().x) {
     const StudyPoint& p = x <= table.front().x ? table.front() : table.back();
     std::copy(p.spearman, p.spearman + 3, e.spearman);
-    e.outside_study = x < table.front().x ||
-                      x > table.back().x;
+    e.outside_study = x < table.front().x || x > table.back().x;
     return e;
   }
   size_t k = 1;
   while (table[k].x < x) ++k;
   const StudyPoint &a = table[k - 1], &b = table[k];
-  const double t = std::log(x / a.x) /
-                   std::log(b.x / a.x);
+  const double t = std::log(x / a.x) / std::log(b.x / a.x);
   for (int m = 0; m < 3; ++m) e.spearman[m] = a.spearman[m] + t * (b.spearman[m] - a.spearman[m]);
   return e;
 }

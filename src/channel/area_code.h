@@ -21,7 +21,8 @@ constexpr int kAreaCodeMinExponent = -31, kAreaCodeMaxExponent = 32;
 inline double QuantizeArea(double a) {
   if (!(a > 0)) return 0.0;
   uint64_t bits = std::bit_cast<uint64_t>(a);
-  bits = (bits + (uint64_t{1} << 41)) & ~((uint64_t{1} << 42) - 1);  // round the mantissa to 10 bits
+  bits =
+      (bits + (uint64_t{1} << 41)) & ~((uint64_t{1} << 42) - 1);  // round the mantissa to 10 bits
   const int exponent = static_cast<int>(bits >> 52) - 1023;
   if (exponent < kAreaCodeMinExponent) return 0.0;
   if (exponent > kAreaCodeMaxExponent) {

@@ -150,11 +150,11 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
   // so far are added from the store, and AddView takes every later row as it comes.
   std::atomic<bool> deferred{!store.overflowed() && num_triangles > 0};
   if (deferred) {
-    store.IndexBlocks(num_triangles,
-                      options.sums_block_triangles > 0
-                          ? options.sums_block_triangles
-                          : std::max(kSumsBlockTriangles,
-                                     (num_triangles + kMaxSumsBlocks - 1) / kMaxSumsBlocks));
+    store.IndexBlocks(
+        num_triangles,
+        options.sums_block_triangles > 0
+            ? options.sums_block_triangles
+            : std::max(kSumsBlockTriangles, (num_triangles + kMaxSumsBlocks - 1) / kMaxSumsBlocks));
   }
   // The sums of views [0, views) from the store: by blocks in parallel while it is indexed, else
   // row by row (in both cases each triangle's views in view order).
@@ -182,9 +182,10 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
     deferred = false;
   };
   const auto forecast_overflow = [&](size_t v) {
-    return v + 1 >= kStoreForecastViews &&
-           static_cast<double>(store.bytes()) / static_cast<double>(v + 1) *
-                   static_cast<double>(cameras.size()) > 1.25 * static_cast<double>(store.budget());
+    return v + 1 >= kStoreForecastViews && static_cast<double>(store.bytes()) /
+                                                   static_cast<double>(v + 1) *
+                                                   static_cast<double>(cameras.size()) >
+                                               1.25 * static_cast<double>(store.budget());
   };
   {
     Progress progress("channel pass 1/2", cameras.size(), options.quiet);
@@ -195,7 +196,8 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
             accumulator.AddViewStats(hits);
             if (!store.TryAppend(hits)) {  // over the budget: the rows so far, this one, no store
               add_stored_sums(v);
-              accumulator.AddSums(v, hits.ids.data(), hits.areas.data(), hits.size(), hits.area_codes);
+              accumulator.AddSums(v, hits.ids.data(), hits.areas.data(), hits.size(),
+                                  hits.area_codes);
               store.Abandon();
             } else if (!store.indexed()) {
               add_stored_sums(v + 1);
@@ -279,7 +281,10 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
         ViewHits hits;
       };
       ParallelFor(
-          used.size(), result.threads, [&] { return Renderer{engine.NewWorker(), {}}; },
+          used.size(), result.threads,
+          [&] {
+            return Renderer{engine.NewWorker(), {}};
+          },
           [&](size_t k, Renderer& r) {
             r.worker->Render(cameras[used[k]], r.hits);
             evaluate(used[k], r.hits);

@@ -20,9 +20,9 @@
 namespace terrainfo {
 
 struct ChannelOptions {
-  int threads = 0;      // worker threads; 0 = all hardware threads
-  double alpha = 0.6;   // Tsallis entropic index (> 0, ≠ 1)
-  bool quiet = false;   // no progress on stderr
+  int threads = 0;                              // worker threads; 0 = all hardware threads
+  double alpha = 0.6;                           // Tsallis entropic index (> 0, ≠ 1)
+  bool quiet = false;                           // no progress on stderr
   size_t store_budget_bytes = size_t{1} << 30;  // sparse-store budget for pass 2; 0 = re-render
   // Triangles per block when the sums are added from the store (see ComputeChannel); 0 = chosen
   // for the cache (16384, or |Z|/1024 when larger). Any value gives the same bits.
@@ -33,7 +33,7 @@ struct ChannelOptions {
   // seen, which are the channel's own.
   std::function<void(size_t, const ViewHits&)> on_row;
   std::function<void(PolygonalMeasures&)> adjust_polygonal;
-  void Check() const;   // throws InputError naming --threads or --alpha
+  void Check() const;  // throws InputError naming --threads or --alpha
 };
 
 struct ChannelResult {
@@ -57,7 +57,6 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
 // `prepare`, when given, runs on each row in the thread that rendered it, before consume.
 void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
                         int threads, const std::function<void(size_t, const ViewHits&)>& consume,
-                        const std::function<void(ViewHits&)>& prepare = {},
-                        size_t rows_ahead = 0);
+                        const std::function<void(ViewHits&)>& prepare = {}, size_t rows_ahead = 0);
 
 }  // namespace terrainfo

@@ -53,7 +53,8 @@ class Cursor {
   void Need(size_t n, const std::string& where) const {
     if (left() < n) {
       ThrowInput(path_, "truncated: the file ends inside " + where + " (" +
-                            std::to_string(data_.size()) + " bytes; written by an interrupted run?)");
+                            std::to_string(data_.size()) +
+                            " bytes; written by an interrupted run?)");
     }
   }
   template <class T>
@@ -87,7 +88,9 @@ class Cursor {
 
 std::vector<uint8_t> ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) ThrowInput(path, "cannot open the channel file (write it with terrainfo channel --keep-channel)");
+  if (!in)
+    ThrowInput(path,
+               "cannot open the channel file (write it with terrainfo channel --keep-channel)");
   const std::streamoff size = in.tellg();
   std::vector<uint8_t> data(static_cast<size_t>(size > 0 ? size : 0));
   in.seekg(0);
@@ -104,8 +107,9 @@ ChannelFileHeader ReadHeader(const std::string& path, Cursor& c) {
   c.Skip(sizeof kMagic, "the header");
   const uint32_t version = c.Raw<uint32_t>("the header");
   if (version != kChannelFileVersion) {
-    ThrowInput(path, "channel file version " + std::to_string(version) + "; this terrainfo reads version " +
-                         std::to_string(kChannelFileVersion) + " (rewrite it with terrainfo channel --keep-channel)");
+    ThrowInput(path, "channel file version " + std::to_string(version) +
+                         "; this terrainfo reads version " + std::to_string(kChannelFileVersion) +
+                         " (rewrite it with terrainfo channel --keep-channel)");
   }
   ChannelFileHeader h;
   h.num_triangles = c.Raw<uint64_t>("the header");
@@ -117,7 +121,8 @@ ChannelFileHeader ReadHeader(const std::string& path, Cursor& c) {
   c.Skip(meta, "the header's metadata");
   const size_t header_end = c.pos();
   const uint32_t crc = c.Raw<uint32_t>("the header");
-  if (Crc32(c.at(0), header_end) != crc) ThrowInput(path, "corrupt: the header's checksum does not match");
+  if (Crc32(c.at(0), header_end) != crc)
+    ThrowInput(path, "corrupt: the header's checksum does not match");
   if (h.num_triangles > 0xFFFFFFFFull) ThrowInput(path, "corrupt: triangle count out of range");
   return h;
 }
@@ -137,8 +142,10 @@ void ReadRow(const std::string& path, Cursor& c, size_t v, SparseChannel& ch) {
   c.Skip(payload, where);
   const size_t end = c.pos();
   const uint32_t crc = c.Raw<uint32_t>(where);
-  if (Crc32(c.at(start), end - start) != crc) ThrowInput(path, "corrupt: checksum mismatch in " + where);
-  if (encoding > kRowAreaCode || count > payload) ThrowInput(path, "corrupt: bad encoding in " + where);
+  if (Crc32(c.at(start), end - start) != crc)
+    ThrowInput(path, "corrupt: checksum mismatch in " + where);
+  if (encoding > kRowAreaCode || count > payload)
+    ThrowInput(path, "corrupt: bad encoding in " + where);
   // The payload's bytes are checksummed: parse it with its own bounds.
   std::vector<uint8_t> bytes(c.at(payload_start), c.at(end));
   Cursor p(path, bytes);
@@ -146,7 +153,8 @@ void ReadRow(const std::string& path, Cursor& c, size_t v, SparseChannel& ch) {
   for (uint64_t k = 0; k < count; ++k) {
     previous += UnZigZag(p.Varint(where));
     if (previous < 0 || static_cast<uint64_t>(previous) >= ch.num_triangles) {
-      ThrowInput(path, "corrupt: triangle id " + std::to_string(previous) + " out of range in " + where);
+      ThrowInput(path,
+                 "corrupt: triangle id " + std::to_string(previous) + " out of range in " + where);
     }
     ch.ids.push_back(static_cast<uint32_t>(previous));
   }
@@ -262,7 +270,8 @@ void ChannelFileWriter::Finish() {
   Write(f.data(), f.size());
   const int closed = std::fclose(file_);
   file_ = nullptr;
-  if (closed != 0) throw IoError(path_ + ": closing the channel file failed: " + std::strerror(errno));
+  if (closed != 0)
+    throw IoError(path_ + ": closing the channel file failed: " + std::strerror(errno));
 }
 
 void SparseChannel::AppendRow(const ViewHits& hits) {
@@ -311,7 +320,8 @@ ChannelFile ReadChannelFileRows(const std::string& path, const std::function<boo
   ViewHits row;
   uint64_t all_nonzeros = 0;
   for (uint64_t v = 0; v < file.header.num_views; ++v) {
-    if (c.left() >= sizeof kEndMagic && std::memcmp(c.at(c.pos()), kEndMagic, sizeof kEndMagic) == 0) {
+    if (c.left() >= sizeof kEndMagic &&
+        std::memcmp(c.at(c.pos()), kEndMagic, sizeof kEndMagic) == 0) {
       ThrowInput(path, "truncated: " + std::to_string(v) + " of " +
                            std::to_string(file.header.num_views) + " view rows");
     }
@@ -340,7 +350,8 @@ ChannelFile ReadChannelFileRows(const std::string& path, const std::function<boo
   if (Crc32(c.at(footer), sizeof kEndMagic + 8) != crc || nonzeros != all_nonzeros) {
     ThrowInput(path, "corrupt: the footer does not match the rows");
   }
-  if (c.left() != 0) ThrowInput(path, "corrupt: " + std::to_string(c.left()) + " bytes after the footer");
+  if (c.left() != 0)
+    ThrowInput(path, "corrupt: " + std::to_string(c.left()) + " bytes after the footer");
   ch.ids.shrink_to_fit();
   ch.areas.shrink_to_fit();
   return file;
@@ -353,8 +364,9 @@ void CheckChannelMesh(const std::string& path, const ChannelFileHeader& header, 
                          " (another mesh or other import options)");
   }
   if (header.mesh_fingerprint != MeshFingerprint(mesh)) {
-    ThrowInput(path, "written for another mesh: same triangle count, but the vertex positions or "
-                     "triangles differ (fingerprint mismatch)");
+    ThrowInput(path,
+               "written for another mesh: same triangle count, but the vertex positions or "
+               "triangles differ (fingerprint mismatch)");
   }
 }
 

@@ -29,7 +29,8 @@ inline constexpr uint32_t kChannelFileVersion = 1;
 uint32_t Crc32(const void* data, size_t bytes, uint32_t crc = 0);
 
 // FNV-1a 64 over: vertex count (u64), every vertex's x, y, z float32 bits, triangle count (u64),
-// every triangle's three uint32 indices, all little-endian. Identifies the mesh a channel belongs to.
+// every triangle's three uint32 indices, all little-endian. Identifies the mesh a channel belongs
+// to.
 uint64_t MeshFingerprint(const Mesh& mesh);
 
 struct ChannelFileHeader {
@@ -87,7 +88,8 @@ struct ChannelFile {
 };
 
 // Reads and verifies a whole channel file. InputError "PATH: what is wrong" for a file that is not
-// a channel file, has another version, is truncated or corrupt (checksum), or holds ids out of range.
+// a channel file, has another version, is truncated or corrupt (checksum), or holds ids out of
+// range.
 ChannelFile ReadChannelFile(const std::string& path);
 
 // The same reading and checks, but `channel` keeps only the rows v with keep(v) (in view order;

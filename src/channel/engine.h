@@ -26,8 +26,8 @@ struct ViewHits {
   // does no transcendental work: log2 a and a^α per entry (empty when not prepared).
   std::vector<double> log2_areas, pow_areas;
   // Σ a·log2 a over the row when has_area_log2_sum, summed in row order from the first entry
-  // (PolygonalAccumulator::PrepareStats, or the engine as it measures: Rasterizer::MeasureAnalytic).
-  // Whoever changes areas afterwards must clear it.
+  // (PolygonalAccumulator::PrepareStats, or the engine as it measures:
+  // Rasterizer::MeasureAnalytic). Whoever changes areas afterwards must clear it.
   bool has_area_log2_sum = false;
   double area_log2_sum = 0;
   void Clear() {

@@ -54,7 +54,8 @@ PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
 }
 
 inline double PolygonalAccumulator::EntryLog2(double a, bool area_code) const {
-  return area_code ? AreaCodeLog2(a, *code_log2_mantissa_) : Log2Area(a);  // codes: positive, normal
+  return area_code ? AreaCodeLog2(a, *code_log2_mantissa_)
+                   : Log2Area(a);  // codes: positive, normal
 }
 
 inline void PolygonalAccumulator::EntryLogPow(double a, bool area_code, double& lg,
@@ -75,7 +76,8 @@ void PolygonalAccumulator::Prepare(ViewHits& hits) const {
   hits.pow_areas.resize(n);
   hits.has_area_log2_sum = false;
   const bool codes = hits.area_codes;
-  for (size_t k = 0; k < n; ++k) EntryLogPow(hits.areas[k], codes, hits.log2_areas[k], hits.pow_areas[k]);
+  for (size_t k = 0; k < n; ++k)
+    EntryLogPow(hits.areas[k], codes, hits.log2_areas[k], hits.pow_areas[k]);
 }
 
 void PolygonalAccumulator::PrepareStats(ViewHits& hits) const {
@@ -246,8 +248,7 @@ ViewpointEvaluator::ViewpointEvaluator(const PolygonalMeasures& m) : m_(m) {
     // A triangle without a finite value (kept information of a run that did not see it)
     // contributes nothing to the sums that use that value.
     const auto finite = [](double x) { return std::isfinite(x) ? x : 0.0; };
-    coef_[z] = {Log2(m.p[z]), finite(m.i2[z]),
-                finite(inv_s * ((m.i1[z] - lo_k[0]) * inv_range[0])),
+    coef_[z] = {Log2(m.p[z]), finite(m.i2[z]), finite(inv_s * ((m.i1[z] - lo_k[0]) * inv_range[0])),
                 finite(inv_s * ((m.i2[z] - lo_k[1]) * inv_range[1])),
                 finite(inv_s * (1.0 - (m.i3[z] - lo_k[2]) * inv_range[2]))};
   }

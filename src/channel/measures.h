@@ -32,16 +32,16 @@ struct PolygonalMeasures {
   std::vector<double> i1_tsallis, i2_tsallis;  // SPEC.md §4 (thesis eqs. 5.15, 5.17), nats
   std::vector<uint8_t> seen;                   // 1 when S_z > 0
   std::vector<ViewStats> views;                // per view, in AddView order (a_t = 0: dropped)
-  double total_area = 0;                 // A
-  double entropy_views_bits = 0;         // H(V)
-  double entropy_triangles_bits = 0;     // H(Z)
-  double mutual_information_bits = 0;    // I(V;Z) = H(Z) − Σ_v p(v) H(Z|v)
-  double tsallis_entropy_views = 0;      // H_α(V), nats
-  double tsallis_mutual_information = 0; // MI_α = Σ_z p(z) I1α(z) (eq. 5.14)
-  double tsallis_mutual_entropy = 0;     // ME_α = Σ_z p(z)^α I2α(z) (eq. 5.16)
+  double total_area = 0;                       // A
+  double entropy_views_bits = 0;               // H(V)
+  double entropy_triangles_bits = 0;           // H(Z)
+  double mutual_information_bits = 0;          // I(V;Z) = H(Z) − Σ_v p(v) H(Z|v)
+  double tsallis_entropy_views = 0;            // H_α(V), nats
+  double tsallis_mutual_information = 0;       // MI_α = Σ_z p(z) I1α(z) (eq. 5.14)
+  double tsallis_mutual_entropy = 0;           // ME_α = Σ_z p(z)^α I2α(z) (eq. 5.16)
   size_t seen_triangles = 0;
-  size_t used_views = 0;                 // views with a_t(v) > 0
-  size_t nonzeros = 0;                   // Σ_v (triangles seen by v)
+  size_t used_views = 0;  // views with a_t(v) > 0
+  size_t nonzeros = 0;    // Σ_v (triangles seen by v)
 };
 
 class PolygonalAccumulator {
@@ -83,8 +83,9 @@ class PolygonalAccumulator {
   std::vector<Sums> sums_;
   std::vector<ViewStats> views_;
   std::vector<double> pow_table_;  // k^α for small integer areas k
-  // For rows of area codes (channel/area_code.h), a = (1 + m/1024)·2^e: log2 a = e + log2(1 + m/1024)
-  // (AreaCodeLog2) and a^α = 2^(αe)·(1 + m/1024)^α from two small tables, without a libm call.
+  // For rows of area codes (channel/area_code.h), a = (1 + m/1024)·2^e: log2 a = e + log2(1 +
+  // m/1024) (AreaCodeLog2) and a^α = 2^(αe)·(1 + m/1024)^α from two small tables, without a libm
+  // call.
   const std::array<double, 1024>* code_log2_mantissa_ = &AreaCodeLog2Mantissas();  // AreaCodeLog2's
   std::vector<double> code_pow_mantissa_, code_pow_exponent_;
   // Per view (AddViewStats order), the constants of its entries' terms: log2 a_t and a_t^(1−α).
@@ -99,9 +100,9 @@ class PolygonalAccumulator {
 
 struct ViewpointMeasures {
   // Per view, in the order of PolygonalMeasures::views; NaN for dropped views (a_t = 0).
-  std::vector<double> p;                // p(v)
-  std::vector<double> vmi, i2, i3;      // SPEC.md §5, bits
-  std::vector<double> vq1, vq2, vq3;    // SPEC.md §5
+  std::vector<double> p;              // p(v)
+  std::vector<double> vmi, i2, i3;    // SPEC.md §5, bits
+  std::vector<double> vq1, vq2, vq3;  // SPEC.md §5
 };
 
 // Pass 2. Holds per-triangle log2 p(z) and the min–max ranges of I1, I2, I3 over seen triangles

@@ -20,9 +20,9 @@ namespace terrainfo {
 
 namespace {
 
-constexpr int kSubBits = 8;                      // fixed point: 1/256 pixel
+constexpr int kSubBits = 8;  // fixed point: 1/256 pixel
 constexpr int64_t kSub = int64_t{1} << kSubBits;
-constexpr double kGuardPx = double(1 << 21);     // keeps every edge product below 2^62
+constexpr double kGuardPx = double(1 << 21);  // keeps every edge product below 2^62
 constexpr uint32_t kBehind = 1, kOutside = 2;
 
 // Smallest pixel index whose centre (i·256 + 128) is >= v, and largest whose centre is <= v.
@@ -93,9 +93,10 @@ inline void Fill(const T (&x)[3], const T (&y)[3], const double (&iz)[3], T area
                           (e[2] > 0 || (e[2] == 0 && owns[2]));
       if (inside) {
         ++covered;
-        const float depth_here = static_cast<float>(
-            (static_cast<double>(e[0]) * iz[0] + static_cast<double>(e[1]) * iz[1] +
-             static_cast<double>(e[2]) * iz[2]) * inv_area);
+        const float depth_here = static_cast<float>((static_cast<double>(e[0]) * iz[0] +
+                                                     static_cast<double>(e[1]) * iz[1] +
+                                                     static_cast<double>(e[2]) * iz[2]) *
+                                                    inv_area);
         if (depth_here > depth[i] || (depth_here == depth[i] && id < items[i])) {
           depth[i] = depth_here;
           items[i] = id;
@@ -331,7 +332,8 @@ void CentreSnapper::SetView(const Camera& camera) {
 
 SnappedTest CentreSnapper::Test(uint32_t tri, int i, int j) {
   int64_t x[3], y[3];
-  // Orient reorders the vertices with their 1/z; carried in its place, the mesh-order index of each.
+  // Orient reorders the vertices with their 1/z; carried in its place, the mesh-order index of
+  // each.
   double vertex[3] = {0, 1, 2};
   for (int k = 0; k < 3; ++k) {
     const uint32_t id = mesh_.triangles[tri][k];
@@ -354,7 +356,8 @@ SnappedTest CentreSnapper::Test(uint32_t tri, int i, int j) {
   for (int k = 0; k < 3; ++k) {
     const int64_t dx = x[b[k]] - x[a[k]], dy = y[b[k]] - y[a[k]];
     const int64_t e = dx * (py - y[a[k]]) - dy * (px - x[a[k]]);
-    if (!(e > 0 || (e == 0 && OwnsTies(dx, dy)))) failed |= uint8_t(1u << static_cast<int>(vertex[k]));
+    if (!(e > 0 || (e == 0 && OwnsTies(dx, dy))))
+      failed |= uint8_t(1u << static_cast<int>(vertex[k]));
   }
   return {failed == 0 ? SnappedTest::kInside : SnappedTest::kOutside, failed};
 }
@@ -370,7 +373,8 @@ void Rasterizer::Render(const Camera& cam, ItemBuffer& buf) {
   if (buf.analytic) {
     buf.surface.resize(n);  // valid only where items[] is set: never read elsewhere, not cleared
     // All zero between views: MeasureAnalytic clears each entry as it reads it.
-    if (buf.coverage.size() != mesh_.triangles.size()) buf.coverage.assign(mesh_.triangles.size(), 0);
+    if (buf.coverage.size() != mesh_.triangles.size())
+      buf.coverage.assign(mesh_.triangles.size(), 0);
     buf.covering.clear();
   }
   Draw(cam, buf);
@@ -466,7 +470,10 @@ double ClippedArea(const double (&x)[3], const double (&y)[3], double w, double 
   int n = 3;
   for (int k = 0; k < 3; ++k) poly[k] = {x[k], y[k]};
   // Each side keeps points with sign·(coord − bound) <= 0.
-  const struct { int axis; double bound, sign; } sides[4] = {{0, 0, -1}, {0, w, 1}, {1, 0, -1}, {1, h, 1}};
+  const struct {
+    int axis;
+    double bound, sign;
+  } sides[4] = {{0, 0, -1}, {0, w, 1}, {1, 0, -1}, {1, h, 1}};
   for (const auto& side : sides) {
     int m = 0;
     for (int k = 0; k < n; ++k) {
@@ -542,8 +549,8 @@ constexpr double kShare[4][4] = {
 // here): if its first sample passes it is taken as wholly visible — its other samples would be
 // tested against the same plane — otherwise all three count.
 [[gnu::always_inline]] inline double SampleFraction(const double (&x)[3], const double (&y)[3],
-                                                   const double (&iz)[3], uint32_t t,
-                                                   bool one_pixel, const ItemBuffer& buf) {
+                                                    const double (&iz)[3], uint32_t t,
+                                                    bool one_pixel, const ItemBuffer& buf) {
   const double width = buf.width, height = buf.height;
   const uint32_t* items = buf.items.data();
   const ItemBuffer::Surface* surfaces = buf.surface.data();
@@ -556,8 +563,8 @@ constexpr double kShare[4][4] = {
     own = w0 * iz[0] + w1 * iz[1] + w2 * iz[2];
   };
   // A sample in pixel (i, j), not of the pixel's own item: in front of the pixel's surface?
-  const auto passes = [](const ItemBuffer::Surface& f, int64_t i, int64_t j, double sx,
-                         double sy, double own) {
+  const auto passes = [](const ItemBuffer::Surface& f, int64_t i, int64_t j, double sx, double sy,
+                         double own) {
     const double gx = f.grad_x, gy = f.grad_y;
     const double plane = f.inv_z + gx * (sx - (i + 0.5)) + gy * (sy - (j + 0.5));
     const double tolerance = 1e-5 * plane + 0.5 * (std::fabs(gx) + std::fabs(gy));
@@ -591,8 +598,8 @@ constexpr double kShare[4][4] = {
       const int64_t i = static_cast<int64_t>(sx), j = static_cast<int64_t>(sy);
       const size_t p = static_cast<size_t>(j) * buf.width + i;
       const uint32_t front = items[p];
-      visible += (front == t) | (front == ItemBuffer::kEmpty) ||
-                 passes(surfaces[p], i, j, sx, sy, own);
+      visible +=
+          (front == t) | (front == ItemBuffer::kEmpty) || passes(surfaces[p], i, j, sx, sy, own);
     }
   }
   return kShare[tested][visible];
@@ -610,10 +617,11 @@ __attribute__((target("avx512f,avx512vl"), always_inline)) inline __m512d Mix(
                        _mm512_mul_pd(w2, v[2]));
 }
 
-// SampleFraction of eight triangles at a time with AVX-512: the same operations in the same order on
-// each lane (the file is compiled without contraction into fused multiply-adds), so the same bits.
+// SampleFraction of eight triangles at a time with AVX-512: the same operations in the same order
+// on each lane (the file is compiled without contraction into fused multiply-adds), so the same
+// bits.
 __attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBatch& b,
-                                                                        const ItemBuffer& buf) {
+                                                                       const ItemBuffer& buf) {
   const __m512d width = _mm512_set1_pd(buf.width), height = _mm512_set1_pd(buf.height);
   const __m512d zero = _mm512_setzero_pd(), half = _mm512_set1_pd(0.5);
   const __m512d relative = _mm512_set1_pd(1e-5);
@@ -625,7 +633,8 @@ __attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBat
   static_assert(sizeof(ItemBuffer::Surface) == 3 * sizeof(float));
   const float* surface = &buf.surface.data()->inv_z;  // three floats per pixel
   for (int c = 0; c < b.count; c += 8) {
-    const __mmask8 lanes = b.count - c >= 8 ? 0xFF : static_cast<__mmask8>((1u << (b.count - c)) - 1);
+    const __mmask8 lanes =
+        b.count - c >= 8 ? 0xFF : static_cast<__mmask8>((1u << (b.count - c)) - 1);
     __m512d x[3], y[3], iz[3];
     for (int v = 0; v < 3; ++v) {
       x[v] = _mm512_maskz_loadu_pd(lanes, &b.x[v][c]);
@@ -633,7 +642,8 @@ __attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBat
       iz[v] = _mm512_maskz_loadu_pd(lanes, &b.iz[v][c]);
     }
     const __m256i id = _mm256_maskz_loadu_epi32(lanes, &b.id[c]);
-    const __mmask8 single = _mm256_mask_cmpneq_epi32_mask(lanes, _mm256_maskz_loadu_epi32(lanes, &b.one_pixel[c]), none);
+    const __mmask8 single = _mm256_mask_cmpneq_epi32_mask(
+        lanes, _mm256_maskz_loadu_epi32(lanes, &b.one_pixel[c]), none);
     __m256i tested = none, visible = none, i0 = none, j0 = none, front0 = none;
     __m512d inv0 = zero, gx0 = zero, gy0 = zero;
     __mmask8 first = 0;
@@ -657,9 +667,12 @@ __attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBat
       const __m256i p = _mm256_add_epi32(_mm256_mullo_epi32(j, stride), i);
       const __m256i p3 = _mm256_add_epi32(p, _mm256_add_epi32(p, p));
       __m256i front = _mm256_mmask_i32gather_epi32(none, read, p, items, 4);
-      __m512d inv = _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface, 4));
-      __m512d gx = _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface + 1, 4));
-      __m512d gy = _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface + 2, 4));
+      __m512d inv =
+          _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface, 4));
+      __m512d gx =
+          _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface + 1, 4));
+      __m512d gy =
+          _mm512_cvtps_pd(_mm256_mmask_i32gather_ps(_mm256_setzero_ps(), read, p3, surface + 2, 4));
       if (k == 0) {
         i0 = i, j0 = j, front0 = front, inv0 = inv, gx0 = gx, gy0 = gy;
       } else {
@@ -670,12 +683,15 @@ __attribute__((target("avx512f,avx512vl"))) void SampleFractionsAvx512(SampleBat
       }
       const __m512d ci = _mm512_add_pd(_mm512_cvtepi32_pd(i), half);
       const __m512d cj = _mm512_add_pd(_mm512_cvtepi32_pd(j), half);
-      const __m512d plane = _mm512_add_pd(_mm512_add_pd(inv, _mm512_mul_pd(gx, _mm512_sub_pd(sx, ci))),
-                                          _mm512_mul_pd(gy, _mm512_sub_pd(sy, cj)));
-      const __m512d tolerance = _mm512_add_pd(
-          _mm512_mul_pd(relative, plane), _mm512_mul_pd(half, _mm512_add_pd(_mm512_abs_pd(gx), _mm512_abs_pd(gy))));
+      const __m512d plane =
+          _mm512_add_pd(_mm512_add_pd(inv, _mm512_mul_pd(gx, _mm512_sub_pd(sx, ci))),
+                        _mm512_mul_pd(gy, _mm512_sub_pd(sy, cj)));
+      const __m512d tolerance =
+          _mm512_add_pd(_mm512_mul_pd(relative, plane),
+                        _mm512_mul_pd(half, _mm512_add_pd(_mm512_abs_pd(gx), _mm512_abs_pd(gy))));
       const __mmask8 passes = _mm512_cmp_pd_mask(own, _mm512_sub_pd(plane, tolerance), _CMP_GE_OQ);
-      const __mmask8 mine = _mm256_cmpeq_epi32_mask(front, id) | _mm256_cmpeq_epi32_mask(front, empty);
+      const __mmask8 mine =
+          _mm256_cmpeq_epi32_mask(front, id) | _mm256_cmpeq_epi32_mask(front, empty);
       const __mmask8 seen = in & (mine | passes);
       if (k == 0) first = seen & single;
       tested = _mm256_mask_add_epi32(tested, in, tested, one);
@@ -711,16 +727,20 @@ __attribute__((target("avx512f,avx512vl"))) void MeasureBlockAvx512(
   // The 3·lanes vertex indices, loaded as they lie (the 16 first, then the rest) and dealt out
   // to the lanes: vertex k of lane l is index 3l + k of the 24.
   const uint32_t words = 3u * static_cast<uint32_t>(lanes);
-  const __m512i first16 = _mm512_maskz_loadu_epi32(static_cast<__mmask16>(words >= 16 ? 0xFFFF : (1u << words) - 1), tri);
-  const __m512i last8 = words > 16 ? _mm512_maskz_loadu_epi32(static_cast<__mmask16>((1u << (words - 16)) - 1), tri + 16)
-                                    : _mm512_setzero_si512();
+  const __m512i first16 = _mm512_maskz_loadu_epi32(
+      static_cast<__mmask16>(words >= 16 ? 0xFFFF : (1u << words) - 1), tri);
+  const __m512i last8 = words > 16 ? _mm512_maskz_loadu_epi32(
+                                         static_cast<__mmask16>((1u << (words - 16)) - 1), tri + 16)
+                                   : _mm512_setzero_si512();
   __m256i x[3], y[3], iz_bits[3], flags = zero;
   for (int k = 0; k < 3; ++k) {
     const __m256i v = _mm512_castsi512_si256(
         _mm512_permutex2var_epi32(first16, _mm512_add_epi32(triple, _mm512_set1_epi32(k)), last8));
     const __m256i twice = _mm256_add_epi32(v, v);  // in 8-byte units: a vertex is two
-    const __m512i xy = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), active, twice, projected, 8);
-    const __m512i zf = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), active, twice, projected + 2, 8);
+    const __m512i xy =
+        _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), active, twice, projected, 8);
+    const __m512i zf =
+        _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), active, twice, projected + 2, 8);
     x[k] = _mm512_cvtepi64_epi32(xy);
     y[k] = _mm512_cvtepi64_epi32(_mm512_srli_epi64(xy, 32));
     iz_bits[k] = _mm512_cvtepi64_epi32(zf);
@@ -732,11 +752,11 @@ __attribute__((target("avx512f,avx512vl"))) void MeasureBlockAvx512(
   const __m256i min_y = _mm256_min_epi32(_mm256_min_epi32(y[0], y[1]), y[2]);
   const __m256i max_y = _mm256_max_epi32(_mm256_max_epi32(y[0], y[1]), y[2]);
   // (x1 − x0)(y2 − y0) − (x2 − x0)(y1 − y0): differences below 2^31, products exact in 64 bits.
-  const __m512i area2 = _mm512_sub_epi64(
-      _mm512_mul_epi32(_mm512_cvtepi32_epi64(_mm256_sub_epi32(x[1], x[0])),
-                       _mm512_cvtepi32_epi64(_mm256_sub_epi32(y[2], y[0]))),
-      _mm512_mul_epi32(_mm512_cvtepi32_epi64(_mm256_sub_epi32(x[2], x[0])),
-                       _mm512_cvtepi32_epi64(_mm256_sub_epi32(y[1], y[0]))));
+  const __m512i area2 =
+      _mm512_sub_epi64(_mm512_mul_epi32(_mm512_cvtepi32_epi64(_mm256_sub_epi32(x[1], x[0])),
+                                        _mm512_cvtepi32_epi64(_mm256_sub_epi32(y[2], y[0]))),
+                       _mm512_mul_epi32(_mm512_cvtepi32_epi64(_mm256_sub_epi32(x[2], x[0])),
+                                        _mm512_cvtepi32_epi64(_mm256_sub_epi32(y[1], y[0]))));
   const __m256i wf = _mm256_set1_epi32(static_cast<int32_t>(w_fixed));
   const __m256i hf = _mm256_set1_epi32(static_cast<int32_t>(h_fixed));
   const __m512i zero64 = _mm512_setzero_si512();
@@ -745,16 +765,20 @@ __attribute__((target("avx512f,avx512vl"))) void MeasureBlockAvx512(
                       _mm512_cmpeq_epi64_mask(area2, zero64);
   if (cull_back) rejected |= _mm512_cmpgt_epi64_mask(area2, zero64);
   const __mmask8 measured = static_cast<__mmask8>(active & ~flagged & ~rejected);
-  const __mmask8 inside = _mm256_cmpge_epi32_mask(min_x, zero) & _mm256_cmple_epi32_mask(max_x, wf) &
+  const __mmask8 inside = _mm256_cmpge_epi32_mask(min_x, zero) &
+                          _mm256_cmple_epi32_mask(max_x, wf) &
                           _mm256_cmpge_epi32_mask(min_y, zero) & _mm256_cmple_epi32_mask(max_y, hf);
   const __mmask8 simple = static_cast<__mmask8>(measured & inside & ~listed);
   out.simple = simple;
-  out.special = static_cast<uint32_t>(((active & flagged) | (measured & ~simple) | (active & listed)) & 0xFF);
+  out.special =
+      static_cast<uint32_t>(((active & flagged) | (measured & ~simple) | (active & listed)) & 0xFF);
   if (simple == 0) return;
   // To positive area, as Orient does: vertices 1 and 2 swap where the area is negative.
   const __mmask8 negative = _mm512_cmplt_epi64_mask(area2, zero64);
-  const __m256i x1 = _mm256_mask_blend_epi32(negative, x[1], x[2]), x2 = _mm256_mask_blend_epi32(negative, x[2], x[1]);
-  const __m256i y1 = _mm256_mask_blend_epi32(negative, y[1], y[2]), y2 = _mm256_mask_blend_epi32(negative, y[2], y[1]);
+  const __m256i x1 = _mm256_mask_blend_epi32(negative, x[1], x[2]),
+                x2 = _mm256_mask_blend_epi32(negative, x[2], x[1]);
+  const __m256i y1 = _mm256_mask_blend_epi32(negative, y[1], y[2]),
+                y2 = _mm256_mask_blend_epi32(negative, y[2], y[1]);
   const __m256i z1 = _mm256_mask_blend_epi32(negative, iz_bits[1], iz_bits[2]);
   const __m256i z2 = _mm256_mask_blend_epi32(negative, iz_bits[2], iz_bits[1]);
   const __m512i positive = _mm512_abs_epi64(area2);
@@ -763,24 +787,30 @@ __attribute__((target("avx512f,avx512vl"))) void MeasureBlockAvx512(
   const __m512d high = _mm512_cvtepi32_pd(_mm512_cvtepi64_epi32(_mm512_srli_epi64(positive, 32)));
   const __m512d low = _mm512_cvtepu32_pd(_mm512_cvtepi64_epi32(positive));
   const double pixel_area = 0.5 / double(kSub * kSub);
-  const __m512d area = _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(high, _mm512_set1_pd(4294967296.0)), low),
-                                     _mm512_set1_pd(pixel_area));
+  const __m512d area =
+      _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(high, _mm512_set1_pd(4294967296.0)), low),
+                    _mm512_set1_pd(pixel_area));
   _mm512_store_pd(out.area, area);
   const __m512d unit = _mm512_set1_pd(1.0 / double(kSub));  // exact: a power of two
   const int at = batch.count;
   const __m256i xs[3] = {x[0], x1, x2}, ys[3] = {y[0], y1, y2}, zs[3] = {iz_bits[0], z1, z2};
   for (int k = 0; k < 3; ++k) {
-    _mm512_mask_compressstoreu_pd(&batch.x[k][at], simple, _mm512_mul_pd(_mm512_cvtepi32_pd(xs[k]), unit));
-    _mm512_mask_compressstoreu_pd(&batch.y[k][at], simple, _mm512_mul_pd(_mm512_cvtepi32_pd(ys[k]), unit));
-    _mm512_mask_compressstoreu_pd(&batch.iz[k][at], simple, _mm512_cvtps_pd(_mm256_castsi256_ps(zs[k])));
+    _mm512_mask_compressstoreu_pd(&batch.x[k][at], simple,
+                                  _mm512_mul_pd(_mm512_cvtepi32_pd(xs[k]), unit));
+    _mm512_mask_compressstoreu_pd(&batch.y[k][at], simple,
+                                  _mm512_mul_pd(_mm512_cvtepi32_pd(ys[k]), unit));
+    _mm512_mask_compressstoreu_pd(&batch.iz[k][at], simple,
+                                  _mm512_cvtps_pd(_mm256_castsi256_ps(zs[k])));
   }
   const __m256i ids = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int32_t>(first_id)),
                                        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   _mm256_mask_compressstoreu_epi32(&batch.id[at], simple, ids);
-  const __m256i one_pixel = _mm256_maskz_mov_epi32(
-      _mm256_cmpeq_epi32_mask(_mm256_srai_epi32(min_x, kSubBits), _mm256_srai_epi32(max_x, kSubBits)) &
-          _mm256_cmpeq_epi32_mask(_mm256_srai_epi32(min_y, kSubBits), _mm256_srai_epi32(max_y, kSubBits)),
-      _mm256_set1_epi32(1));
+  const __m256i one_pixel =
+      _mm256_maskz_mov_epi32(_mm256_cmpeq_epi32_mask(_mm256_srai_epi32(min_x, kSubBits),
+                                                     _mm256_srai_epi32(max_x, kSubBits)) &
+                                 _mm256_cmpeq_epi32_mask(_mm256_srai_epi32(min_y, kSubBits),
+                                                         _mm256_srai_epi32(max_y, kSubBits)),
+                             _mm256_set1_epi32(1));
   _mm256_mask_compressstoreu_epi32(&batch.one_pixel[at], simple, one_pixel);
   batch.count = at + __builtin_popcount(simple);
 }
@@ -881,122 +911,124 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
   // Triangles of hidden clusters were never drawn and have no area in the image: only the
   // visible clusters' triangles are measured.
   for (const uint32_t c : visible_clusters_) {
-   int count = 0;
-   batch.count = 0;
-   const auto put = [&](uint32_t t, double value) {
-     if (vector_samples) {
-       entries[count++] = {t, -1, value};
-     } else {
-       emit(t, value);
-     }
-   };
-   // One triangle, every case (MeasureBlockAvx512 leaves the uncommon ones to this).
-   const auto measure = [&](uint32_t t) {
-    while (listed != listed_end && *listed < t) clear_listed(listed + 1);
-    uint32_t pixels = 0, covered = 0;
-    if (listed != listed_end && *listed == t) {
-      pixels = won[t];
-      covered = coverage[t];
-      clear_listed(listed + 1);
-    }
-    const Projected& p0 = projected_[tris[t][0]];
-    const Projected& p1 = projected_[tris[t][1]];
-    const Projected& p2 = projected_[tris[t][2]];
-    if ((p0.flags | p1.flags | p2.flags) != 0) {  // near plane or guard band: pixel count
-      put(t, QuantizeArea(pixels));
-      return;
-    }
-    int64_t x0 = p0.x, x1 = p1.x, x2 = p2.x, y0 = p0.y, y1 = p1.y, y2 = p2.y;
-    const int64_t min_x = std::min({x0, x1, x2}), max_x = std::max({x0, x1, x2});
-    const int64_t min_y = std::min({y0, y1, y2}), max_y = std::max({y0, y1, y2});
-    int64_t area2 = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
-    // Off screen, degenerate, or culled (front faces have negative signed area, see Orient).
-    if ((max_x <= 0) | (min_x >= w_fixed) | (max_y <= 0) | (min_y >= h_fixed) | (area2 == 0) |
-        (cull_back & (area2 > 0))) {
-      return;
-    }
-    double iz0 = p0.inv_z, iz1 = p1.inv_z, iz2 = p2.inv_z;
-    if (area2 < 0) {  // to positive area, as Orient does
-      std::swap(x1, x2);
-      std::swap(y1, y2);
-      std::swap(iz1, iz2);
-      area2 = -area2;
-    }
-    const double fx0 = double(x0) / kSub, fx1 = double(x1) / kSub, fx2 = double(x2) / kSub;
-    const double fy0 = double(y0) / kSub, fy1 = double(y1) / kSub, fy2 = double(y2) / kSub;
-    double area;
-    if ((min_x >= 0) & (max_x <= w_fixed) & (min_y >= 0) & (max_y <= h_fixed)) {
-      area = double(area2) * (0.5 * kPixelArea);
+    int count = 0;
+    batch.count = 0;
+    const auto put = [&](uint32_t t, double value) {
+      if (vector_samples) {
+        entries[count++] = {t, -1, value};
+      } else {
+        emit(t, value);
+      }
+    };
+    // One triangle, every case (MeasureBlockAvx512 leaves the uncommon ones to this).
+    const auto measure = [&](uint32_t t) {
+      while (listed != listed_end && *listed < t) clear_listed(listed + 1);
+      uint32_t pixels = 0, covered = 0;
+      if (listed != listed_end && *listed == t) {
+        pixels = won[t];
+        covered = coverage[t];
+        clear_listed(listed + 1);
+      }
+      const Projected& p0 = projected_[tris[t][0]];
+      const Projected& p1 = projected_[tris[t][1]];
+      const Projected& p2 = projected_[tris[t][2]];
+      if ((p0.flags | p1.flags | p2.flags) != 0) {  // near plane or guard band: pixel count
+        put(t, QuantizeArea(pixels));
+        return;
+      }
+      int64_t x0 = p0.x, x1 = p1.x, x2 = p2.x, y0 = p0.y, y1 = p1.y, y2 = p2.y;
+      const int64_t min_x = std::min({x0, x1, x2}), max_x = std::max({x0, x1, x2});
+      const int64_t min_y = std::min({y0, y1, y2}), max_y = std::max({y0, y1, y2});
+      int64_t area2 = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+      // Off screen, degenerate, or culled (front faces have negative signed area, see Orient).
+      if ((max_x <= 0) | (min_x >= w_fixed) | (max_y <= 0) | (min_y >= h_fixed) | (area2 == 0) |
+          (cull_back & (area2 > 0))) {
+        return;
+      }
+      double iz0 = p0.inv_z, iz1 = p1.inv_z, iz2 = p2.inv_z;
+      if (area2 < 0) {  // to positive area, as Orient does
+        std::swap(x1, x2);
+        std::swap(y1, y2);
+        std::swap(iz1, iz2);
+        area2 = -area2;
+      }
+      const double fx0 = double(x0) / kSub, fx1 = double(x1) / kSub, fx2 = double(x2) / kSub;
+      const double fy0 = double(y0) / kSub, fy1 = double(y1) / kSub, fy2 = double(y2) / kSub;
+      double area;
+      if ((min_x >= 0) & (max_x <= w_fixed) & (min_y >= 0) & (max_y <= h_fixed)) {
+        area = double(area2) * (0.5 * kPixelArea);
+      } else {
+        const double fx[3] = {fx0, fx1, fx2}, fy[3] = {fy0, fy1, fy2};
+        area = ClippedArea(fx, fy, width, height);
+      }
+      // Visible fraction. Covering at least one pixel centre: pixels won over centres covered.
+      // Otherwise from samples of the depth buffer (SampleFraction).
+      if (covered >= kCoveredMin) {
+        const double fraction =
+            double(std::min(pixels, covered)) / double(covered);  // (pixels <= covered)
+        // Rounded to 11 significant bits (area_code.h): the rows then store each area in 2 bytes.
+        put(t, QuantizeArea(area * fraction));
+        return;
+      }
+      const bool one_pixel = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
+                             ((min_y >> kSubBits) == (max_y >> kSubBits));
+      if (!vector_samples) {
+        const double x[3] = {fx0, fx1, fx2}, y[3] = {fy0, fy1, fy2}, iz[3] = {iz0, iz1, iz2};
+        emit(t, QuantizeArea(area * SampleFraction(x, y, iz, t, one_pixel, buf)));
+      } else {
+        const int k = batch.count++;
+        batch.x[0][k] = fx0, batch.x[1][k] = fx1, batch.x[2][k] = fx2;
+        batch.y[0][k] = fy0, batch.y[1][k] = fy1, batch.y[2][k] = fy2;
+        batch.iz[0][k] = iz0, batch.iz[1][k] = iz1, batch.iz[2][k] = iz2;
+        batch.id[k] = t;
+        batch.one_pixel[k] = one_pixel;
+        entries[count++] = {t, k, area};
+      }
+    };
+    const uint32_t first = c * kClusterSize, last = ClusterEnd(c);
+    if (!vector_blocks) {
+      for (uint32_t t = first; t < last; ++t) measure(t);
     } else {
-      const double fx[3] = {fx0, fx1, fx2}, fy[3] = {fy0, fy1, fy2};
-      area = ClippedArea(fx, fy, width, height);
-    }
-    // Visible fraction. Covering at least one pixel centre: pixels won over centres covered.
-    // Otherwise from samples of the depth buffer (SampleFraction).
-    if (covered >= kCoveredMin) {
-      const double fraction = double(std::min(pixels, covered)) / double(covered);  // (pixels <= covered)
-      // Rounded to 11 significant bits (area_code.h): the rows then store each area in 2 bytes.
-      put(t, QuantizeArea(area * fraction));
-      return;
-    }
-    const bool one_pixel = ((min_x >> kSubBits) == (max_x >> kSubBits)) &
-                           ((min_y >> kSubBits) == (max_y >> kSubBits));
-    if (!vector_samples) {
-      const double x[3] = {fx0, fx1, fx2}, y[3] = {fy0, fy1, fy2}, iz[3] = {iz0, iz1, iz2};
-      emit(t, QuantizeArea(area * SampleFraction(x, y, iz, t, one_pixel, buf)));
-    } else {
-      const int k = batch.count++;
-      batch.x[0][k] = fx0, batch.x[1][k] = fx1, batch.x[2][k] = fx2;
-      batch.y[0][k] = fy0, batch.y[1][k] = fy1, batch.y[2][k] = fy2;
-      batch.iz[0][k] = iz0, batch.iz[1][k] = iz1, batch.iz[2][k] = iz2;
-      batch.id[k] = t;
-      batch.one_pixel[k] = one_pixel;
-      entries[count++] = {t, k, area};
-    }
-   };
-   const uint32_t first = c * kClusterSize, last = ClusterEnd(c);
-   if (!vector_blocks) {
-     for (uint32_t t = first; t < last; ++t) measure(t);
-   } else {
 #if TERRAINFO_X86_VECTOR
-     // Eight triangles at a time: the common ones (not listed, not clipped, inside the image)
-     // measured and batched by the vector kernel, the others here, each entry in triangle order.
-     for (uint32_t t0 = first; t0 < last; t0 += 8) {
-       {  // (the kernel's loads wait on memory: the indices 256 triangles ahead, the vertices of
-          // one 32 ahead — on a grid-ordered mesh, its rows' vertices — are asked for now)
-         const char* ahead = reinterpret_cast<const char*>(tris.data() + std::min<size_t>(n - 1, t0 + 256));
-         __builtin_prefetch(ahead);
-         __builtin_prefetch(ahead + 64);
-         const auto& soon = tris[std::min<size_t>(n - 1, t0 + 32)];
-         for (int k = 0; k < 3; ++k) __builtin_prefetch(&projected_[soon[k]]);
-       }
-       const int lanes = static_cast<int>(std::min<uint32_t>(8, last - t0));
-       uint32_t listed_lanes = 0;
-       for (const uint32_t* q = listed; q != listed_end && *q < t0 + 8; ++q) {
-         if (*q >= t0) listed_lanes |= 1u << (*q - t0);
-       }
-       const int base = batch.count;
-       BlockLanes block;
-       MeasureBlockAvx512(&tris[t0][0], t0, lanes, &projected_[0].x, w_fixed, h_fixed,
-                          cull_back, listed_lanes, batch, block);
-       int rank = 0;
-       for (uint32_t todo = block.simple | block.special; todo != 0; todo &= todo - 1) {
-         const int lane = __builtin_ctz(todo);
-         const uint32_t t = t0 + static_cast<uint32_t>(lane);
-         if (block.simple & (1u << lane)) {
-           entries[count++] = {t, base + rank++, block.area[lane]};
-         } else {
-           measure(t);
-         }
-       }
-     }
+      // Eight triangles at a time: the common ones (not listed, not clipped, inside the image)
+      // measured and batched by the vector kernel, the others here, each entry in triangle order.
+      for (uint32_t t0 = first; t0 < last; t0 += 8) {
+        {  // (the kernel's loads wait on memory: the indices 256 triangles ahead, the vertices of
+           // one 32 ahead — on a grid-ordered mesh, its rows' vertices — are asked for now)
+          const char* ahead =
+              reinterpret_cast<const char*>(tris.data() + std::min<size_t>(n - 1, t0 + 256));
+          __builtin_prefetch(ahead);
+          __builtin_prefetch(ahead + 64);
+          const auto& soon = tris[std::min<size_t>(n - 1, t0 + 32)];
+          for (int k = 0; k < 3; ++k) __builtin_prefetch(&projected_[soon[k]]);
+        }
+        const int lanes = static_cast<int>(std::min<uint32_t>(8, last - t0));
+        uint32_t listed_lanes = 0;
+        for (const uint32_t* q = listed; q != listed_end && *q < t0 + 8; ++q) {
+          if (*q >= t0) listed_lanes |= 1u << (*q - t0);
+        }
+        const int base = batch.count;
+        BlockLanes block;
+        MeasureBlockAvx512(&tris[t0][0], t0, lanes, &projected_[0].x, w_fixed, h_fixed, cull_back,
+                           listed_lanes, batch, block);
+        int rank = 0;
+        for (uint32_t todo = block.simple | block.special; todo != 0; todo &= todo - 1) {
+          const int lane = __builtin_ctz(todo);
+          const uint32_t t = t0 + static_cast<uint32_t>(lane);
+          if (block.simple & (1u << lane)) {
+            entries[count++] = {t, base + rank++, block.area[lane]};
+          } else {
+            measure(t);
+          }
+        }
+      }
 #endif
-   }
-   if (batch.count > 0) SampleFractionsVector(batch, buf);
-   for (int k = 0; k < count; ++k) {
-     const Entry& e = entries[k];
-     emit(e.t, e.sampled < 0 ? e.value : QuantizeArea(e.value * batch.fraction[e.sampled]));
-   }
+    }
+    if (batch.count > 0) SampleFractionsVector(batch, buf);
+    for (int k = 0; k < count; ++k) {
+      const Entry& e = entries[k];
+      emit(e.t, e.sampled < 0 ? e.value : QuantizeArea(e.value * batch.fraction[e.sampled]));
+    }
   }
   clear_listed(listed_end);
   buf.covering.clear();
@@ -1014,7 +1046,8 @@ void Rasterizer::MeasureAnalytic(ItemBuffer& buf, std::vector<uint32_t>& won,
 // double precision otherwise.
 void Rasterizer::DrawClipped(const Camera& cam, uint32_t tri, ItemBuffer& buf) const {
   std::array<Vec3d, 3> in;
-  for (int k = 0; k < 3; ++k) in[k] = cam.ToCamera(mesh_.vertices[mesh_.triangles[tri][k]].ToDouble());
+  for (int k = 0; k < 3; ++k)
+    in[k] = cam.ToCamera(mesh_.vertices[mesh_.triangles[tri][k]].ToDouble());
   const double near = options_.near_m;
   std::array<Vec3d, 4> poly;
   int n = 0;
@@ -1069,7 +1102,9 @@ namespace {
 class ItemWorker : public EngineWorker {
  public:
   ItemWorker(const Mesh& mesh, const RasterOptions& options, std::unique_ptr<ItemSource> source)
-      : rasterizer_(mesh, options), area_(options.area), source_(std::move(source)),
+      : rasterizer_(mesh, options),
+        area_(options.area),
+        source_(std::move(source)),
         counts_(mesh.triangles.size(), 0) {}
   void Render(const Camera& camera, ViewHits& hits) override {
     if (area_.mode == AreaMode::kSupersample) return RenderTiles(camera, hits);

@@ -52,7 +52,8 @@ AreaSpec ParseAreaSpec(const std::string& text);
 
 // True when this CPU can run the vector kernel of RasterOptions::vector_samples (AVX-512F/VL).
 bool VectorSamplesAvailable();
-// True when this build holds the AVX-512 kernels at all (x86-64 builds); they run where the CPU has them.
+// True when this build holds the AVX-512 kernels at all (x86-64 builds); they run where the CPU has
+// them.
 bool VectorKernelsCompiled();
 
 struct RasterOptions {
@@ -63,14 +64,14 @@ struct RasterOptions {
   // (AVX-512) where the CPU can; the results are the same bit for bit (false: one at a time, for
   // tests).
   bool vector_samples = true;
-  void Check() const;               // throws InputError naming the wrong field
+  void Check() const;  // throws InputError naming the wrong field
 };
 
 struct ItemBuffer {
   static constexpr uint32_t kEmpty = 0xFFFFFFFFu;
   int width = 0, height = 0;
-  std::vector<uint32_t> items;     // row-major triangle ids, kEmpty for background
-  std::vector<float> inv_depth;    // 1 / z_camera of the visible surface; 0 for background
+  std::vector<uint32_t> items;   // row-major triangle ids, kEmpty for background
+  std::vector<float> inv_depth;  // 1 / z_camera of the visible surface; 0 for background
   // Analytic mode only: the visible surface's screen-space gradient of 1/z per pixel, and per
   // triangle the number of pixel centres inside it whatever their depth.
   bool analytic = false;
@@ -120,7 +121,7 @@ class Rasterizer {
   struct Projected {  // a vertex in fixed-point screen space (1/256 pixel units)
     int32_t x, y;
     float inv_z;
-    uint32_t flags;   // kBehind: in front of the near plane is false; kOutside: beyond guard band
+    uint32_t flags;  // kBehind: in front of the near plane is false; kOutside: beyond guard band
   };
   // Consecutive triangles in groups of kClusterSize, each with a bounding sphere and a normal
   // cone, so that a view skips groups outside its pyramid or (with kBack) facing away as a whole.

@@ -28,7 +28,8 @@ inline int64_t UnZigZag(uint64_t v) {
 inline RowEncoding ChooseRowEncoding(const ViewHits& hits) {
   if (hits.unit == 1.0) {  // pixel counts: no division or rounding call
     bool counts = true;
-    for (double a : hits.areas) counts = counts && a >= 0 && a < 4294967296.0 && a == double(uint32_t(a));
+    for (double a : hits.areas)
+      counts = counts && a >= 0 && a < 4294967296.0 && a == double(uint32_t(a));
     if (counts) return kRowMultiples;
   }
   if (hits.area_codes) {

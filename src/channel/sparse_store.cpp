@@ -100,7 +100,8 @@ bool SparseChannelStore::Append(const ViewHits& hits) { return Add(hits, true, f
 bool SparseChannelStore::TryAppend(const ViewHits& hits) { return Add(hits, false, false); }
 
 void SparseChannelStore::IndexBlocks(size_t num_triangles, size_t block_triangles) {
-  if (!rows_.empty() || block_triangles == 0) throw Error("sparse store: IndexBlocks before the first row");
+  if (!rows_.empty() || block_triangles == 0)
+    throw Error("sparse store: IndexBlocks before the first row");
   block_triangles_ = block_triangles;
   blocks_ = std::max<size_t>(1, (num_triangles + block_triangles - 1) / block_triangles);
 }
@@ -163,7 +164,8 @@ bool SparseChannelStore::Add(const ViewHits& hits, bool overflow_on_budget, bool
     }
     if (indexing) {
       for (; next_block <= blocks_; ++next_block) {
-        index_.push_back({static_cast<uint64_t>(p - start), static_cast<uint32_t>(row.count), next});
+        index_.push_back(
+            {static_cast<uint64_t>(p - start), static_cast<uint32_t>(row.count), next});
       }
     } else {  // start the row again, unindexed, and index no more rows
       DropIndex(index_size);

@@ -54,7 +54,7 @@ class SparseChannelStore {
   size_t budget() const { return budget_; }
   bool overflowed() const { return overflowed_; }
   size_t views() const { return rows_.size(); }
-  size_t bytes() const { return bytes_; }        // encoded bytes in use
+  size_t bytes() const { return bytes_; }  // encoded bytes in use
   size_t nonzeros() const { return nonzeros_; }
 
  private:
@@ -68,8 +68,8 @@ class SparseChannelStore {
     bool runs;            // ids as runs of consecutive ids (indexed rows), else zig-zag deltas
   };
   struct BlockStart {
-    uint64_t offset;        // bytes from the row's start to the block's first run
-    uint32_t entry, next;   // its index in the row, and one past the id before it (0 if none)
+    uint64_t offset;       // bytes from the row's start to the block's first run
+    uint32_t entry, next;  // its index in the row, and one past the id before it (0 if none)
   };
   uint8_t* Reserve(size_t bytes, Row& row);
   void Overflow();

@@ -50,7 +50,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct BestviewsArgs {
-  std::string channel;             // --channel DIR (or the .tfc file)
+  std::string channel;               // --channel DIR (or the .tfc file)
   std::vector<std::string> compare;  // --compare DIR_A DIR_B
   std::string score = "vq1", criterion = "quality:0.5", candidates;
   int n = 10;
@@ -82,8 +82,9 @@ struct LoadedChannel {
 };
 
 // `read`: how the file is read (across MPI ranks: each rank keeps its own rows, docs/mpi.md).
-LoadedChannel LoadChannel(const std::string& given,
-                          const std::function<ChannelFile(const std::string&)>& read = ReadChannelFile) {
+LoadedChannel LoadChannel(
+    const std::string& given,
+    const std::function<ChannelFile(const std::string&)>& read = ReadChannelFile) {
   LoadedChannel c;
   c.path = ChannelPath(given);
   c.file = read(c.path);
@@ -95,7 +96,8 @@ LoadedChannel LoadChannel(const std::string& given,
   for (const json& j : c.meta["cameras"]) {
     Camera cam;
     cam.name = j.at("name").get<std::string>();
-    cam.center = {j["center"][0].get<double>(), j["center"][1].get<double>(), j["center"][2].get<double>()};
+    cam.center = {j["center"][0].get<double>(), j["center"][1].get<double>(),
+                  j["center"][2].get<double>()};
     for (int k = 0; k < 9; ++k) cam.cam_from_world[k] = j["cam_from_world"][k].get<double>();
     cam.fx = j["fx"].get<double>(), cam.fy = j["fy"].get<double>();
     cam.cx = j["cx"].get<double>(), cam.cy = j["cy"].get<double>();
@@ -137,7 +139,8 @@ BestViewsOptions MakeOptions(const BestviewsArgs& a) {
   return o;
 }
 
-std::string StepsCsv(const std::vector<BestViewsStep>& steps, const std::vector<std::string>& names) {
+std::string StepsCsv(const std::vector<BestViewsStep>& steps,
+                     const std::vector<std::string>& names) {
   std::string s = "rank,view,name,gain,cumulative_gain,coverage\n";
   for (size_t r = 0; r < steps.size(); ++r) {
     const BestViewsStep& st = steps[r];
@@ -181,7 +184,8 @@ void WritePlots(OutputDir& out, const std::string& stem, const std::vector<Serie
 
 json GeoJsonCrs(const Frame& f) {
   if (f.local_enu || f.crs_name.rfind("EPSG:", 0) != 0) return nullptr;
-  return {{"type", "name"}, {"properties", {{"name", "urn:ogc:def:crs:EPSG::" + f.crs_name.substr(5)}}}};
+  return {{"type", "name"},
+          {"properties", {{"name", "urn:ogc:def:crs:EPSG::" + f.crs_name.substr(5)}}}};
 }
 
 // The footprint polygon of a camera in GIS coordinates (counter-clockwise, closed), or null.
@@ -208,8 +212,12 @@ json FeatureCollection(const std::string& name, const Frame& frame) {
 }
 
 json StepProperties(size_t rank, const BestViewsStep& st, const std::string& name) {
-  return {{"rank", rank}, {"view", st.view}, {"name", name}, {"gain", st.gain},
-          {"cumulative_gain", st.cumulative_gain}, {"coverage", st.coverage}};
+  return {{"rank", rank},
+          {"view", st.view},
+          {"name", name},
+          {"gain", st.gain},
+          {"cumulative_gain", st.cumulative_gain},
+          {"coverage", st.coverage}};
 }
 
 // The mesh of the triangles flagged in `keep`, vertices compacted, same frame.
@@ -243,7 +251,8 @@ void WriteMeshOutputs(OutputDir& out, const JobInput& input, const ChannelTriang
   size_t views = 0;
   for (const BestViewsStep& st : r.steps) views = std::max(views, st.view + 1);
   std::vector<double> rank_by_view(views, kNaN);
-  for (size_t k = 0; k < r.steps.size(); ++k) rank_by_view[r.steps[k].view] = static_cast<double>(k + 1);
+  for (size_t k = 0; k < r.steps.size(); ++k)
+    rank_by_view[r.steps[k].view] = static_cast<double>(k + 1);
   for (size_t z = 0; z < nz; ++z) {
     if (r.best_view[z] >= 0) {
       view[z] = static_cast<double>(r.best_view[z]);
@@ -254,8 +263,12 @@ void WriteMeshOutputs(OutputDir& out, const JobInput& input, const ChannelTriang
     imp[z] = stats.seen[z] ? importance[z] : kNaN;
   }
   WritePly(out.File("assignment.ply").string(), mesh,
-           {{"best_view", view}, {"best_rank", rank}, {"quality", r.best_quality},
-            {"covered", covered}, {"seen", seen}, {"importance", imp}});
+           {{"best_view", view},
+            {"best_rank", rank},
+            {"quality", r.best_quality},
+            {"covered", covered},
+            {"seen", seen},
+            {"importance", imp}});
   std::vector<uint8_t> uncovered(nz);
   for (size_t z = 0; z < nz; ++z) uncovered[z] = !r.covered[z];
   std::vector<size_t> kept;
@@ -272,16 +285,18 @@ void WriteMeshOutputs(OutputDir& out, const JobInput& input, const ChannelTriang
   if (input.dem) {
     std::vector<double> cov(nz);
     for (size_t z = 0; z < nz; ++z) cov[z] = stats.seen[z] ? (r.covered[z] ? 1.0 : 0.0) : kNaN;
-    WriteGeoTiff(out.File("coverage.tif").string(), input.dem->grid, CellValues(input.dem->grid, cov),
-                 -9999.0, "covered by the selected views (1), seen but not covered (0)");
+    WriteGeoTiff(out.File("coverage.tif").string(), input.dem->grid,
+                 CellValues(input.dem->grid, cov), -9999.0,
+                 "covered by the selected views (1), seen but not covered (0)");
     outputs.push_back("coverage.tif");
   }
 }
 
 // render_RANK_NAME.png of each selected view (its camera from the channel file), shaded with the
 // grey of I2 (SPEC.md §6, p = 1; unseen triangles dark blue). Returns summary.json "renders".
-json WriteRenders(OutputDir& out, const LoadedChannel& c, const Mesh& mesh, const ChannelTriangleStats& stats,
-                  const BestViewsResult& r, std::vector<std::string>& outputs) {
+json WriteRenders(OutputDir& out, const LoadedChannel& c, const Mesh& mesh,
+                  const ChannelTriangleStats& stats, const BestViewsResult& r,
+                  std::vector<std::string>& outputs) {
   if (r.steps.empty()) return json::array();
   if (const auto why = OffscreenUnavailable()) {
     Warn("renders of the selected views skipped: " + *why);
@@ -295,13 +310,17 @@ json WriteRenders(OutputDir& out, const LoadedChannel& c, const Mesh& mesh, cons
     const Camera& cam = c.cameras[r.steps[k].view];
     std::string name = cam.name;
     for (char& ch : name) {
-      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') ch = '_';
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.')
+        ch = '_';
     }
     const std::string file = "render_" + std::to_string(k + 1) + "_" + name + ".png";
     const RenderResult rr = RenderView(scene, cam);
     WritePng(out.File(file).string(), rr.image);
     outputs.push_back(file);
-    renders.push_back({{"rank", k + 1}, {"view", cam.name}, {"file", file}, {"shading", "grey i2"},
+    renders.push_back({{"rank", k + 1},
+                       {"view", cam.name},
+                       {"file", file},
+                       {"shading", "grey i2"},
                        {"seconds", rr.seconds}});
   }
   return renders;
@@ -327,7 +346,8 @@ void WriteChapter5(OutputDir& out, const LoadedChannel& c, const ChannelTriangle
     std::vector<size_t> views;
     for (size_t r = 0; r < steps.size(); ++r) {
       views.push_back(steps[r].view);
-      s += std::to_string(r + 1) + "," + std::to_string(steps[r].view) + "," + c.names[steps[r].view] + ",";
+      s += std::to_string(r + 1) + "," + std::to_string(steps[r].view) + "," +
+           c.names[steps[r].view] + ",";
       AppendDouble(s, steps[r].information);
       s += ",";
       AppendDouble(s, CoverageOf(stats, CoveredBy(ch, stats, views, o.criterion)));
@@ -338,8 +358,10 @@ void WriteChapter5(OutputDir& out, const LoadedChannel& c, const ChannelTriangle
     summary["chapter5"][name] = steps.size();
   };
   write("selection_i1.csv", GreedyMergedInformation(ch, TargetDistribution(ch, {}), o.max_views));
-  write("selection_ei1_i2.csv", GreedyMergedInformation(ch, TargetDistribution(ch, imp2), o.max_views));
-  write("selection_ei1_i3.csv", GreedyMergedInformation(ch, TargetDistribution(ch, imp3), o.max_views));
+  write("selection_ei1_i2.csv",
+        GreedyMergedInformation(ch, TargetDistribution(ch, imp2), o.max_views));
+  write("selection_ei1_i3.csv",
+        GreedyMergedInformation(ch, TargetDistribution(ch, imp3), o.max_views));
   std::vector<std::vector<size_t>> neighbours;
   if (c.meta["views"].value("photos", false)) {
     std::vector<Vec3d> centres;
@@ -352,9 +374,12 @@ void WriteChapter5(OutputDir& out, const LoadedChannel& c, const ChannelTriangle
     for (const Camera& cam : c.cameras) dirs.push_back(cam.center - centre);
     neighbours = SphereNeighbours(dirs);
   }
-  const double stop2 = a.tour_stop >= 0 ? a.tour_stop : 0.25, stop3 = a.tour_stop >= 0 ? a.tour_stop : 0.15;
-  write("tour_ei1_i2.csv", ExploratoryTour(ch, TargetDistribution(ch, imp2), neighbours, o.max_views, stop2));
-  write("tour_ei1_i3.csv", ExploratoryTour(ch, TargetDistribution(ch, imp3), neighbours, o.max_views, stop3));
+  const double stop2 = a.tour_stop >= 0 ? a.tour_stop : 0.25,
+               stop3 = a.tour_stop >= 0 ? a.tour_stop : 0.15;
+  write("tour_ei1_i2.csv",
+        ExploratoryTour(ch, TargetDistribution(ch, imp2), neighbours, o.max_views, stop2));
+  write("tour_ei1_i3.csv",
+        ExploratoryTour(ch, TargetDistribution(ch, imp3), neighbours, o.max_views, stop3));
   summary["chapter5"]["tour_stop_i2"] = stop2;
   summary["chapter5"]["tour_stop_i3"] = stop3;
 }
@@ -376,7 +401,8 @@ void RunCandidates(OutputDir& out, const LoadedChannel& c, const JobInput& input
   } catch (const InputError& e) {
     // The view readers name --views; here the set is --candidates.
     std::string what = e.what();
-    for (size_t at = what.find("--views"); at != std::string::npos; at = what.find("--views", at + 12)) {
+    for (size_t at = what.find("--views"); at != std::string::npos;
+         at = what.find("--views", at + 12)) {
       what.replace(at, 7, "--candidates");
     }
     throw InputError(what);
@@ -392,7 +418,8 @@ void RunCandidates(OutputDir& out, const LoadedChannel& c, const JobInput& input
     const RasterEngine engine(mesh, raster);
     Progress progress("candidate views", cands.cameras.size(), a.quiet);
     const unsigned hw = std::thread::hardware_concurrency();
-    ForEachViewOrdered(cands.cameras, engine, a.threads > 0 ? a.threads : static_cast<int>(hw ? hw : 1),
+    ForEachViewOrdered(cands.cameras, engine,
+                       a.threads > 0 ? a.threads : static_cast<int>(hw ? hw : 1),
                        [&](size_t, const ViewHits& hits) {
                          merged.AppendRow(hits);
                          progress.Add();
@@ -426,12 +453,14 @@ void RunCandidates(OutputDir& out, const LoadedChannel& c, const JobInput& input
     json props = StepProperties(k + 1, st, cam.name);
     props["candidate"] = st.view - flown;
     props.erase("view");
-    json point = {{"type", "Feature"}, {"properties", props},
+    json point = {{"type", "Feature"},
+                  {"properties", props},
                   {"geometry", {{"type", "Point"}, {"coordinates", {p.x, p.y, p.z}}}}};
     props["kind"] = "footprint";
     point["properties"]["kind"] = "position";
     fc["features"].push_back(point);
-    fc["features"].push_back({{"type", "Feature"}, {"properties", props},
+    fc["features"].push_back({{"type", "Feature"},
+                              {"properties", props},
                               {"geometry", FootprintGeometry(cam, caster, mesh.frame)}});
   }
   WriteTextFile(out.File("candidates.csv").string(), csv);
@@ -441,7 +470,8 @@ void RunCandidates(OutputDir& out, const LoadedChannel& c, const JobInput& input
   j["spec"] = cands.spec;
   j["candidate_views"] = cands.cameras.size();
   j["coverage_flown"] = r.initial_coverage;
-  j["coverage_gained"] = (r.steps.empty() ? r.initial_coverage : r.steps.back().coverage) - r.initial_coverage;
+  j["coverage_gained"] =
+      (r.steps.empty() ? r.initial_coverage : r.steps.back().coverage) - r.initial_coverage;
   j["note"] = "coverage relative to the best view of flown and candidate views together";
   summary["candidates"] = j;
 }
@@ -450,9 +480,13 @@ int RunCompare(const BestviewsArgs& a, const BestViewsOptions& o) {
   OutputDir out(a.out);
   std::vector<Series> series;
   std::string csv = "set,rank,view,name,gain,cumulative_gain,coverage\n";
-  json summary = {{"terrainfo_version", TERRAINFO_VERSION}, {"command", "bestviews --compare"},
-                  {"score", ViewScoreName(o.score)}, {"criterion", o.criterion.Name()},
-                  {"n", o.max_views}, {"coverage_target", o.coverage_target}, {"sets", json::array()}};
+  json summary = {{"terrainfo_version", TERRAINFO_VERSION},
+                  {"command", "bestviews --compare"},
+                  {"score", ViewScoreName(o.score)},
+                  {"criterion", o.criterion.Name()},
+                  {"n", o.max_views},
+                  {"coverage_target", o.coverage_target},
+                  {"sets", json::array()}};
   std::vector<uint64_t> prints;
   for (size_t i = 0; i < 2; ++i) {
     const LoadedChannel c = LoadChannel(a.compare[i]);
@@ -478,10 +512,12 @@ int RunCompare(const BestviewsArgs& a, const BestViewsOptions& o) {
   if (prints[0] != prints[1]) Warn("--compare: the two channels were computed on different meshes");
   summary["same_mesh"] = prints[0] == prints[1];
   WriteTextFile(out.File("compare.csv").string(), csv);
-  WritePlots(out, "compare", series,
-             std::string("N best views (") + ViewScoreName(o.score) + ", " + o.criterion.Name() + ")");
+  WritePlots(
+      out, "compare", series,
+      std::string("N best views (") + ViewScoreName(o.score) + ", " + o.criterion.Name() + ")");
   summary["outputs"] = {"summary.json", "compare.csv", "compare.svg", "compare.png"};
-  WriteTextFile(out.File("summary.json").string(), summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  WriteTextFile(out.File("summary.json").string(),
+                summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   out.Commit();
   return kExitOk;
 }
@@ -493,17 +529,20 @@ int RunBestviews(const BestviewsArgs& a) {
   GuardOutput(a.out, inputs);
   const BestViewsOptions o = MakeOptions(a);
   if (a.tour_stop != -1 && !(a.tour_stop >= 0 && a.tour_stop < 1)) {
-    throw InputError("--tour-stop " + FormatDouble(a.tour_stop) + ": expected a fraction in [0, 1)");
+    throw InputError("--tour-stop " + FormatDouble(a.tour_stop) +
+                     ": expected a fraction in [0, 1)");
   }
   if (a.out.empty()) throw InputError("--out: an output folder is required");
 #ifdef TERRAINFO_WITH_MPI
   // Across MPI ranks (docs/mpi.md): the selection is distributed; --compare, --chapter5 and
   // --candidates need the whole channel in one process.
   if (mpi::Size() > 1 && (!a.compare.empty() || a.chapter5 || !a.candidates.empty())) {
-    throw InputError("--compare, --chapter5 and --candidates run in one process: start them "
-                     "without mpirun (docs/mpi.md)");
+    throw InputError(
+        "--compare, --chapter5 and --candidates run in one process: start them "
+        "without mpirun (docs/mpi.md)");
   }
-  const bool distributed = mpi::Active() && a.compare.empty() && !a.chapter5 && a.candidates.empty();
+  const bool distributed =
+      mpi::Active() && a.compare.empty() && !a.chapter5 && a.candidates.empty();
   const bool quiet = a.quiet || mpi::Rank() != 0;
   mpi::DistributedChannel dist;
 #else
@@ -513,14 +552,15 @@ int RunBestviews(const BestviewsArgs& a) {
   if (!a.compare.empty()) return RunCompare(a, o);
   const auto t_start = std::chrono::steady_clock::now();
 #ifdef TERRAINFO_WITH_MPI
-  const LoadedChannel c = !distributed ? LoadChannel(a.channel) : LoadChannel(a.channel, [&](const std::string& path) {
-    dist = mpi::ReadDistributedChannel(path);
-    ChannelFile header_only;  // the rows stay in `dist`, each rank with its own
-    header_only.header = dist.file.header;
-    header_only.file_bytes = dist.file.file_bytes;
-    header_only.channel.num_triangles = dist.file.channel.num_triangles;
-    return header_only;
-  });
+  const LoadedChannel c =
+      !distributed ? LoadChannel(a.channel) : LoadChannel(a.channel, [&](const std::string& path) {
+        dist = mpi::ReadDistributedChannel(path);
+        ChannelFile header_only;  // the rows stay in `dist`, each rank with its own
+        header_only.header = dist.file.header;
+        header_only.file_bytes = dist.file.file_bytes;
+        header_only.channel.num_triangles = dist.file.channel.num_triangles;
+        return header_only;
+      });
 #else
   const LoadedChannel c = LoadChannel(a.channel);
 #endif
@@ -538,8 +578,9 @@ int RunBestviews(const BestviewsArgs& a) {
 #ifdef TERRAINFO_WITH_MPI
   const ChannelTriangleStats stats = distributed ? std::move(dist.stats) : ComputeTriangleStats(ch);
   const std::vector<double> importance = ScaledImportance(stats, o.score);
-  const BestViewsResult r = distributed ? mpi::SelectBestViewsDistributed(dist, stats, importance, o)
-                                        : SelectBestViews(ch, stats, importance, o);
+  const BestViewsResult r = distributed
+                                ? mpi::SelectBestViewsDistributed(dist, stats, importance, o)
+                                : SelectBestViews(ch, stats, importance, o);
   if (distributed) views_in_channel = dist.num_views, nonzeros = dist.nonzeros;
 #else
   const ChannelTriangleStats stats = ComputeTriangleStats(ch);
@@ -556,7 +597,8 @@ int RunBestviews(const BestviewsArgs& a) {
   OutputDir& out = *staged;
 
   WriteTextFile(out.File("bestviews.csv").string(), StepsCsv(r.steps, c.names));
-  std::vector<std::string> outputs = {"summary.json", "bestviews.csv", "bestviews.svg", "bestviews.png"};
+  std::vector<std::string> outputs = {"summary.json", "bestviews.csv", "bestviews.svg",
+                                      "bestviews.png"};
   WritePlots(out, "bestviews", Curves(r, ""),
              std::string("N best views of ") + c.meta["views"].value("spec", "") + " (" +
                  ViewScoreName(o.score) + ", " + o.criterion.Name() + ")");
@@ -591,19 +633,21 @@ int RunBestviews(const BestviewsArgs& a) {
                   {"seconds_select", seconds_select}};
   summary.update(StepsJson(r));
 #ifdef TERRAINFO_WITH_MPI
-  if (distributed) summary["mpi"] = {{"ranks", mpi::Size()}, {"rows", "view v on rank v mod ranks"}};
+  if (distributed)
+    summary["mpi"] = {{"ranks", mpi::Size()}, {"rows", "view v on rank v mod ranks"}};
 #endif
   if (a.chapter5) WriteChapter5(out, c, stats, a, o, summary, outputs);
   if (!a.candidates.empty()) RunCandidates(out, c, input, a, o, summary, outputs);
   summary["renders"] = WriteRenders(out, c, mesh, stats, r, outputs);
   summary["outputs"] = outputs;
   summary["seconds"] = Since(t_start);
-  WriteTextFile(out.File("summary.json").string(), summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  WriteTextFile(out.File("summary.json").string(),
+                summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   out.Commit();
   if (!quiet) {
-    std::fprintf(stderr, "terrainfo: %zu views selected (%s), coverage %.4f, %.2f s\n", r.steps.size(),
-                 r.stop_reason.c_str(), r.steps.empty() ? r.initial_coverage : r.steps.back().coverage,
-                 Since(t_start));
+    std::fprintf(stderr, "terrainfo: %zu views selected (%s), coverage %.4f, %.2f s\n",
+                 r.steps.size(), r.stop_reason.c_str(),
+                 r.steps.empty() ? r.initial_coverage : r.steps.back().coverage, Since(t_start));
   }
   return kExitOk;
 }
@@ -621,30 +665,37 @@ void AddBestviewsCommand(CLI::App& app, Action& action) {
       "coverage.tif, for photo sets footprints.geojson; --chapter5 adds the I1/EI1 selections and\n"
       "exploratory tours, --candidates plans further views, --compare A B plots two view sets in\n"
       "one figure (docs/bestviews.md).");
-  cmd->add_option("--channel", a->channel, "Folder written by channel --keep-channel (or its channel.tfc)");
-  cmd->add_option("--compare", a->compare, "Two such folders: both curves in one figure")->expected(2);
+  cmd->add_option("--channel", a->channel,
+                  "Folder written by channel --keep-channel (or its channel.tfc)");
+  cmd->add_option("--compare", a->compare, "Two such folders: both curves in one figure")
+      ->expected(2);
   cmd->add_option("--score", a->score, "Viewpoint score weighing the triangles: vq1, vq2 or vq3")
       ->capture_default_str();
   cmd->add_option("--n", a->n, "Number of views to select (at most)")->capture_default_str();
-  cmd->add_option("--criterion", a->criterion,
-                  "When a triangle is covered: any (seen by a selected view) or quality:T (seen with "
-                  "area > T x its best area)")
+  cmd->add_option(
+         "--criterion", a->criterion,
+         "When a triangle is covered: any (seen by a selected view) or quality:T (seen with "
+         "area > T x its best area)")
       ->capture_default_str();
   cmd->add_option("--coverage", a->coverage, "Coverage target in (0, 1]: stop when reached")
       ->capture_default_str();
-  cmd->add_option("--candidates", a->candidates,
-                  "Candidate viewpoints (sphere:N, hemisphere:N, cap:..., or a pose file): which of "
-                  "them best cover what the channel's views left uncovered or poorly seen");
-  cmd->add_flag("--chapter5", a->chapter5,
-                "Also the thesis's chapter-5 selections: greedy I1 and EI1 (I'2, I'3) of the merged "
-                "view set and the exploratory tours");
-  cmd->add_option("--tour-stop", a->tour_stop,
-                  "Exploratory tour: stop when EI1 of the visited set falls to this fraction of the "
-                  "first view's (default 0.25 with I'2, 0.15 with I'3)");
+  cmd->add_option(
+      "--candidates", a->candidates,
+      "Candidate viewpoints (sphere:N, hemisphere:N, cap:..., or a pose file): which of "
+      "them best cover what the channel's views left uncovered or poorly seen");
+  cmd->add_flag(
+      "--chapter5", a->chapter5,
+      "Also the thesis's chapter-5 selections: greedy I1 and EI1 (I'2, I'3) of the merged "
+      "view set and the exploratory tours");
+  cmd->add_option(
+      "--tour-stop", a->tour_stop,
+      "Exploratory tour: stop when EI1 of the visited set falls to this fraction of the "
+      "first view's (default 0.25 with I'2, 0.15 with I'3)");
   cmd->add_option("--threads", a->threads, "Threads for rendering candidates (0 = all cores)")
       ->capture_default_str();
   AddInputOptions(*cmd, a->input);
-  cmd->add_option("--out", a->out, "Output folder (created; files written only on success)")->required();
+  cmd->add_option("--out", a->out, "Output folder (created; files written only on success)")
+      ->required();
   cmd->add_flag("--quiet,-q", a->quiet, "No progress on stderr (warnings and errors still print)");
   cmd->callback([a, cmd, &action] {
     if (a->channel.empty() == a->compare.empty()) {

@@ -50,28 +50,29 @@ namespace {
 // "Limits"). One worker over the budget is an InputError naming --resolution; with --threads 0
 // the worker count is lowered to what fits (a warning); an explicit --threads that does not fit is
 // an InputError.
-int FitRenderThreads(const std::vector<Camera>& cameras, const AreaSpec& area, int requested, int resolution) {
+int FitRenderThreads(const std::vector<Camera>& cameras, const AreaSpec& area, int requested,
+                     int resolution) {
   double pixels = 0;
   for (const Camera& c : cameras) pixels = std::max(pixels, double(c.width) * double(c.height));
   const double per_worker = pixels * (area.mode == AreaMode::kAnalytic ? 20.0 : 8.0);
   const double budget = double(MemoryBudgetBytes());
   const std::string at = "--resolution " + std::to_string(resolution);
   if (per_worker > budget) {
-    throw InputError(at + ": one view's render buffers need " + FormatBytes(per_worker) + ", above " +
-                     MemoryBudgetText() + "; lower --resolution");
+    throw InputError(at + ": one view's render buffers need " + FormatBytes(per_worker) +
+                     ", above " + MemoryBudgetText() + "; lower --resolution");
   }
   const int hw = std::max(1u, std::thread::hardware_concurrency());
   const int threads = requested > 0 ? requested : hw;
   const int fit = static_cast<int>(std::min<double>(budget / std::max(per_worker, 1.0), 1e6));
   if (threads <= fit) return requested;
   if (requested > 0) {
-    throw InputError("--threads " + std::to_string(requested) + " at " + at + ": the render buffers need " +
-                     FormatBytes(per_worker * threads) + ", above " + MemoryBudgetText() + "; use --threads " +
-                     std::to_string(fit) + " or fewer");
+    throw InputError("--threads " + std::to_string(requested) + " at " + at +
+                     ": the render buffers need " + FormatBytes(per_worker * threads) + ", above " +
+                     MemoryBudgetText() + "; use --threads " + std::to_string(fit) + " or fewer");
   }
-  Warn(std::to_string(fit) + " worker threads instead of " + std::to_string(threads) + ": at " + at +
-       " each needs " + FormatBytes(per_worker) + " of render buffers, and " + std::to_string(fit) +
-       " fit within " + MemoryBudgetText());
+  Warn(std::to_string(fit) + " worker threads instead of " + std::to_string(threads) + ": at " +
+       at + " each needs " + FormatBytes(per_worker) + " of render buffers, and " +
+       std::to_string(fit) + " fit within " + MemoryBudgetText());
   return fit;
 }
 
@@ -99,9 +100,10 @@ json SummaryJson(const ChannelArgs& args, const JobInput& input, const ViewSet& 
     j["frame"]["enu_h0_m"] = f.enu_h0_m;
   }
   const Vec3d c = views.sphere.center + f.origin;
-  j["view_set"] = {{"spec", views.spec},
-                   {"distance_factor", args.distance_factor},
-                   {"bounding_sphere", {{"center", {c.x, c.y, c.z}}, {"radius", views.sphere.radius}}}};
+  j["view_set"] = {
+      {"spec", views.spec},
+      {"distance_factor", args.distance_factor},
+      {"bounding_sphere", {{"center", {c.x, c.y, c.z}}, {"radius", views.sphere.radius}}}};
   j["engine"] = EngineKindName(engine.kind);
   j["engine_requested"] = args.engine;
   j["engine_reason"] = engine.reason;
@@ -161,8 +163,8 @@ std::vector<std::string> AgreementWarnings(const AreaSpec& area, const ChannelRe
                 "converged measures: Spearman I1 %.3f, I2 %.3f, I3 %.3f (target %.2f, "
                 "docs/convergence.md). %s, or measure it with terrainfo converge",
                 area.Name().c_str(), resolution_px, r.pixels_per_visible_triangle,
-                e->outside_study ? " (outside the convergence study's range)" : "",
-                e->spearman[0], e->spearman[1], e->spearman[2], kAgreementTarget,
+                e->outside_study ? " (outside the convergence study's range)" : "", e->spearman[0],
+                e->spearman[1], e->spearman[2], kAgreementTarget,
                 area.mode == AreaMode::kAnalytic ? "Raise --resolution"
                                                  : "Use --area analytic or raise --resolution");
   return {text};
@@ -187,8 +189,12 @@ void WriteChannelFiles(OutputDir& out, const JobInput& input, const ViewSet& vie
     jobs.Add([&, k](TaskGroup& group) {
       vertex_fields[k].values = VertexValues(mesh, face_fields[k].values);
       if (--vertex_fields_left > 0) return;
-      group.Then([&](TaskGroup&) { WriteVtp(out.File("polygonal.vtp").string(), mesh, face_fields, vertex_fields); });
-      group.Then([&](TaskGroup&) { WritePly(out.File("polygonal.ply").string(), mesh, face_fields, vertex_fields); });
+      group.Then([&](TaskGroup&) {
+        WriteVtp(out.File("polygonal.vtp").string(), mesh, face_fields, vertex_fields);
+      });
+      group.Then([&](TaskGroup&) {
+        WritePly(out.File("polygonal.ply").string(), mesh, face_fields, vertex_fields);
+      });
     });
   }
   if (input.dem) {  // the rasters lie on the DEM's grid: DEM input only
@@ -196,15 +202,17 @@ void WriteChannelFiles(OutputDir& out, const JobInput& input, const ViewSet& vie
     for (size_t k = 0; k < 3; ++k) {
       jobs.Add([&, k](TaskGroup&) {
         const std::string& name = face_fields[k].name;
-        WriteGeoTiff(out.File(name + ".tif").string(), grid, CellValues(grid, face_fields[k].values),
-                     -9999.0, "polygonal information " + name + " (bits)");
+        WriteGeoTiff(out.File(name + ".tif").string(), grid,
+                     CellValues(grid, face_fields[k].values), -9999.0,
+                     "polygonal information " + name + " (bits)");
       });
     }
     jobs.Add([&](TaskGroup&) {
       // Display grey of I2, power 4 (SPEC.md §6), averaged per cell; nodata cells are transparent.
       const std::vector<double> grey = CellValues(grid, GreyShading(m.i2, 4.0));
       std::vector<uint8_t> valid(grey.size());
-      for (size_t k = 0; k < grey.size(); ++k) valid[k] = grid.first_triangle[k] != DemGrid::kNoCell;
+      for (size_t k = 0; k < grey.size(); ++k)
+        valid[k] = grid.first_triangle[k] != DemGrid::kNoCell;
       WriteGreyPng(out.File("i2_grey.png").string(), grid.width, grid.height, grey, valid);
     });
   }
@@ -220,8 +228,9 @@ void WriteChannelFiles(OutputDir& out, const JobInput& input, const ViewSet& vie
 
 // --store-mb: -1 = a quarter of the physical memory; otherwise MiB (0 = always re-render).
 size_t StoreBudget(long long store_mb) {
-  if (store_mb < -1) throw InputError("--store-mb " + std::to_string(store_mb) +
-                                      ": expected -1 (auto), 0 (re-render) or a size in MiB");
+  if (store_mb < -1)
+    throw InputError("--store-mb " + std::to_string(store_mb) +
+                     ": expected -1 (auto), 0 (re-render) or a size in MiB");
   if (store_mb >= 0) return static_cast<size_t>(store_mb) << 20;
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
   return pages > 0 && page > 0 ? static_cast<size_t>(pages) * static_cast<size_t>(page) / 4
@@ -244,7 +253,8 @@ PolygonalTable ReadPolygonalFrom(const std::string& dir, const JobInput& input, 
   const std::string summary_path = (std::filesystem::path(dir) / "summary.json").string();
   std::ifstream in(summary_path, std::ios::binary);
   if (!in) {
-    throw InputError("--polygonal-from " + dir + ": no summary.json (expected a terrainfo channel "
+    throw InputError("--polygonal-from " + dir +
+                     ": no summary.json (expected a terrainfo channel "
                      "output folder)");
   }
   json summary;
@@ -262,15 +272,17 @@ PolygonalTable ReadPolygonalFrom(const std::string& dir, const JobInput& input, 
   if (summary.contains("tsallis_alpha") && summary["tsallis_alpha"].is_number() &&
       summary["tsallis_alpha"].get<double>() != alpha) {
     throw InputError(summary_path + ": field tsallis_alpha: " +
-                     FormatDouble(summary["tsallis_alpha"].get<double>()) +
-                     ", but --alpha is " + FormatDouble(alpha) + "; expected the same entropic index");
+                     FormatDouble(summary["tsallis_alpha"].get<double>()) + ", but --alpha is " +
+                     FormatDouble(alpha) + "; expected the same entropic index");
   }
   return ReadPolygonalCsv((std::filesystem::path(dir) / "polygonal.csv").string(), n);
 }
 
 int RunChannelJob(const ChannelArgs& given) {
-  GuardOutput(given.out, {{"--dem", given.input.dem}, {"--mesh", given.input.mesh},
-                          {"--views", ViewSpecPath(given.views)}, {"--texture", given.texture},
+  GuardOutput(given.out, {{"--dem", given.input.dem},
+                          {"--mesh", given.input.mesh},
+                          {"--views", ViewSpecPath(given.views)},
+                          {"--texture", given.texture},
                           {"--polygonal-from", given.polygonal_from}});
   ChannelArgs args = WithDefaultResolution(given);  // cmd_views.cpp: 640, or 1024 for photos
   const auto t_start = std::chrono::steady_clock::now();
@@ -291,8 +303,8 @@ int RunChannelJob(const ChannelArgs& given) {
   const ViewSourceOptions view_options = MakeViewSourceOptions(args);
   ChannelOptions channel_options =
       MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
-  int node_ranks = 1;           // ranks sharing this node (MPI), for the write phase
-  std::vector<int> node_cpus;   // the cores they are bound to (MPI)
+  int node_ranks = 1;          // ranks sharing this node (MPI), for the write phase
+  std::vector<int> node_cpus;  // the cores they are bound to (MPI)
 #ifdef TERRAINFO_WITH_MPI
   if (args.mpi_accumulate != "owners" && args.mpi_accumulate != "rows" &&
       args.mpi_accumulate != "sums") {
@@ -325,7 +337,8 @@ int RunChannelJob(const ChannelArgs& given) {
   // --texture: the orthophoto is draped (checked) now and recorded for enhance (cmd_enhance.cpp).
   const json texture_json = args.texture.empty() ? json() : CheckDrapedTexture(args.texture, input);
   if (args.resolution_px == 0) args.resolution_px = LongestSide(views.cameras);  // "full"
-  channel_options.threads = FitRenderThreads(views.cameras, raster.area, channel_options.threads, args.resolution_px);
+  channel_options.threads =
+      FitRenderThreads(views.cameras, raster.area, channel_options.threads, args.resolution_px);
   if (!args.quiet) {
     std::fprintf(stderr, "terrainfo: %s: %s; %zu views (%s) at %d px\n", input.path.c_str(),
                  input.Describe().c_str(), views.cameras.size(), views.spec.c_str(),
@@ -339,7 +352,8 @@ int RunChannelJob(const ChannelArgs& given) {
   const std::unique_ptr<VisibilityEngine> engine_ptr = MakeEngine(engine_choice.kind, mesh, raster);
   const VisibilityEngine& engine = *engine_ptr;
   if (!args.quiet) {
-    std::fprintf(stderr, "terrainfo: engine %s (%s)\n", engine.Name(), engine_choice.reason.c_str());
+    std::fprintf(stderr, "terrainfo: engine %s (%s)\n", engine.Name(),
+                 engine_choice.reason.c_str());
   }
   KeptChannel kept;  // --keep-channel: rows also streamed into channel.tfc (keep_channel.h)
   json mpi_json;     // summary.json "mpi" (distributed runs)
@@ -348,16 +362,17 @@ int RunChannelJob(const ChannelArgs& given) {
     if (distributed) {
       return ComputeChannelAcrossRanks(
           args, views.cameras, mesh, engine, channel_options,
-          args.keep_channel ? ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster)
-                            : std::string(),
+          args.keep_channel
+              ? ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster)
+              : std::string(),
           staged, kept, mpi_json);
     }
 #endif
     return args.keep_channel
-               ? ComputeChannelKeeping(views.cameras, mesh, engine, channel_options,
-                                       staged->File("channel.tfc").string(),
-                                       ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster),
-                                       &kept)
+               ? ComputeChannelKeeping(
+                     views.cameras, mesh, engine, channel_options,
+                     staged->File("channel.tfc").string(),
+                     ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster), &kept)
                : ComputeChannel(views.cameras, mesh.NumTriangles(), engine, channel_options);
   }();
   if (!staged) return kExitOk;  // an MPI rank other than 0: rank 0 writes the outputs
@@ -366,8 +381,9 @@ int RunChannelJob(const ChannelArgs& given) {
   if (m.used_views == 0) {
     throw InputError(input.path + ": no view of " + views.spec +
                      " sees any triangle (check --cull and the view set" +
-                     (input.dem ? ")" : "; with --cull back, faces must face the views: try "
-                                        "--repair or --cull none)"));
+                     (input.dem ? ")"
+                                : "; with --cull back, faces must face the views: try "
+                                  "--repair or --cull none)"));
   }
   const std::vector<std::string> agreement =
       AgreementWarnings(raster.area, result, args.resolution_px);
@@ -380,8 +396,8 @@ int RunChannelJob(const ChannelArgs& given) {
   mpi::RunOn(node_cpus);  // rank 0 alone writes: on its node's cores, not just the one it had
 #endif
   WriteChannelFiles(out, input, views, mesh, result, WriteThreads(result.threads, node_ranks));
-  std::vector<std::string> outputs = {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json",
-                                      "polygonal.ply", "polygonal.vtp"};
+  std::vector<std::string> outputs = {"summary.json", "polygonal.csv", "viewpoints.csv",
+                                      "cameras.json", "polygonal.ply", "polygonal.vtp"};
   if (input.dem) outputs.insert(outputs.end(), {"i1.tif", "i2.tif", "i3.tif", "i2_grey.png"});
   json summary = SummaryJson(args, input, views, result, raster, engine_choice);
   if (!args.polygonal_from.empty()) {
@@ -391,9 +407,12 @@ int RunChannelJob(const ChannelArgs& given) {
   }
   if (args.keep_channel) {
     outputs.push_back("channel.tfc");
-    summary["channel_file"] = {{"file", "channel.tfc"}, {"bytes", kept.file_bytes},
-                               {"bytes_per_nonzero", kept.nonzeros > 0 ? double(kept.row_bytes) / double(kept.nonzeros) : 0.0},
-                               {"seconds_render", kept.seconds_render}};
+    summary["channel_file"] = {
+        {"file", "channel.tfc"},
+        {"bytes", kept.file_bytes},
+        {"bytes_per_nonzero",
+         kept.nonzeros > 0 ? double(kept.row_bytes) / double(kept.nonzeros) : 0.0},
+        {"seconds_render", kept.seconds_render}};
   }
   if (!mpi_json.is_null()) summary["mpi"] = mpi_json;
   summary["warnings"] = warnings;
@@ -434,14 +453,17 @@ void AddChannelOptions(CLI::App& cmd, ChannelArgs& a) {
                  "casting), osmesa (OpenGL item buffer on Mesa's llvmpipe, the reference method), "
                  "or auto (by mesh size and area mode; docs/engines.md)")
       ->capture_default_str();
-  cmd.add_option("--cull", a.cull, "Face handling: back (back faces neither count nor occlude) or none")
+  cmd.add_option("--cull", a.cull,
+                 "Face handling: back (back faces neither count nor occlude) or none")
       ->capture_default_str();
   cmd.add_option("--alpha", a.alpha, "Tsallis entropic index (> 0, != 1)")->capture_default_str();
   cmd.add_option("--distance", a.distance_factor,
                  "Camera distance in bounding-sphere radii (> 1); fov = 2 asin(1/d)")
       ->capture_default_str();
   cmd.add_option("--near", a.near_m, "Near-plane distance in metres")->capture_default_str();
-  cmd.add_option("--threads", a.threads, "Worker threads, for the views and for writing the outputs (0 = all cores)")->capture_default_str();
+  cmd.add_option("--threads", a.threads,
+                 "Worker threads, for the views and for writing the outputs (0 = all cores)")
+      ->capture_default_str();
   cmd.add_option("--store-mb", a.store_mb,
                  "Memory budget in MiB for keeping the channel rows for pass 2 (per visible "
                  "triangle per view about 2.5 bytes for pixel counts, 3 for analytic areas); "
@@ -457,21 +479,24 @@ void AddChannelCommand(CLI::App& app, Action& action) {
       "Compute the visibility channel between a view set and a DEM (--dem) or a mesh (--mesh)\n"
       "and write the polygonal information I1, I2, I3 (and Tsallis variants) per triangle and\n"
       "the viewpoint measures (VMI, I2, I3, VQ1-3) per view. Outputs in --out: summary.json,\n"
-      "polygonal.csv, viewpoints.csv, cameras.json, polygonal.ply, polygonal.vtp, and for a DEM also i1.tif,\n"
+      "polygonal.csv, viewpoints.csv, cameras.json, polygonal.ply, polygonal.vtp, and for a DEM "
+      "also i1.tif,\n"
       "i2.tif, i3.tif, i2_grey.png (docs/cli.md).");
   AddInputOptions(*cmd, args->input);
-  cmd->add_option("--texture", args->texture,
-                  "With --dem: orthophoto draped on the DEM (checked and recorded in summary.json for "
-                  "terrainfo enhance; docs/enhance.md)");
+  cmd->add_option(
+      "--texture", args->texture,
+      "With --dem: orthophoto draped on the DEM (checked and recorded in summary.json for "
+      "terrainfo enhance; docs/enhance.md)");
   args->views.clear();  // required here: no default to show
   AddChannelOptions(*cmd, *args);
   cmd->get_option("--views")->required();
   cmd->add_option("--out", args->out, "Output folder (created; files written only on success)")
       ->required();
-  cmd->add_option("--polygonal-from", args->polygonal_from,
-                  "Keep I1, I2, I3 (and the Tsallis variants) of an earlier channel run on the same "
-                  "mesh (its output folder) and compute only the viewpoint measures on --views, e.g. "
-                  "a flight set scored with a hemisphere's information");
+  cmd->add_option(
+      "--polygonal-from", args->polygonal_from,
+      "Keep I1, I2, I3 (and the Tsallis variants) of an earlier channel run on the same "
+      "mesh (its output folder) and compute only the viewpoint measures on --views, e.g. "
+      "a flight set scored with a hemisphere's information");
 #ifdef TERRAINFO_WITH_MPI
   cmd->add_option("--mpi-accumulate", args->mpi_accumulate,
                   "Under mpirun: owners (each rank owns a range of triangles and adds their part "

@@ -91,7 +91,8 @@ std::vector<std::string> SplitCommas(const std::string& text) {
   size_t b = 0;
   for (;;) {
     const size_t comma = text.find(',', b);
-    items.push_back(Trim(text.substr(b, comma == std::string::npos ? std::string::npos : comma - b)));
+    items.push_back(
+        Trim(text.substr(b, comma == std::string::npos ? std::string::npos : comma - b)));
     if (comma == std::string::npos) break;
     b = comma + 1;
   }
@@ -102,14 +103,16 @@ std::vector<std::string> SplitCommas(const std::string& text) {
 std::vector<int> ParseResolutions(const std::string& text) {
   const std::string subject = "--resolutions " + (text.empty() ? std::string("''") : text);
   if (Trim(text).empty()) {
-    throw InputError(subject + ": no resolution given; expected a comma-separated list of image "
+    throw InputError(subject +
+                     ": no resolution given; expected a comma-separated list of image "
                      "sides in pixels, e.g. 320,640,1280,2560");
   }
   std::vector<int> out;
   for (const std::string& item : SplitCommas(text)) {
     const auto v = ParseInt(item);
     if (!v) {
-      throw InputError(subject + ": '" + item + "' is not an integer; expected a comma-separated "
+      throw InputError(subject + ": '" + item +
+                       "' is not an integer; expected a comma-separated "
                        "list of image sides in pixels, e.g. 320,640,1280,2560");
     }
     if (*v < kMinResolution || *v > kMaxResolution) {
@@ -130,7 +133,8 @@ std::vector<int> ParseResolutions(const std::string& text) {
 std::vector<AreaSpec> ParseAreaList(const std::string& text) {
   const std::string subject = "--area " + (text.empty() ? std::string("''") : text);
   if (Trim(text).empty()) {
-    throw InputError(subject + ": no area mode given; expected a comma-separated list of "
+    throw InputError(subject +
+                     ": no area mode given; expected a comma-separated list of "
                      "pixels, analytic, supersample:K");
   }
   std::vector<AreaSpec> out;
@@ -146,7 +150,8 @@ std::vector<AreaSpec> ParseAreaList(const std::string& text) {
       throw InputError(subject + ": '" + item + "': " + what);
     }
     for (const AreaSpec& s : out) {
-      if (s.Name() == spec.Name()) throw InputError(subject + ": " + spec.Name() + " is listed twice");
+      if (s.Name() == spec.Name())
+        throw InputError(subject + ": " + spec.Name() + " is listed twice");
     }
     out.push_back(spec);
   }
@@ -271,7 +276,9 @@ void WritePlot(const std::string& path, const std::vector<AreaSpec>& areas,
 
 int RunConverge(const ConvergeArgs& args) {
   const auto t_start = std::chrono::steady_clock::now();
-  GuardOutput(args.out, {{"--dem", args.input.dem}, {"--mesh", args.input.mesh}, {"--views", ViewSpecPath(args.views)}});
+  GuardOutput(args.out, {{"--dem", args.input.dem},
+                         {"--mesh", args.input.mesh},
+                         {"--views", ViewSpecPath(args.views)}});
   // Every input is validated before any output exists.
   const std::vector<int> resolutions = ParseResolutions(args.resolutions);
   const std::vector<AreaSpec> areas = ParseAreaList(args.area);
@@ -317,7 +324,8 @@ int RunConverge(const ConvergeArgs& args) {
   try {
     reference_options.area = ParseAreaSpec(args.reference);
   } catch (const InputError&) {
-    throw InputError("--reference " + args.reference + ": expected pixels, analytic or supersample:K (K from 2 to 16)");
+    throw InputError("--reference " + args.reference +
+                     ": expected pixels, analytic or supersample:K (K from 2 to 16)");
   }
   const EngineKind engine_kind = ParseEngineKind(args.engine);
   const EngineChoice reference_choice =
@@ -340,10 +348,9 @@ int RunConverge(const ConvergeArgs& args) {
   for (const AreaSpec& a : areas) reference_in_pairs |= a.Name() == reference_name;
   const size_t total_runs = areas.size() * resolutions.size() + (reference_in_pairs ? 0 : 1);
   if (!args.quiet) {
-    const std::string what =
-        input.dem ? std::to_string(input.dem->grid.width) + "×" +
-                        std::to_string(input.dem->grid.height) + " cells"
-                  : input.meshed->format_detail;
+    const std::string what = input.dem ? std::to_string(input.dem->grid.width) + "×" +
+                                             std::to_string(input.dem->grid.height) + " cells"
+                                       : input.meshed->format_detail;
     std::fprintf(stderr,
                  "terrainfo converge: %s: %zu triangles (%s); %zu views (%s); %zu runs, "
                  "reference %s at %d px\n",
@@ -383,9 +390,8 @@ int RunConverge(const ConvergeArgs& args) {
                        " sees any triangle (check --cull and the view set)");
     }
     reference = ScaleMeasures(r.polygonal);
-    reference_row =
-        CompareWithReference(reference_name, reference_resolution, views_in_set, r, reference,
-                             args.threads);
+    reference_row = CompareWithReference(reference_name, reference_resolution, views_in_set, r,
+                                         reference, args.threads);
     report(reference_row);
   }
 
@@ -399,8 +405,8 @@ int RunConverge(const ConvergeArgs& args) {
         continue;
       }
       announce(name, resolutions[k], "");
-      const ChannelResult r = ComputeChannel(view_sets[k].cameras, mesh.NumTriangles(),
-                                             *engines[a], channel_options);
+      const ChannelResult r =
+          ComputeChannel(view_sets[k].cameras, mesh.NumTriangles(), *engines[a], channel_options);
       rows.push_back(
           CompareWithReference(name, resolutions[k], views_in_set, r, reference, args.threads));
       report(rows.back());
@@ -409,20 +415,16 @@ int RunConverge(const ConvergeArgs& args) {
 
   WriteTextFile(out.File("converge.csv").string(), CsvText(rows));
   WritePlot(out.File("converge.svg").string(), areas, resolutions, rows, reference_resolution,
-            reference_name,
-            view_sets.back().spec);
+            reference_name, view_sets.back().spec);
   json j;
   j["terrainfo_version"] = TERRAINFO_VERSION;
   j["command"] = "converge";
   if (input.dem) {
-    j["input"] = {{"dem", fs::absolute(input.path).string()},
-                  {"width", input.dem->grid.width},
-                  {"height", input.dem->grid.height},
-                  {"valid_cells", input.dem->valid_cells},
-                  {"triangles", mesh.NumTriangles()},
-                  {"geographic", input.dem->geographic},
-                  {"crs_name", mesh.frame.crs_name},
-                  {"frame", mesh.frame.Describe()}};
+    j["input"] = {
+        {"dem", fs::absolute(input.path).string()}, {"width", input.dem->grid.width},
+        {"height", input.dem->grid.height},         {"valid_cells", input.dem->valid_cells},
+        {"triangles", mesh.NumTriangles()},         {"geographic", input.dem->geographic},
+        {"crs_name", mesh.frame.crs_name},          {"frame", mesh.frame.Describe()}};
   } else {
     j["input"] = input.Json();  // as in channel's summary.json, plus the frame line
     j["input"]["frame"] = mesh.frame.Describe();
@@ -495,10 +497,12 @@ void AddConvergeCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder (created; files written only on success)")
       ->required();
-  cmd->add_option("--engine", a->engine,
-                  "Visibility engine for every run: auto, raster, embree or osmesa (docs/engines.md)")
+  cmd->add_option(
+         "--engine", a->engine,
+         "Visibility engine for every run: auto, raster, embree or osmesa (docs/engines.md)")
       ->capture_default_str();
-  cmd->add_option("--cull", a->cull, "Face handling: back (back faces neither count nor occlude) or none")
+  cmd->add_option("--cull", a->cull,
+                  "Face handling: back (back faces neither count nor occlude) or none")
       ->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Tsallis entropic index (> 0, != 1)")->capture_default_str();
   cmd->add_option("--distance", a->distance_factor,

@@ -13,7 +13,6 @@ namespace terrainfo::cli {
 
 namespace fs = std::filesystem;
 
-
 namespace {
 
 constexpr const char* kSampleDem = "jacksboro_fault_dem.tif";
@@ -22,16 +21,20 @@ constexpr const char* kSampleOrthophoto = "jacksboro_orthophoto_utm.tif";  // sy
 int RunDemo(ChannelArgs args) {
   const fs::path dem = SamplesDir() / kSampleDem;
   if (!fs::exists(dem)) {
-    throw InputError(dem.string() + ": the bundled sample DEM is missing (reinstall terrainfo, or "
-                     "set TERRAINFO_SAMPLES to the folder holding " + kSampleDem + ")");
+    throw InputError(dem.string() +
+                     ": the bundled sample DEM is missing (reinstall terrainfo, or "
+                     "set TERRAINFO_SAMPLES to the folder holding " +
+                     kSampleDem + ")");
   }
   args.input.dem = dem.string();
   // The sample orthophoto is draped on the DEM, so that the demo ends with an enhanced texture.
   const fs::path ortho = SamplesDir() / kSampleOrthophoto;
   if (args.texture.empty() && fs::exists(ortho)) args.texture = ortho.string();
   if (!args.quiet) {
-    std::fprintf(stderr, "terrainfo demo: %s (USGS NED, Jacksboro Fault, Tennessee; see "
-                 "samples/README.md)\n", args.input.dem.c_str());
+    std::fprintf(stderr,
+                 "terrainfo demo: %s (USGS NED, Jacksboro Fault, Tennessee; see "
+                 "samples/README.md)\n",
+                 args.input.dem.c_str());
   }
   // The three steps (channel, enhance, report) stage into one folder, committed once at the end:
   // the demo's folder appears whole or not at all (docs/cli.md).
@@ -42,7 +45,8 @@ int RunDemo(ChannelArgs args) {
   if (rc != kExitOk) return rc;
   // Then the enhanced model (docs/enhance.md): I2 blended into the draped orthophoto, baked and
   // exported as OBJ/PLY/glb and an enhanced orthophoto GeoTIFF.
-  const int enhance_rc = RunEnhanceOfChannel(group.Staged(out).string(), enhanced.string(), args.quiet);
+  const int enhance_rc =
+      RunEnhanceOfChannel(group.Staged(out).string(), enhanced.string(), args.quiet);
   if (enhance_rc != kExitOk) return enhance_rc;
   // The demo ends with the HTML report of the run (docs/report.md).
   ReportArgs report;
@@ -55,12 +59,14 @@ int RunDemo(ChannelArgs args) {
   if (report_rc != kExitOk) return report_rc;
   group.Commit();
   std::printf("terrainfo demo: outputs written to %s\n", out.c_str());
-  for (const char* f : {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json", "polygonal.ply",
-                        "polygonal.vtp", "i1.tif", "i2.tif", "i3.tif", "i2_grey.png"}) {
+  for (const char* f :
+       {"summary.json", "polygonal.csv", "viewpoints.csv", "cameras.json", "polygonal.ply",
+        "polygonal.vtp", "i1.tif", "i2.tif", "i3.tif", "i2_grey.png"}) {
     std::printf("  %s\n", (out / f).c_str());
   }
   std::printf("terrainfo demo: enhanced model written to %s\n", enhanced.c_str());
-  for (const char* f : {"enhanced.obj", "enhanced.glb", "enhanced.ply", "orthophoto_enhanced.tif"}) {
+  for (const char* f :
+       {"enhanced.obj", "enhanced.glb", "enhanced.ply", "orthophoto_enhanced.tif"}) {
     if (fs::exists(enhanced / f)) std::printf("  %s\n", (enhanced / f).c_str());
   }
   std::printf("terrainfo report: %s\n", (out / "report" / "index.html").c_str());

@@ -69,7 +69,8 @@ Checked CheckOptions(const EnhanceArgs& a) {
                "expected grey, thermal, multiply, overlay, softlight, luminosity or equalize");
   }
   if (std::find(std::begin(kMeasures), std::end(kMeasures), a.measure) == std::end(kMeasures)) {
-    ThrowInput("--measure " + a.measure, "expected i1, i2, i3, i1_tsallis, i2_tsallis or obscurance");
+    ThrowInput("--measure " + a.measure,
+               "expected i1, i2, i3, i1_tsallis, i2_tsallis or obscurance");
   }
   if (a.interpolation != "vertex" && a.interpolation != "face") {
     ThrowInput("--interpolation " + a.interpolation, "expected vertex or face");
@@ -134,7 +135,8 @@ InputArgs InputOfChannelFolder(const fs::path& dir, const json& summary) {
 }
 
 // One column of polygonal.csv, NaN for unseen triangles.
-std::vector<double> ReadMeasureColumn(const fs::path& csv, const std::string& column, size_t triangles) {
+std::vector<double> ReadMeasureColumn(const fs::path& csv, const std::string& column,
+                                      size_t triangles) {
   std::ifstream in(csv, std::ios::binary);
   if (!in) ThrowInput(csv.string(), "not found; expected the polygonal.csv of terrainfo channel");
   std::string line;
@@ -158,17 +160,21 @@ std::vector<double> ReadMeasureColumn(const fs::path& csv, const std::string& co
       start = line.find(',', start);
       if (start != std::string::npos) ++start;
     }
-    if (start == std::string::npos) ThrowInput(csv.string() + ":" + std::to_string(line_no), "too few columns");
+    if (start == std::string::npos)
+      ThrowInput(csv.string() + ":" + std::to_string(line_no), "too few columns");
     const size_t end = line.find(',', start);
-    const std::string_view field(line.data() + start, (end == std::string::npos ? line.size() : end) - start);
+    const std::string_view field(line.data() + start,
+                                 (end == std::string::npos ? line.size() : end) - start);
     const auto v = field == "nan" ? std::optional<double>(NAN) : ParseDouble(field);
-    if (!v) ThrowInput(csv.string() + ":" + std::to_string(line_no), "'" + std::string(field) + "' is not a number");
+    if (!v)
+      ThrowInput(csv.string() + ":" + std::to_string(line_no),
+                 "'" + std::string(field) + "' is not a number");
     values.push_back(*v);
   }
   if (values.size() != triangles) {
-    ThrowInput(csv.string(), std::to_string(values.size()) + " rows for a model of " +
-                                 std::to_string(triangles) +
-                                 " triangles: the folder does not match its input (re-run terrainfo channel)");
+    ThrowInput(csv.string(),
+               std::to_string(values.size()) + " rows for a model of " + std::to_string(triangles) +
+                   " triangles: the folder does not match its input (re-run terrainfo channel)");
   }
   return values;
 }
@@ -183,7 +189,8 @@ double TriangleArea(const Mesh& m, size_t z) {
 
 // Grey per triangle (SPEC.md §6): bright = open. Obscurance W is already "1 = open": it is
 // scaled as 1 − W so that the same g = (1 − s)^p applies.
-std::vector<double> TriangleGrey(const std::vector<double>& values, bool obscurance, double power, double clip) {
+std::vector<double> TriangleGrey(const std::vector<double>& values, bool obscurance, double power,
+                                 double clip) {
   if (!obscurance) return GreyShading(values, power, clip);
   std::vector<double> inv(values.size());
   for (size_t z = 0; z < values.size(); ++z) inv[z] = 1.0 - values[z];
@@ -194,7 +201,7 @@ struct Field {
   std::vector<double> face;    // g per triangle
   std::vector<double> vertex;  // g per vertex (area-weighted mean of incident triangles)
   bool smooth = true;
-  double mean = 0;             // L, area-weighted over the surface as displayed
+  double mean = 0;  // L, area-weighted over the surface as displayed
   float Corner(const Mesh& m, size_t z, int k) const {
     return static_cast<float>(smooth ? vertex[m.triangles[z][static_cast<size_t>(k)]] : face[z]);
   }
@@ -246,12 +253,14 @@ std::vector<std::array<uint8_t, 3>> VertexColours(const std::vector<std::array<u
     Image8 strip{static_cast<int>(given.size()), 1, 3, {}};
     for (const auto& c : given) strip.pixels.insert(strip.pixels.end(), c.begin(), c.end());
     const Image8 eq = EqualizeImage(strip, blend.opacity);
-    for (size_t v = 0; v < out.size(); ++v) out[v] = {eq.pixels[3 * v], eq.pixels[3 * v + 1], eq.pixels[3 * v + 2]};
+    for (size_t v = 0; v < out.size(); ++v)
+      out[v] = {eq.pixels[3 * v], eq.pixels[3 * v + 1], eq.pixels[3 * v + 2]};
     return out;
   }
   for (size_t v = 0; v < out.size(); ++v) {
     const Rgb t = given.empty() ? Rgb{blend.mean_grey, blend.mean_grey, blend.mean_grey}
-                                : Rgb{codec.Decode(given[v][0]), codec.Decode(given[v][1]), codec.Decode(given[v][2])};
+                                : Rgb{codec.Decode(given[v][0]), codec.Decode(given[v][1]),
+                                      codec.Decode(given[v][2])};
     const Rgb r = BlendColor(t, f.vertex[v], blend);
     out[v] = {codec.Encode(r[0]), codec.Encode(r[1]), codec.Encode(r[2])};
   }
@@ -276,7 +285,8 @@ struct Source {
 
 json CheckDrapedTexture(const std::string& texture, const JobInput& input) {
   if (!input.dem) {
-    ThrowInput("--texture " + texture, "drapes an orthophoto on a DEM (--dem); a mesh brings its own textures (map_Kd)");
+    ThrowInput("--texture " + texture,
+               "drapes an orthophoto on a DEM (--dem); a mesh brings its own textures (map_Kd)");
   }
   const DrapedTexture d = DrapeOrthophoto(texture, input.dem->grid);
   return {{"path", fs::absolute(texture).string()},
@@ -294,7 +304,8 @@ Source LoadFromChannelFolder(const EnhanceArgs& a) {
   const fs::path dir = a.channel_dir;
   const fs::path sj = dir / "summary.json";
   if (!fs::is_directory(dir)) ThrowInput(dir.string(), "channel folder not found");
-  if (!fs::exists(sj)) ThrowInput(sj.string(), "not found; expected the output folder of terrainfo channel");
+  if (!fs::exists(sj))
+    ThrowInput(sj.string(), "not found; expected the output folder of terrainfo channel");
   json summary = json::parse(ReadFileBytes(sj.string()), nullptr, false);
   if (summary.is_discarded() || !summary.is_object()) ThrowInput(sj.string(), "is not valid JSON");
   Source s;
@@ -342,8 +353,11 @@ Source LoadByRunningChannel(const EnhanceArgs& a, const fs::path& dir) {
 
 int RunEnhance(const EnhanceArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
-  NamedInputs inputs = {{"--channel", a.channel_dir}, {"--dem", a.channel.input.dem}, {"--mesh", a.channel.input.mesh},
-                        {"--views", ViewSpecPath(a.channel.views)}, {"--texture", a.texture}};
+  NamedInputs inputs = {{"--channel", a.channel_dir},
+                        {"--dem", a.channel.input.dem},
+                        {"--mesh", a.channel.input.mesh},
+                        {"--views", ViewSpecPath(a.channel.views)},
+                        {"--texture", a.texture}};
   for (const auto& i : RecordedInputs("--channel", a.channel_dir)) inputs.push_back(i);
   GuardOutput(a.channel.out, inputs);
   const Checked checked = CheckOptions(a);
@@ -360,7 +374,8 @@ int RunEnhance(const EnhanceArgs& a) {
   const Mesh& mesh = input.mesh();
   const bool quiet = a.channel.quiet;
   if (!src.texture.empty() && !input.dem) {
-    ThrowInput("--texture " + src.texture, "drapes an orthophoto on a DEM (--dem); a mesh brings its own textures (map_Kd)");
+    ThrowInput("--texture " + src.texture,
+               "drapes an orthophoto on a DEM (--dem); a mesh brings its own textures (map_Kd)");
   }
   // Draping (and every texture check) before the staging folder exists.
   std::optional<DrapedTexture> drape;
@@ -378,21 +393,23 @@ int RunEnhance(const EnhanceArgs& a) {
     oo.max_distance_fraction = a.obscurance_distance;
     oo.threads = a.channel.threads;
     const auto t0 = std::chrono::steady_clock::now();
-    const ObscuranceResult r = ComputeObscurance(mesh, oo, [&caster](const Vec3d& o, const Vec3d& d, double t_max) {
-      const auto hit = caster.Cast(o, d, 0.0);
-      return hit && hit->t <= t_max ? std::optional<double>(hit->t) : std::nullopt;
-    });
+    const ObscuranceResult r =
+        ComputeObscurance(mesh, oo, [&caster](const Vec3d& o, const Vec3d& d, double t_max) {
+          const auto hit = caster.Cast(o, d, 0.0);
+          return hit && hit->t <= t_max ? std::optional<double>(hit->t) : std::nullopt;
+        });
     src.values = r.obscurance;
     obscurance_json = {{"rays_per_triangle", oo.rays},
                        {"max_distance_fraction", oo.max_distance_fraction},
                        {"max_distance_m", r.max_distance_m},
                        {"rays_cast", r.rays_cast},
                        {"seconds", Since(t0)}};
-    if (!quiet) std::fprintf(stderr, "enhance: obscurances of %zu triangles (%d rays each) in %.1f s\n",
-                             mesh.NumTriangles(), oo.rays, Since(t0));
+    if (!quiet)
+      std::fprintf(stderr, "enhance: obscurances of %zu triangles (%d rays each) in %.1f s\n",
+                   mesh.NumTriangles(), oo.rays, Since(t0));
   }
-  const Field field = MakeField(mesh, TriangleGrey(src.values, a.measure == "obscurance", a.power, a.clip),
-                                checked.smooth);
+  const Field field = MakeField(
+      mesh, TriangleGrey(src.values, a.measure == "obscurance", a.power, a.clip), checked.smooth);
   BlendOptions blend;
   blend.mode = checked.mode;
   blend.weight = a.weight;
@@ -426,7 +443,10 @@ int RunEnhance(const EnhanceArgs& a) {
       if (m.texture_found && !tm.triangle_uvs.empty()) {
         auto [it, fresh] = bake_of.try_emplace(m.texture_path, bakes.size());
         if (fresh) {
-          bakes.push_back({m.texture_path, UniqueName(fs::path(m.texture_path).stem().string(), used_names), {}, {}});
+          bakes.push_back({m.texture_path,
+                           UniqueName(fs::path(m.texture_path).stem().string(), used_names),
+                           {},
+                           {}});
         }
         e.texture_file = bakes[it->second].output;
       }
@@ -451,8 +471,9 @@ int RunEnhance(const EnhanceArgs& a) {
   bool textured = false;
   for (const Bake& b : bakes) textured = textured || !b.triangles.empty();
   if (blend.mode == BlendMode::kEqualize && !textured && given_colours.empty()) {
-    ThrowInput(input.path, "--mode equalize equalises the texture alone, and this model has neither a "
-                           "texture nor vertex colours (use --texture ORTHO for a DEM)");
+    ThrowInput(input.path,
+               "--mode equalize equalises the texture alone, and this model has neither a "
+               "texture nor vertex colours (use --texture ORTHO for a DEM)");
   }
   // Read every texture before writing anything.
   for (Bake& b : bakes) {
@@ -465,15 +486,19 @@ int RunEnhance(const EnhanceArgs& a) {
     if (b.triangles.empty()) continue;
     const auto t0 = std::chrono::steady_clock::now();
     Image8 result;
-    json entry = {{"source", b.source}, {"output", b.output}, {"width", b.image->width},
-                  {"height", b.image->height}, {"triangles", b.triangles.size()}};
+    json entry = {{"source", b.source},
+                  {"output", b.output},
+                  {"width", b.image->width},
+                  {"height", b.image->height},
+                  {"triangles", b.triangles.size()}};
     if (blend.mode == BlendMode::kEqualize) {
       result = EqualizeImage(*b.image, blend.opacity);
     } else {
       BakeOptions bo;
       bo.blend = blend;
       bo.threads = a.channel.threads;
-      BakeResult r = BakeAtlas(*b.image, AtlasTriangles(mesh, field, tm.uvs, tm.triangle_uvs, b.triangles), bo);
+      BakeResult r = BakeAtlas(
+          *b.image, AtlasTriangles(mesh, field, tm.uvs, tm.triangle_uvs, b.triangles), bo);
       entry["covered_texels"] = r.covered_texels;
       entry["padded_texels"] = r.padded_texels;
       result = std::move(r.image);
@@ -481,12 +506,14 @@ int RunEnhance(const EnhanceArgs& a) {
     WritePng(out->File(b.output).string(), result);
     entry["seconds"] = Since(t0);
     textures.push_back(entry);
-    if (!quiet) std::fprintf(stderr, "enhance: %s -> %s (%d x %d) in %.1f s\n", b.source.c_str(),
-                             b.output.c_str(), b.image->width, b.image->height, Since(t0));
+    if (!quiet)
+      std::fprintf(stderr, "enhance: %s -> %s (%d x %d) in %.1f s\n", b.source.c_str(),
+                   b.output.c_str(), b.image->width, b.image->height, Since(t0));
     b.image.reset();
   }
   tm.vertex_colors = VertexColours(given_colours, field, blend);
-  std::vector<std::string> outputs = {"summary.json", "enhanced.obj", "enhanced.mtl", "enhanced.ply", "enhanced.glb"};
+  std::vector<std::string> outputs = {"summary.json", "enhanced.obj", "enhanced.mtl",
+                                      "enhanced.ply", "enhanced.glb"};
   for (const json& t : textures) outputs.push_back(t["output"].get<std::string>());
   json ortho_json;
   if (!src.texture.empty()) {
@@ -498,7 +525,8 @@ int RunEnhance(const EnhanceArgs& a) {
       DemUvs(grid, mesh.NumTriangles(), uvs, tri_uvs);
       grey.assign(uvs.size(), NAN);
       for (size_t z = 0; z < mesh.NumTriangles(); ++z) {
-        for (int k = 0; k < 3; ++k) grey[tri_uvs[z][static_cast<size_t>(k)]] = field.Corner(mesh, z, k);
+        for (int k = 0; k < 3; ++k)
+          grey[tri_uvs[z][static_cast<size_t>(k)]] = field.Corner(mesh, z, k);
       }
     } else {
       grey = CellValues(grid, field.face);
@@ -514,8 +542,10 @@ int RunEnhance(const EnhanceArgs& a) {
           }
         },
         out->File("orthophoto_enhanced.tif").string(), a.channel.quiet);
-    ortho_json = {{"source", fs::absolute(src.texture).string()}, {"output", "orthophoto_enhanced.tif"},
-                  {"pixels", r.pixels}, {"enhanced_pixels", r.enhanced_pixels},
+    ortho_json = {{"source", fs::absolute(src.texture).string()},
+                  {"output", "orthophoto_enhanced.tif"},
+                  {"pixels", r.pixels},
+                  {"enhanced_pixels", r.enhanced_pixels},
                   {"outside_pixels", r.outside_pixels}};
     outputs.push_back("orthophoto_enhanced.tif");
   }
@@ -550,18 +580,22 @@ int RunEnhance(const EnhanceArgs& a) {
   j["textured"] = textured;
   j["textures"] = textures;
   if (!ortho_json.is_null()) j["orthophoto"] = ortho_json;
-  if (drape) j["drape"] = {{"coverage", drape->coverage}, {"reprojected", drape->reprojected},
-                           {"orthophoto_crs", drape->ortho_crs_name}};
+  if (drape)
+    j["drape"] = {{"coverage", drape->coverage},
+                  {"reprojected", drape->reprojected},
+                  {"orthophoto_crs", drape->ortho_crs_name}};
   if (!obscurance_json.is_null()) j["obscurance"] = obscurance_json;
   j["warnings"] = input.Warnings();
   j["seconds"] = Since(t_start);
   j["outputs"] = outputs;
-  WriteTextFile(out->File("summary.json").string(), j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  WriteTextFile(out->File("summary.json").string(),
+                j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   out->Commit();
   if (!quiet) {
-    std::fprintf(stderr, "terrainfo enhance: %s, %s mode, L = %.4f, %zu texture(s), %.1f s; outputs in %s\n",
-                 a.measure.c_str(), BlendModeName(blend.mode), field.mean, textures.size(), Since(t_start),
-                 a.channel.out.c_str());
+    std::fprintf(
+        stderr, "terrainfo enhance: %s, %s mode, L = %.4f, %zu texture(s), %.1f s; outputs in %s\n",
+        a.measure.c_str(), BlendModeName(blend.mode), field.mean, textures.size(), Since(t_start),
+        a.channel.out.c_str());
   }
   return kExitOk;
 }
@@ -574,9 +608,10 @@ void AddEnhanceCommand(CLI::App& app, Action& action) {
       "bake it into its texture atlas and export enhanced.obj/.mtl, enhanced.ply, enhanced.glb,\n"
       "the new textures (PNG) and, for a DEM with --texture, orthophoto_enhanced.tif\n"
       "(docs/enhance.md). Reads a channel folder (--channel DIR) or runs the channel itself.");
-  CLI::Option* channel = cmd->add_option("--channel", args->channel_dir,
-                                         "Output folder of an earlier terrainfo channel run (its summary.json "
-                                         "names the input; polygonal.csv holds the measures)");
+  CLI::Option* channel =
+      cmd->add_option("--channel", args->channel_dir,
+                      "Output folder of an earlier terrainfo channel run (its summary.json "
+                      "names the input; polygonal.csv holds the measures)");
   AddInputOptions(*cmd, args->channel.input);
   channel->excludes(cmd->get_option("--dem"))->excludes(cmd->get_option("--mesh"));
   args->channel.views.clear();
@@ -590,15 +625,18 @@ void AddEnhanceCommand(CLI::App& app, Action& action) {
                   "grey, thermal, multiply, overlay, softlight, luminosity or equalize (the "
                   "image-space baseline)")
       ->capture_default_str();
-  cmd->add_option("--power", args->power, "Grey exponent p of g = (1 - s)^p (> 0)")->capture_default_str();
-  cmd->add_option("--weight", args->weight, "Blend weight w of grey and thermal, 0 to 1")->capture_default_str();
+  cmd->add_option("--power", args->power, "Grey exponent p of g = (1 - s)^p (> 0)")
+      ->capture_default_str();
+  cmd->add_option("--weight", args->weight, "Blend weight w of grey and thermal, 0 to 1")
+      ->capture_default_str();
   cmd->add_option("--opacity", args->opacity,
                   "Opacity of multiply, overlay, softlight, luminosity, equalize, 0 to 1")
       ->capture_default_str();
   cmd->add_option("--interpolation", args->interpolation,
                   "vertex (area-weighted vertex values, interpolated barycentrically) or face")
       ->capture_default_str();
-  cmd->add_option("--clip", args->clip, "Clip fraction c of the display scaling (quantiles c/2, 1 - c/2)")
+  cmd->add_option("--clip", args->clip,
+                  "Clip fraction c of the display scaling (quantiles c/2, 1 - c/2)")
       ->capture_default_str();
   cmd->add_option("--obscurance-rays", args->obscurance_rays, "Obscurance: rays per triangle")
       ->capture_default_str();
@@ -608,7 +646,8 @@ void AddEnhanceCommand(CLI::App& app, Action& action) {
   cmd->add_option("--texture-size", args->texture_size,
                   "Largest side of the orthophoto texture draped on a DEM, texels")
       ->capture_default_str();
-  cmd->add_option("--out", args->channel.out, "Output folder (created; files written only on success)")
+  cmd->add_option("--out", args->channel.out,
+                  "Output folder (created; files written only on success)")
       ->required();
   cmd->callback([args, &action, channel] {
     if (channel->count() == 0) RequireInput(args->channel.input);

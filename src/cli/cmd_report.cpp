@@ -41,7 +41,9 @@ namespace {
 json ReadSummary(const std::string& dir, const char* option, const std::string& command) {
   const fs::path path = fs::path(dir) / "summary.json";
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(std::string(option) + " " + dir + ": no summary.json (expected a folder written by terrainfo " + command + ")");
+  if (!in)
+    throw InputError(std::string(option) + " " + dir +
+                     ": no summary.json (expected a folder written by terrainfo " + command + ")");
   json j;
   try {
     j = json::parse(in);
@@ -74,7 +76,8 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& path, const std::s
     std::stringstream ss(line);
     for (std::string s; std::getline(ss, s, ',');) f.push_back(s);
     if (f.size() != columns) {
-      throw InputError(path.string() + ":" + std::to_string(n) + ": expected " + std::to_string(columns) + " fields");
+      throw InputError(path.string() + ":" + std::to_string(n) + ": expected " +
+                       std::to_string(columns) + " fields");
     }
     rows.push_back(std::move(f));
   }
@@ -129,8 +132,11 @@ json ReadBestViews(const std::string& dir, const json& summary) {
       json s = {{"label", set}, {"views", json::array()}};
       for (const auto& r : rows) {
         if (r[0] != set) continue;
-        s["views"].push_back({{"rank", Field(r, 1, compare)}, {"view", Field(r, 2, compare)}, {"name", r[3]},
-                              {"gain", Field(r, 4, compare)}, {"coverage", Field(r, 6, compare)}});
+        s["views"].push_back({{"rank", Field(r, 1, compare)},
+                              {"view", Field(r, 2, compare)},
+                              {"name", r[3]},
+                              {"gain", Field(r, 4, compare)},
+                              {"coverage", Field(r, 6, compare)}});
       }
       out["sets"].push_back(s);
     }
@@ -141,8 +147,11 @@ json ReadBestViews(const std::string& dir, const json& summary) {
   const auto rows = ReadCsv(path, "rank,view,name,gain,cumulative_gain,coverage");
   json s = {{"label", summary.value("views", std::string("views"))}, {"views", json::array()}};
   for (const auto& r : rows) {
-    s["views"].push_back({{"rank", Field(r, 0, path)}, {"view", Field(r, 1, path)}, {"name", r[2]},
-                          {"gain", Field(r, 3, path)}, {"coverage", Field(r, 5, path)}});
+    s["views"].push_back({{"rank", Field(r, 0, path)},
+                          {"view", Field(r, 1, path)},
+                          {"name", r[2]},
+                          {"gain", Field(r, 3, path)},
+                          {"coverage", Field(r, 5, path)}});
   }
   out["sets"].push_back(s);
   out["compare"] = false;
@@ -150,19 +159,23 @@ json ReadBestViews(const std::string& dir, const json& summary) {
 }
 
 // The best views must come from this channel: same triangle count, views within viewpoints.csv.
-void CheckSameChannel(const std::string& dir, const json& summary, const json& best, const json& channel,
-                      const json& viewpoints) {
-  if (summary.contains("triangles") && channel.contains("triangles") && summary["triangles"] != channel["triangles"]) {
-    throw InputError("--bestviews " + dir + ": summary.json field triangles: " + summary["triangles"].dump() +
-                     ", the channel has " + channel["triangles"].dump() + " (a different channel's best views?)");
+void CheckSameChannel(const std::string& dir, const json& summary, const json& best,
+                      const json& channel, const json& viewpoints) {
+  if (summary.contains("triangles") && channel.contains("triangles") &&
+      summary["triangles"] != channel["triangles"]) {
+    throw InputError("--bestviews " + dir + ": summary.json field triangles: " +
+                     summary["triangles"].dump() + ", the channel has " +
+                     channel["triangles"].dump() + " (a different channel's best views?)");
   }
   const size_t n = viewpoints["names"].size();
   for (const auto& v : best["sets"][0]["views"]) {
     const double k = v["view"].get<double>();
-    if (k < 0 || k >= static_cast<double>(n) || viewpoints["names"][static_cast<size_t>(k)] != v["name"]) {
+    if (k < 0 || k >= static_cast<double>(n) ||
+        viewpoints["names"][static_cast<size_t>(k)] != v["name"]) {
       throw InputError("--bestviews " + dir + ": bestviews.csv view " + v["view"].dump() + " (" +
-                       v["name"].get<std::string>() + ") is not that view of --channel's viewpoints.csv (" +
-                       std::to_string(n) + " views; best views of another channel?)");
+                       v["name"].get<std::string>() +
+                       ") is not that view of --channel's viewpoints.csv (" + std::to_string(n) +
+                       " views; best views of another channel?)");
     }
   }
 }
@@ -172,7 +185,8 @@ void CheckSameChannel(const std::string& dir, const json& summary, const json& b
 std::vector<float> VertexScale(const Mesh& mesh, const std::vector<double>& per_triangle) {
   const std::vector<double> s = ScaleToUnit(VertexValues(mesh, per_triangle));
   std::vector<float> out(s.size());
-  for (size_t k = 0; k < s.size(); ++k) out[k] = std::isfinite(s[k]) ? static_cast<float>(s[k]) : 1.0f;
+  for (size_t k = 0; k < s.size(); ++k)
+    out[k] = std::isfinite(s[k]) ? static_cast<float>(s[k]) : 1.0f;
   return out;
 }
 
@@ -188,7 +202,8 @@ std::vector<double> Hillshade(const DemResult& dem, std::vector<uint8_t>& valid)
     const auto& t = dem.mesh.triangles[z];
     const Vec3d a = dem.mesh.vertices[t[0]].ToDouble(), b = dem.mesh.vertices[t[1]].ToDouble(),
                 c = dem.mesh.vertices[t[2]].ToDouble();
-    const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z, vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+    const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z, vx = c.x - a.x, vy = c.y - a.y,
+                 vz = c.z - a.z;
     double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
     const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
     if (len <= 0) continue;
@@ -205,7 +220,9 @@ std::optional<DemResult> ReadChannelDem(const json& summary, size_t triangles, b
   if (!summary.contains("input") || !summary["input"].contains("dem")) return std::nullopt;
   const std::string path = summary["input"]["dem"].get<std::string>();
   if (!fs::exists(path)) {
-    if (!quiet) std::fprintf(stderr, "terrainfo report: warning: %s: DEM no longer there; no rasters\n", path.c_str());
+    if (!quiet)
+      std::fprintf(stderr, "terrainfo report: warning: %s: DEM no longer there; no rasters\n",
+                   path.c_str());
     return std::nullopt;
   }
   DemResult dem = ImportDem(path);
@@ -220,9 +237,12 @@ json WriteDemImages(OutputDir& out, const DemResult& dem, const PolygonalTable& 
   fs::create_directories(out.File("img/hillshade.png").parent_path());
   std::vector<uint8_t> valid;
   const std::vector<double> shade = Hillshade(dem, valid);
-  WriteGreyPng(out.File("img/hillshade.png").string(), dem.grid.width, dem.grid.height, shade, valid);
-  json images = {{"hillshade", "img/hillshade.png"}, {"width", dem.grid.width}, {"height", dem.grid.height}};
-  const std::pair<const char*, const std::vector<double>*> fields[] = {{"i1", &t.i1}, {"i2", &t.i2}, {"i3", &t.i3}};
+  WriteGreyPng(out.File("img/hillshade.png").string(), dem.grid.width, dem.grid.height, shade,
+               valid);
+  json images = {
+      {"hillshade", "img/hillshade.png"}, {"width", dem.grid.width}, {"height", dem.grid.height}};
+  const std::pair<const char*, const std::vector<double>*> fields[] = {
+      {"i1", &t.i1}, {"i2", &t.i2}, {"i3", &t.i3}};
   for (const auto& [name, values] : fields) {
     const std::vector<double> grey = CellValues(dem.grid, GreyShading(*values, 4.0));
     const std::string file = std::string("img/") + name + ".png";
@@ -246,7 +266,8 @@ json CopyRenders(OutputDir& out, const std::string& dir, const json& summary) {
   json renders = json::object();
   if (!summary.contains("renders") || !summary["renders"].is_array()) return renders;
   for (const auto& r : summary["renders"]) {
-    if (!r.is_object() || !r.contains("file") || !r["file"].is_string() || !r.contains("rank")) continue;
+    if (!r.is_object() || !r.contains("file") || !r["file"].is_string() || !r.contains("rank"))
+      continue;
     const fs::path file = fs::path(r["file"].get<std::string>()).filename();
     if (!fs::is_regular_file(fs::path(dir) / file)) continue;
     CopyInto(out, fs::path(dir) / file, "img/" + file.string());
@@ -265,13 +286,16 @@ struct BaseColours {
   ColourSources sources;
   bool textured = false;  // some triangles have a texture image
 };
-std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& channel, const json& enhance,
-                                           const std::optional<DemResult>& dem, const Mesh& mesh) {
+std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& channel,
+                                           const json& enhance, const std::optional<DemResult>& dem,
+                                           const Mesh& mesh) {
   const json& input = channel.contains("input") ? channel["input"] : json::object();
   if (input.contains("mesh") && input["mesh"].is_string()) {
     const std::string path = input["mesh"].get<std::string>();
     if (!fs::exists(path)) {
-      if (!a.quiet) std::fprintf(stderr, "terrainfo report: warning: %s: model no longer there; no texture\n", path.c_str());
+      if (!a.quiet)
+        std::fprintf(stderr, "terrainfo report: warning: %s: model no longer there; no texture\n",
+                     path.c_str());
       return std::nullopt;
     }
     MeshImportOptions mo;
@@ -280,8 +304,9 @@ std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& chan
     mo.print_warnings = false;  // the channel run printed them
     const ImportedMesh im = ImportMesh(path, mo);
     if (im.mesh.NumTriangles() != mesh.NumTriangles()) {
-      throw InputError(path + ": the model gives " + std::to_string(im.mesh.NumTriangles()) + " triangles, the channel " +
-                       std::to_string(mesh.NumTriangles()) + " (was it changed?)");
+      throw InputError(path + ": the model gives " + std::to_string(im.mesh.NumTriangles()) +
+                       " triangles, the channel " + std::to_string(mesh.NumTriangles()) +
+                       " (was it changed?)");
     }
     BaseColours b;
     ColourSources& src = b.sources;
@@ -307,7 +332,9 @@ std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& chan
       src.material_has_kd.push_back(mat.defined);
     }
     if (textures.empty() && im.vertex_colors.empty() && im.materials.empty()) return std::nullopt;
-    const char* kind = !textures.empty() ? "textures" : !im.vertex_colors.empty() ? "vertex colours" : "materials";
+    const char* kind = !textures.empty()           ? "textures"
+                       : !im.vertex_colors.empty() ? "vertex colours"
+                                                   : "materials";
     b.rgb = TriangleColours(mesh, src);
     b.source = {{"kind", kind}, {"model", path}, {"textures", textures}};
     b.textured = !textures.empty();
@@ -325,7 +352,10 @@ std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& chan
   if (ortho.empty()) return std::nullopt;
   if (!fs::exists(ortho)) {
     if (a.texture.empty()) {  // named by a run, not by the user: warn and show the tint
-      if (!a.quiet) std::fprintf(stderr, "terrainfo report: warning: %s: orthophoto no longer there; no texture\n", ortho.c_str());
+      if (!a.quiet)
+        std::fprintf(stderr,
+                     "terrainfo report: warning: %s: orthophoto no longer there; no texture\n",
+                     ortho.c_str());
       return std::nullopt;
     }
     throw InputError("--texture " + ortho + ": no such file");
@@ -343,7 +373,9 @@ std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& chan
   src.material_kd.push_back({1, 1, 1});
   src.material_has_kd.push_back(false);
   b.rgb = TriangleColours(mesh, src);
-  b.source = {{"kind", "orthophoto"}, {"orthophoto", fs::absolute(ortho).string()}, {"coverage", d.coverage}};
+  b.source = {{"kind", "orthophoto"},
+              {"orthophoto", fs::absolute(ortho).string()},
+              {"coverage", d.coverage}};
   b.textured = true;
   return b;
 }
@@ -352,7 +384,8 @@ std::optional<BaseColours> ReadBaseColours(const ReportArgs& a, const json& chan
 // transparent texels black: the orthophoto's no-data at the edge of its coverage).
 Image8 OverGrey(const Image8& in) {
   const int c = in.channels, out_c = c == 2 ? 1 : 3;
-  Image8 out{in.width, in.height, out_c, std::vector<uint8_t>(in.NumPixels() * static_cast<size_t>(out_c))};
+  Image8 out{in.width, in.height, out_c,
+             std::vector<uint8_t>(in.NumPixels() * static_cast<size_t>(out_c))};
   for (size_t k = 0; k < in.NumPixels(); ++k) {
     const uint8_t* p = in.pixels.data() + k * static_cast<size_t>(c);
     const double a = p[c - 1] / 255.0;
@@ -367,7 +400,8 @@ Image8 OverGrey(const Image8& in) {
 // The viewer's textures: each image scaled to at most 4096 texels a side, written into img/ as
 // JPEG (alpha composited over grey) and embedded in data.js as the file's bytes (a file:// page
 // cannot hand its own image files to WebGL; a data: URL it can).
-json WriteViewerTextures(OutputDir& out, const std::vector<const Image8*>& images, std::vector<report::Buffer>& buffers) {
+json WriteViewerTextures(OutputDir& out, const std::vector<const Image8*>& images,
+                         std::vector<report::Buffer>& buffers) {
   json list = json::array();
   for (size_t k = 0; k < images.size(); ++k) {
     Image8 small = DownsampleToFit(*images[k], 4096);
@@ -378,9 +412,13 @@ json WriteViewerTextures(OutputDir& out, const std::vector<const Image8*>& image
     const std::string bytes = ReadFileBytes(out.File(file).string());
     const std::string name = "texture_" + std::to_string(k);
     buffers.push_back(report::Uint8Buffer(name, std::vector<uint8_t>(bytes.begin(), bytes.end())));
-    list.push_back({{"buffer", name}, {"mime", "image/jpeg"}, {"file", file},
-                    {"width", small.width}, {"height", small.height},
-                    {"source_width", images[k]->width}, {"source_height", images[k]->height}});
+    list.push_back({{"buffer", name},
+                    {"mime", "image/jpeg"},
+                    {"file", file},
+                    {"width", small.width},
+                    {"height", small.height},
+                    {"source_width", images[k]->width},
+                    {"source_height", images[k]->height}});
   }
   return list;
 }
@@ -392,45 +430,57 @@ struct Obscurances {
   std::vector<double> w;
   json info;
 };
-std::optional<Obscurances> ComputeReportObscurance(const ReportArgs& a, const json& enhance, const Mesh& mesh) {
+std::optional<Obscurances> ComputeReportObscurance(const ReportArgs& a, const json& enhance,
+                                                   const Mesh& mesh) {
   ObscuranceOptions oo;
   oo.rays = a.obscurance_rays;
   oo.max_distance_fraction = a.obscurance_distance;
   oo.threads = a.threads;
-  const bool from_enhance = enhance.is_object() && enhance.value("measure", std::string()) == "obscurance" &&
+  const bool from_enhance = enhance.is_object() &&
+                            enhance.value("measure", std::string()) == "obscurance" &&
                             enhance.contains("obscurance");
   if (from_enhance) {
     oo.rays = enhance["obscurance"].value("rays_per_triangle", oo.rays);
-    oo.max_distance_fraction = enhance["obscurance"].value("max_distance_fraction", oo.max_distance_fraction);
+    oo.max_distance_fraction =
+        enhance["obscurance"].value("max_distance_fraction", oo.max_distance_fraction);
   }
   if (oo.rays == 0) return std::nullopt;
   oo.Check();
   const auto t0 = std::chrono::steady_clock::now();
   const RayCaster caster(mesh);
-  ObscuranceResult r = ComputeObscurance(mesh, oo, [&caster](const Vec3d& o, const Vec3d& d, double t_max) {
-    const auto hit = caster.Cast(o, d, 0.0);
-    return hit && hit->t <= t_max ? std::optional<double>(hit->t) : std::nullopt;
-  });
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ObscuranceResult r =
+      ComputeObscurance(mesh, oo, [&caster](const Vec3d& o, const Vec3d& d, double t_max) {
+        const auto hit = caster.Cast(o, d, 0.0);
+        return hit && hit->t <= t_max ? std::optional<double>(hit->t) : std::nullopt;
+      });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) {
-    std::fprintf(stderr, "terrainfo report: obscurances of %zu triangles (%d rays each) in %.1f s\n",
+    std::fprintf(stderr,
+                 "terrainfo report: obscurances of %zu triangles (%d rays each) in %.1f s\n",
                  mesh.NumTriangles(), oo.rays, seconds);
   }
   return Obscurances{std::move(r.obscurance),
-                     {{"rays_per_triangle", oo.rays}, {"max_distance_fraction", oo.max_distance_fraction},
-                      {"max_distance_m", r.max_distance_m}, {"settings_from", from_enhance ? "enhance" : "report"},
+                     {{"rays_per_triangle", oo.rays},
+                      {"max_distance_fraction", oo.max_distance_fraction},
+                      {"max_distance_m", r.max_distance_m},
+                      {"settings_from", from_enhance ? "enhance" : "report"},
                       {"seconds", seconds}}};
 }
 
 // Per-vertex RGBA (sRGB 8-bit; alpha 0 where the model has no colour) of per-triangle colours.
-std::vector<uint8_t> VertexRgba(const Mesh& mesh, const std::vector<double>& r, const std::vector<double>& g,
-                                const std::vector<double>& b) {
-  const std::vector<double> vr = VertexValues(mesh, r), vg = VertexValues(mesh, g), vb = VertexValues(mesh, b);
+std::vector<uint8_t> VertexRgba(const Mesh& mesh, const std::vector<double>& r,
+                                const std::vector<double>& g, const std::vector<double>& b) {
+  const std::vector<double> vr = VertexValues(mesh, r), vg = VertexValues(mesh, g),
+                            vb = VertexValues(mesh, b);
   std::vector<uint8_t> out(mesh.NumVertices() * 4, 0);
-  auto byte = [](double x) { return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); };
+  auto byte = [](double x) {
+    return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0));
+  };
   for (size_t k = 0; k < mesh.NumVertices(); ++k) {
     if (!std::isfinite(vr[k]) || !std::isfinite(vg[k]) || !std::isfinite(vb[k])) continue;
-    out[4 * k] = byte(vr[k]), out[4 * k + 1] = byte(vg[k]), out[4 * k + 2] = byte(vb[k]), out[4 * k + 3] = 255;
+    out[4 * k] = byte(vr[k]), out[4 * k + 1] = byte(vg[k]), out[4 * k + 2] = byte(vb[k]),
+            out[4 * k + 3] = 255;
   }
   return out;
 }
@@ -455,13 +505,20 @@ json ReadCameras(const fs::path& path, const Vec3d& origin, const json& viewpoin
   for (size_t k = 0; k < n; ++k) {
     const json& c = cams[k];
     for (const char* f : {"center", "R", "fx", "fy", "cx", "cy", "width", "height"}) {
-      if (!c.contains(f)) throw InputError(path.string() + ": camera " + std::to_string(k) + ": no field " + f);
+      if (!c.contains(f))
+        throw InputError(path.string() + ": camera " + std::to_string(k) + ": no field " + f);
     }
     const double o[3] = {origin.x, origin.y, origin.z};
     json centre = json::array();
     for (size_t i = 0; i < 3; ++i) centre.push_back(c["center"][i].get<double>() - o[i]);
-    out.push_back({{"center", centre}, {"R", c["R"]}, {"fx", c["fx"]}, {"fy", c["fy"]}, {"cx", c["cx"]},
-                   {"cy", c["cy"]}, {"width", c["width"]}, {"height", c["height"]}});
+    out.push_back({{"center", centre},
+                   {"R", c["R"]},
+                   {"fx", c["fx"]},
+                   {"fy", c["fy"]},
+                   {"cx", c["cx"]},
+                   {"cy", c["cy"]},
+                   {"width", c["width"]},
+                   {"height", c["height"]}});
   }
   return out;
 }
@@ -481,29 +538,38 @@ json FileLinks(const std::string& dir, const json& summary) {
 
 int RunReport(const ReportArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (a.channel.empty()) throw InputError("--channel: required (a folder written by terrainfo channel)");
+  if (a.channel.empty())
+    throw InputError("--channel: required (a folder written by terrainfo channel)");
   if (a.out.empty()) throw InputError("--out: required");
-  NamedInputs inputs = {{"--channel", a.channel}, {"--enhance", a.enhance}, {"--bestviews", a.bestviews},
+  NamedInputs inputs = {{"--channel", a.channel},
+                        {"--enhance", a.enhance},
+                        {"--bestviews", a.bestviews},
                         {"--texture", a.texture}};
   for (const auto& i : RecordedInputs("--channel", a.channel)) inputs.push_back(i);
   GuardOutput(a.out, inputs);
   const json channel = ReadSummary(a.channel, "--channel", "channel");
   const json enhance = a.enhance.empty() ? json() : ReadSummary(a.enhance, "--enhance", "enhance");
-  const json bestviews = a.bestviews.empty() ? json() : ReadSummary(a.bestviews, "--bestviews", "bestviews");
+  const json bestviews =
+      a.bestviews.empty() ? json() : ReadSummary(a.bestviews, "--bestviews", "bestviews");
   DecimateOptions dopt;
   dopt.max_triangles = a.max_triangles;
   dopt.Check();
 
   const std::string ply = (fs::path(a.channel) / "polygonal.ply").string();
-  if (!fs::exists(ply)) throw InputError("--channel " + a.channel + ": no polygonal.ply (expected a terrainfo channel output folder)");
+  if (!fs::exists(ply))
+    throw InputError("--channel " + a.channel +
+                     ": no polygonal.ply (expected a terrainfo channel output folder)");
   MeshImportOptions quiet_import;
   quiet_import.print_warnings = false;  // the channel run printed them
   const Mesh mesh = ImportMesh(ply, quiet_import).mesh;
-  const PolygonalTable table = ReadPolygonalCsv((fs::path(a.channel) / "polygonal.csv").string(), mesh.NumTriangles());
+  const PolygonalTable table =
+      ReadPolygonalCsv((fs::path(a.channel) / "polygonal.csv").string(), mesh.NumTriangles());
   std::vector<float> centres;
-  const json viewpoints = ReadViewpoints(fs::path(a.channel) / "viewpoints.csv", mesh.frame.origin, centres);
+  const json viewpoints =
+      ReadViewpoints(fs::path(a.channel) / "viewpoints.csv", mesh.frame.origin, centres);
   const json best = bestviews.is_null() ? json() : ReadBestViews(a.bestviews, bestviews);
-  if (!best.is_null() && !best["compare"].get<bool>()) CheckSameChannel(a.bestviews, bestviews, best, channel, viewpoints);
+  if (!best.is_null() && !best["compare"].get<bool>())
+    CheckSameChannel(a.bestviews, bestviews, best, channel, viewpoints);
   const report::WebAssets web = report::FindWebAssets();
 
   const std::optional<DemResult> dem = ReadChannelDem(channel, mesh.NumTriangles(), a.quiet);
@@ -540,7 +606,8 @@ int RunReport(const ReportArgs& a) {
   positions = per_vertex(positions, 3);
   std::vector<uint32_t> indices;
   indices.reserve(d.mesh.NumTriangles() * 3);
-  for (const auto& t : split ? split->triangles : d.mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  for (const auto& t : split ? split->triangles : d.mesh.triangles)
+    indices.insert(indices.end(), t.begin(), t.end());
 
   OutputDir out(a.out);
   json meta;
@@ -556,27 +623,37 @@ int RunReport(const ReportArgs& a) {
     meta["bestviews"]["renders"] = CopyRenders(out, a.bestviews, bestviews);
   }
   meta["viewpoints"] = viewpoints;
-  meta["cameras"] = ReadCameras(fs::path(a.channel) / "cameras.json", mesh.frame.origin, viewpoints);
-  meta["mesh"] = {{"triangles", mesh.NumTriangles()}, {"vertices", mesh.NumVertices()},
-                  {"viewer_triangles", d.mesh.NumTriangles()}, {"viewer_vertices", d.mesh.NumVertices()},
-                  {"decimated", d.decimated}, {"decimation", d.decimated ? "vertex clustering" : "none"},
-                  {"cell_size_m", d.cell_size_m}, {"max_triangles", a.max_triangles}};
-  meta["histograms"] = {{"i1", Histogram(table.i1, 40)}, {"i2", Histogram(table.i2, 40)},
-                        {"i3", Histogram(table.i3, 40)}, {"p", Histogram(table.p, 40)}};
+  meta["cameras"] =
+      ReadCameras(fs::path(a.channel) / "cameras.json", mesh.frame.origin, viewpoints);
+  meta["mesh"] = {{"triangles", mesh.NumTriangles()},
+                  {"vertices", mesh.NumVertices()},
+                  {"viewer_triangles", d.mesh.NumTriangles()},
+                  {"viewer_vertices", d.mesh.NumVertices()},
+                  {"decimated", d.decimated},
+                  {"decimation", d.decimated ? "vertex clustering" : "none"},
+                  {"cell_size_m", d.cell_size_m},
+                  {"max_triangles", a.max_triangles}};
+  meta["histograms"] = {{"i1", Histogram(table.i1, 40)},
+                        {"i2", Histogram(table.i2, 40)},
+                        {"i3", Histogram(table.i3, 40)},
+                        {"p", Histogram(table.p, 40)}};
   meta["dem_images"] = dem ? WriteDemImages(out, *dem, table) : json();
   meta["base_colours"] = colours ? colours->source : json();
   meta["obscurance"] = obscurance ? obscurance->info : json();
   meta["libraries"] = web.libraries_found;
   std::vector<report::Buffer> buffers = {
-      report::Float32Buffer("positions", positions), report::Uint32Buffer("indices", indices),
+      report::Float32Buffer("positions", positions),
+      report::Uint32Buffer("indices", indices),
       report::Float32Buffer("s_i1", per_vertex(VertexScale(d.mesh, d.face_fields[0]), 1)),
       report::Float32Buffer("s_i2", per_vertex(VertexScale(d.mesh, d.face_fields[1]), 1)),
       report::Float32Buffer("s_i3", per_vertex(VertexScale(d.mesh, d.face_fields[2]), 1)),
       report::Float32Buffer("viewpoints", centres)};
   if (obscurance) {
-    std::vector<double> inv(obscurance->w.size());  // 1 − W, scaled like the measures: bright = open
+    std::vector<double> inv(
+        obscurance->w.size());  // 1 − W, scaled like the measures: bright = open
     for (size_t z = 0; z < inv.size(); ++z) inv[z] = 1.0 - obscurance->w[z];
-    buffers.push_back(report::Float32Buffer("s_obscurance", per_vertex(VertexScale(d.mesh, inv), 1)));
+    buffers.push_back(
+        report::Float32Buffer("s_obscurance", per_vertex(VertexScale(d.mesh, inv), 1)));
   }
   if (colours && split) {
     // Colours averaged over each viewer vertex's own triangles, so that a vertex split between a
@@ -586,13 +663,14 @@ int RunReport(const ReportArgs& a) {
     vm.triangles = split->triangles;
     std::array<std::vector<double>, 3> rgb;
     for (size_t c = 0; c < 3; ++c) {
-      for (uint32_t z : split->source_triangle) rgb[c].push_back(d.face_fields[colour_field + c][z]);
+      for (uint32_t z : split->source_triangle)
+        rgb[c].push_back(d.face_fields[colour_field + c][z]);
     }
     buffers.push_back(report::Uint8Buffer("base_rgba", VertexRgba(vm, rgb[0], rgb[1], rgb[2])));
   } else if (colours) {
-    buffers.push_back(report::Uint8Buffer("base_rgba", VertexRgba(d.mesh, d.face_fields[colour_field],
-                                                                  d.face_fields[colour_field + 1],
-                                                                  d.face_fields[colour_field + 2])));
+    buffers.push_back(report::Uint8Buffer(
+        "base_rgba", VertexRgba(d.mesh, d.face_fields[colour_field],
+                                d.face_fields[colour_field + 1], d.face_fields[colour_field + 2])));
   }
   if (split) {
     std::vector<float> uv;
@@ -602,7 +680,8 @@ int RunReport(const ReportArgs& a) {
     buffers.push_back(report::Uint8Buffer("textured", split->textured));
     json groups = json::array();
     for (const auto& g : split->groups) groups.push_back({g.first_triangle, g.count, g.texture});
-    meta["textured_mesh"] = {{"groups", groups}, {"textures", WriteViewerTextures(out, split->images, buffers)}};
+    meta["textured_mesh"] = {{"groups", groups},
+                             {"textures", WriteViewerTextures(out, split->images, buffers)}};
   }
   const std::string meta_text = meta.dump(-1, ' ', false, json::error_handler_t::replace);
   WriteTextFile(out.File("data.js").string(), report::DataScript(meta_text, buffers));
@@ -612,10 +691,13 @@ int RunReport(const ReportArgs& a) {
   } else {
     Warn("report: " + web.libraries_hint);  // not hidden by --quiet: the report lacks its viewer
   }
-  json rj = {{"command", "report"}, {"terrainfo_version", TERRAINFO_VERSION},
-             {"channel", RecordedPath(a.channel).string()}, {"mesh", meta["mesh"]},
-             {"libraries", web.libraries_found},
-             {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+  json rj = {
+      {"command", "report"},
+      {"terrainfo_version", TERRAINFO_VERSION},
+      {"channel", RecordedPath(a.channel).string()},
+      {"mesh", meta["mesh"]},
+      {"libraries", web.libraries_found},
+      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
   if (!a.enhance.empty()) rj["enhance"] = RecordedPath(a.enhance).string();
   if (!a.bestviews.empty()) rj["bestviews"] = RecordedPath(a.bestviews).string();
   WriteTextFile(out.File("report.json").string(), rj.dump(2) + "\n");
@@ -623,8 +705,9 @@ int RunReport(const ReportArgs& a) {
   const fs::path index = RecordedPath(fs::path(a.out) / "index.html");
   if (a.print_path) std::printf("terrainfo report: %s\n", index.c_str());
   if (!a.quiet) {
-    std::fprintf(stderr, "terrainfo report: %zu triangles in the viewer (of %zu%s)\n", d.mesh.NumTriangles(),
-                 mesh.NumTriangles(), d.decimated ? ", decimated by vertex clustering" : "");
+    std::fprintf(stderr, "terrainfo report: %zu triangles in the viewer (of %zu%s)\n",
+                 d.mesh.NumTriangles(), mesh.NumTriangles(),
+                 d.decimated ? ", decimated by vertex clustering" : "");
   }
   return kExitOk;
 }
@@ -633,27 +716,34 @@ void AddReportCommand(CLI::App& app, Action& action) {
   auto a = std::make_shared<ReportArgs>();
   CLI::App* cmd = app.add_subcommand(
       "report",
-      "Write an offline HTML report (REPORT/index.html, opens from disk with no server): run summary,\n"
+      "Write an offline HTML report (REPORT/index.html, opens from disk with no server): run "
+      "summary,\n"
       "a WebGL viewer (texture, I1, I2, I3, obscurance, enhanced blend; viewpoints; best views as\n"
-      "frusta), the best-view gallery and gain/coverage chart, histograms and, for DEMs, the measure\n"
-      "rasters beside a hillshade. Meshes over --max-triangles are decimated for the viewer (docs/report.md).");
+      "frusta), the best-view gallery and gain/coverage chart, histograms and, for DEMs, the "
+      "measure\n"
+      "rasters beside a hillshade. Meshes over --max-triangles are decimated for the viewer "
+      "(docs/report.md).");
   cmd->add_option("--channel", a->channel, "Folder written by terrainfo channel")->required();
   cmd->add_option("--enhance", a->enhance, "Folder written by terrainfo enhance (optional)");
   cmd->add_option("--bestviews", a->bestviews, "Folder written by terrainfo bestviews (optional)");
-  cmd->add_option("--max-triangles", a->max_triangles, "Triangle budget of the viewer (100 to 100000000)")
+  cmd->add_option("--max-triangles", a->max_triangles,
+                  "Triangle budget of the viewer (100 to 100000000)")
       ->check(CLI::Range(size_t{100}, size_t{100'000'000}))
       ->capture_default_str();
-  cmd->add_option("--texture", a->texture,
-                  "DEM inputs: orthophoto shown as the original texture (default: the one the channel or "
-                  "enhance run draped)");
-  cmd->add_option("--obscurance-rays", a->obscurance_rays,
-                  "Obscurance in the viewer: rays per triangle (0 = none; enhance's settings when its "
-                  "measure was obscurance)")
+  cmd->add_option(
+      "--texture", a->texture,
+      "DEM inputs: orthophoto shown as the original texture (default: the one the channel or "
+      "enhance run draped)");
+  cmd->add_option(
+         "--obscurance-rays", a->obscurance_rays,
+         "Obscurance in the viewer: rays per triangle (0 = none; enhance's settings when its "
+         "measure was obscurance)")
       ->capture_default_str();
   cmd->add_option("--obscurance-distance", a->obscurance_distance,
                   "Obscurance: d_max as a fraction of the bounding radius")
       ->capture_default_str();
-  cmd->add_option("--threads", a->threads, "Worker threads for the obscurances (0 = all cores)")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Worker threads for the obscurances (0 = all cores)")
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "Report folder (created; written only on success)")->required();
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &action] { action = [a] { return RunReport(*a); }; });

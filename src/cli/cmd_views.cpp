@@ -50,8 +50,8 @@ ViewSourceOptions SourceOptions(const std::string& views, int resolution_px, dou
   const bool photos = IsPoseSpec(views);
   o.generated.distance_factor = distance;
   if (!photos && resolution_px == 0) {
-    ThrowInput("--resolution full", "applies to photo sets only; expected a side in pixels for " +
-                                        views);
+    ThrowInput("--resolution full",
+               "applies to photo sets only; expected a side in pixels for " + views);
   }
   o.generated.resolution_px = resolution_px < 0 ? kDefaultGeneratedSide : resolution_px;
   o.photo_long_side_px = resolution_px < 0 ? kDefaultPhotoSide : resolution_px;
@@ -94,8 +94,9 @@ double FrustumDepth(const Camera& c, const RayCaster* caster, double fallback) {
 
 std::string FrustaPly(const std::vector<Camera>& cams, const std::vector<double>& depth,
                       const Vec3d& origin, const std::string& frame_text) {
-  std::string s = "ply\nformat ascii 1.0\ncomment terrainfo views: camera frusta (centre and "
-                  "the four image corners at the depth where the optical axis meets the terrain)\n";
+  std::string s =
+      "ply\nformat ascii 1.0\ncomment terrainfo views: camera frusta (centre and "
+      "the four image corners at the depth where the optical axis meets the terrain)\n";
   s += "comment frame " + frame_text + "\n";
   s += "element vertex " + std::to_string(5 * cams.size()) +
        "\nproperty double x\nproperty double y\nproperty double z\n";
@@ -117,7 +118,7 @@ std::string FrustaPly(const std::vector<Camera>& cams, const std::vector<double>
   }
   for (size_t i = 0; i < cams.size(); ++i) {
     const size_t b = 5 * i;
-    const size_t e[8][2] = {{b, b + 1}, {b, b + 2}, {b, b + 3}, {b, b + 4},
+    const size_t e[8][2] = {{b, b + 1},     {b, b + 2},     {b, b + 3},     {b, b + 4},
                             {b + 1, b + 2}, {b + 2, b + 3}, {b + 3, b + 4}, {b + 4, b + 1}};
     for (const auto& edge : e) s += std::to_string(edge[0]) + " " + std::to_string(edge[1]) + "\n";
   }
@@ -170,7 +171,9 @@ double Extent(const std::vector<Camera>& cams, const Mesh* mesh) {
 }
 
 int RunViews(const ViewsArgs& a) {
-  GuardOutput(a.out, {{"--dem", a.input.dem}, {"--mesh", a.input.mesh}, {"--views", ViewSpecPath(a.views)}});
+  GuardOutput(
+      a.out,
+      {{"--dem", a.input.dem}, {"--mesh", a.input.mesh}, {"--views", ViewSpecPath(a.views)}});
   const bool photos = IsPoseSpec(a.views);
   // Photos are exported at their own size; generated sets at --resolution.
   ViewSourceOptions options =
@@ -222,7 +225,8 @@ int RunViews(const ViewsArgs& a) {
     outputs.push_back("footprints.geojson");
   }
   json dropped = json::array();
-  for (const DroppedView& d : loaded.dropped) dropped.push_back({{"name", d.name}, {"reason", d.reason}});
+  for (const DroppedView& d : loaded.dropped)
+    dropped.push_back({{"name", d.name}, {"reason", d.reason}});
   json summary = {{"terrainfo_version", TERRAINFO_VERSION},
                   {"command", "views"},
                   {"spec", a.views},
@@ -260,7 +264,8 @@ void AddResolutionOption(CLI::App& cmd, int& resolution_px, const std::string& w
             char* end = nullptr;
             errno = 0;
             const long n = std::strtol(v.c_str(), &end, 10);
-            if (v.empty() || *end != '\0' || errno != 0 || n < kMinResolution || n > kMaxResolution) {
+            if (v.empty() || *end != '\0' || errno != 0 || n < kMinResolution ||
+                n > kMaxResolution) {
               return "expected a side in pixels from " + std::to_string(kMinResolution) + " to " +
                      std::to_string(kMaxResolution) + ", or full (got " + v + ")";
             }
@@ -325,7 +330,8 @@ void AddViewsCommand(CLI::App& app, Action& action) {
                   "Bundler: photo size WIDTHxHEIGHT when the listed images cannot be read");
   cmd->add_option("--out", args->out, "Output folder (created; files written only on success)")
       ->required();
-  cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr (warnings and errors still print)");
+  cmd->add_flag("--quiet,-q", args->quiet,
+                "No progress on stderr (warnings and errors still print)");
   cmd->callback([args, &action] {
     if (!IsPoseSpec(args->views) && args->input.dem.empty() && args->input.mesh.empty()) {
       throw CLI::RequiredError("--dem or --mesh (generated view set " + args->views + ")");

@@ -21,8 +21,9 @@ struct ChannelArgs {
   int resolution_px = -1;  // -1: 640 (generated sets) or 1024 (photo sets); 0: photo size
   std::string image_size;  // --image-size WxH for Bundler poses without readable images
   std::string cull = "back";
-  std::string area = "analytic";  // area mode: pixels, analytic, supersample:K (docs/convergence.md)
-  std::string engine = "auto";    // auto, raster, embree, osmesa (docs/engines.md)
+  std::string area =
+      "analytic";               // area mode: pixels, analytic, supersample:K (docs/convergence.md)
+  std::string engine = "auto";  // auto, raster, embree, osmesa (docs/engines.md)
   double alpha = 0.6;
   double distance_factor = 3.0;
   double near_m = 1e-3;
@@ -30,8 +31,10 @@ struct ChannelArgs {
   long long store_mb = -1;  // sparse-store budget for pass 2 in MiB; -1 = a quarter of the RAM
   bool quiet = false;
   bool keep_channel = false;  // channel --keep-channel: also write channel.tfc (docs/bestviews.md)
-  std::string polygonal_from;  // channel --polygonal-from DIR: I1-I3 of an earlier run (docs/cli.md)
-  std::string texture;  // channel/enhance --texture ORTHO: orthophoto draped on a DEM (docs/enhance.md)
+  std::string
+      polygonal_from;  // channel --polygonal-from DIR: I1-I3 of an earlier run (docs/cli.md)
+  std::string
+      texture;  // channel/enhance --texture ORTHO: orthophoto draped on a DEM (docs/enhance.md)
   std::string mpi_accumulate = "owners";  // channel --mpi-accumulate (MPI builds only, docs/mpi.md)
   std::string out;
 };
@@ -42,22 +45,25 @@ void AddChannelOptions(CLI::App& cmd, ChannelArgs& args);
 void AddDemoCommand(CLI::App& app, Action& action);
 // terrainfo converge: the convergence study of area modes and resolutions (docs/cli.md).
 void AddConvergeCommand(CLI::App& app, Action& action);
-// terrainfo bestviews: N best views from a kept channel, coverage, survey planning (cmd_bestviews.cpp).
+// terrainfo bestviews: N best views from a kept channel, coverage, survey planning
+// (cmd_bestviews.cpp).
 void AddBestviewsCommand(CLI::App& app, Action& action);
 // terrainfo enhance: measures blended into textures, baked and exported (cmd_enhance.cpp).
 void AddEnhanceCommand(CLI::App& app, Action& action);
-// terrainfo render: offscreen renders with OSMesa, view-sphere images (cmd_render.cpp, docs/render.md).
+// terrainfo render: offscreen renders with OSMesa, view-sphere images (cmd_render.cpp,
+// docs/render.md).
 void AddRenderCommand(CLI::App& app, Action& action);
 
-// terrainfo report: the offline HTML report of a channel (and enhance, bestviews) run (cmd_report.cpp).
+// terrainfo report: the offline HTML report of a channel (and enhance, bestviews) run
+// (cmd_report.cpp).
 struct ReportArgs {
-  std::string channel;    // --channel DIR (terrainfo channel output)
-  std::string enhance;    // --enhance DIR (optional)
-  std::string bestviews;  // --bestviews DIR (optional)
+  std::string channel;             // --channel DIR (terrainfo channel output)
+  std::string enhance;             // --enhance DIR (optional)
+  std::string bestviews;           // --bestviews DIR (optional)
   size_t max_triangles = 500'000;  // the viewer's triangle budget (larger meshes are decimated)
-  std::string texture;    // --texture ORTHO: the orthophoto of a DEM input (else the runs' own)
-  int obscurance_rays = 32;            // --obscurance-rays (0: no obscurance in the viewer)
-  double obscurance_distance = 0.25;   // --obscurance-distance (fraction of the bounding radius)
+  std::string texture;       // --texture ORTHO: the orthophoto of a DEM input (else the runs' own)
+  int obscurance_rays = 32;  // --obscurance-rays (0: no obscurance in the viewer)
+  double obscurance_distance = 0.25;  // --obscurance-distance (fraction of the bounding radius)
   int threads = 0;
   bool quiet = false;
   bool print_path = true;  // print "terrainfo report: INDEX" (the demo prints it after its commit)

@@ -51,8 +51,7 @@ JobInput LoadInput(const InputArgs& a) {
     in.path = a.dem;
     in.dem = ImportDem(a.dem);
   }
-  in.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  in.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return in;
 }
 
@@ -63,7 +62,8 @@ std::string JobInput::Describe() const {
     s += std::to_string(dem->grid.width) + "×" + std::to_string(dem->grid.height) + " cells";
   } else {
     s += meshed->format_detail;
-    if (!meshed->materials.empty()) s += ", " + std::to_string(meshed->materials.size()) + " materials";
+    if (!meshed->materials.empty())
+      s += ", " + std::to_string(meshed->materials.size()) + " materials";
     s += ", orientation " + meshed->orientation.Status();
   }
   return s + ", " + m.frame.Describe() + ")";
@@ -165,9 +165,11 @@ NamedInputs RecordedInputs(const std::string& flag, const std::string& dir) {
   if (!j.is_object() || !j.contains("input") || !j["input"].is_object()) return out;
   const nlohmann::json& i = j["input"];
   for (const char* k : {"dem", "mesh"}) {
-    if (i.contains(k) && i[k].is_string()) out.emplace_back(flag + " " + dir + "'s input", i[k].get<std::string>());
+    if (i.contains(k) && i[k].is_string())
+      out.emplace_back(flag + " " + dir + "'s input", i[k].get<std::string>());
   }
-  if (i.contains("texture") && i["texture"].is_object() && i["texture"].contains("path") && i["texture"]["path"].is_string()) {
+  if (i.contains("texture") && i["texture"].is_object() && i["texture"].contains("path") &&
+      i["texture"]["path"].is_string()) {
     out.emplace_back(flag + " " + dir + "'s texture", i["texture"]["path"].get<std::string>());
   }
   return out;

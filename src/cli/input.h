@@ -25,7 +25,8 @@ struct InputArgs {
 // Registers --dem, --mesh and the mesh options; --dem and --mesh exclude each other and the mesh
 // options need --mesh (usage errors, exit 2).
 void AddInputOptions(CLI::App& cmd, InputArgs& args);
-// Call from the subcommand's callback: a usage error (exit 2) when neither --dem nor --mesh is given.
+// Call from the subcommand's callback: a usage error (exit 2) when neither --dem nor --mesh is
+// given.
 void RequireInput(const InputArgs& args);
 
 struct JobInput {

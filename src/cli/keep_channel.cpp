@@ -17,14 +17,18 @@ json CameraJson(const Camera& c) {
   return {{"name", c.name},
           {"center", {c.center.x, c.center.y, c.center.z}},
           {"cam_from_world", c.cam_from_world},
-          {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
-          {"width", c.width}, {"height", c.height}};
+          {"fx", c.fx},
+          {"fy", c.fy},
+          {"cx", c.cx},
+          {"cy", c.cy},
+          {"width", c.width},
+          {"height", c.height}};
 }
 
 }  // namespace
 
-std::string ChannelFileMetadata(const ChannelArgs& args, const JobInput& input, const ViewSet& views,
-                                bool photos, const RasterOptions& raster) {
+std::string ChannelFileMetadata(const ChannelArgs& args, const JobInput& input,
+                                const ViewSet& views, bool photos, const RasterOptions& raster) {
   namespace fs = std::filesystem;
   const Mesh& mesh = input.mesh();
   json in = {{"kind", input.dem ? "dem" : "mesh"},
@@ -35,23 +39,27 @@ std::string ChannelFileMetadata(const ChannelArgs& args, const JobInput& input, 
   json cams = json::array();
   for (const Camera& c : views.cameras) cams.push_back(CameraJson(c));
   const Frame& f = mesh.frame;
-  json j = {{"format", "terrainfo channel"},
-            {"terrainfo_version", TERRAINFO_VERSION},
-            {"input", in},
-            {"frame", {{"origin", {f.origin.x, f.origin.y, f.origin.z}},
-                       {"crs_name", f.crs_name},
-                       {"local_enu", f.local_enu},
-                       {"description", f.Describe()}}},
-            {"views", {{"spec", views.spec},
-                       {"photos", photos},
-                       {"distance_factor", args.distance_factor},
-                       {"sphere_center", {views.sphere.center.x, views.sphere.center.y, views.sphere.center.z}},
-                       {"sphere_radius", views.sphere.radius}}},
-            {"raster", {{"area", raster.area.Name()},
-                        {"cull", CullModeName(raster.cull)},
-                        {"near_m", raster.near_m},
-                        {"resolution", args.resolution_px}}},
-            {"cameras", cams}};
+  json j = {
+      {"format", "terrainfo channel"},
+      {"terrainfo_version", TERRAINFO_VERSION},
+      {"input", in},
+      {"frame",
+       {{"origin", {f.origin.x, f.origin.y, f.origin.z}},
+        {"crs_name", f.crs_name},
+        {"local_enu", f.local_enu},
+        {"description", f.Describe()}}},
+      {"views",
+       {{"spec", views.spec},
+        {"photos", photos},
+        {"distance_factor", args.distance_factor},
+        {"sphere_center", {views.sphere.center.x, views.sphere.center.y, views.sphere.center.z}},
+        {"sphere_radius", views.sphere.radius}}},
+      {"raster",
+       {{"area", raster.area.Name()},
+        {"cull", CullModeName(raster.cull)},
+        {"near_m", raster.near_m},
+        {"resolution", args.resolution_px}}},
+      {"cameras", cams}};
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
@@ -73,7 +81,8 @@ ChannelResult ComputeChannelKeeping(const std::vector<Camera>& cameras, const Me
   kept->file_bytes = writer.bytes();
   kept->row_bytes = writer.row_bytes();
   kept->nonzeros = writer.nonzeros();
-  kept->seconds_render = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  kept->seconds_render =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
 

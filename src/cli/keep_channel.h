@@ -20,8 +20,8 @@ struct KeptChannel {
 
 // The file's metadata block: input (absolute path and import flags), view set, raster options,
 // resolution and every camera (docs/bestviews.md).
-std::string ChannelFileMetadata(const ChannelArgs& args, const JobInput& input, const ViewSet& views,
-                                bool photos, const RasterOptions& raster);
+std::string ChannelFileMetadata(const ChannelArgs& args, const JobInput& input,
+                                const ViewSet& views, bool photos, const RasterOptions& raster);
 
 // ComputeChannel, with every pass-1 row also written to `path` (a staged file).
 ChannelResult ComputeChannelKeeping(const std::vector<Camera>& cameras, const Mesh& mesh,

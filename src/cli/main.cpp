@@ -20,7 +20,8 @@ namespace {
 // terrainfo --version: the version, the revision built from, and what this build holds.
 std::string VersionText() {
   using namespace terrainfo;
-  std::string v = std::string("terrainfo ") + TERRAINFO_VERSION + " (git " + TERRAINFO_GIT_REVISION + ")\n";
+  std::string v =
+      std::string("terrainfo ") + TERRAINFO_VERSION + " (git " + TERRAINFO_GIT_REVISION + ")\n";
   v += "engines: raster, " + EngineLibraries() + "\n";
 #ifdef TERRAINFO_WITH_MPI
   v += "MPI: yes\n";
@@ -28,7 +29,8 @@ std::string VersionText() {
   v += "MPI: no (configure with -DTERRAINFO_MPI=ON)\n";
 #endif
   if (VectorKernelsCompiled()) {
-    v += std::string("AVX-512 kernels: yes (this CPU: ") + (VectorSamplesAvailable() ? "yes" : "no, scalar path") + ")";
+    v += std::string("AVX-512 kernels: yes (this CPU: ") +
+         (VectorSamplesAvailable() ? "yes" : "no, scalar path") + ")";
   } else {
     v += "AVX-512 kernels: no (not an x86-64 build)";
   }
@@ -51,7 +53,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "terrainfo: error: %s\n", what);
     return code;
   };
-  CLI::App app{"Terrainfo: which parts of a terrain carry shape information, seen from which views."};
+  CLI::App app{
+      "Terrainfo: which parts of a terrain carry shape information, seen from which views."};
   app.set_version_flag("--version", std::function<std::string()>(VersionText),
                        "Print the version, the git revision and the features of this build");
   app.require_subcommand(1);
@@ -79,8 +82,9 @@ int main(int argc, char** argv) {
   try {
 #ifdef TERRAINFO_WITH_MPI
     if (mpi::Size() > 1 && !app.got_subcommand("channel") && !app.got_subcommand("bestviews")) {
-      throw InputError("across MPI ranks only channel and bestviews run; start the others "
-                       "without mpirun (docs/mpi.md)");
+      throw InputError(
+          "across MPI ranks only channel and bestviews run; start the others "
+          "without mpirun (docs/mpi.md)");
     }
 #endif
     return action();

@@ -30,9 +30,9 @@ ChannelResult ComputeChannelAcrossRanks(const ChannelArgs& args, const std::vect
   const bool root = mpi::Rank() == 0;
   mpi::DistributedChannelInfo info;
   std::unique_ptr<mpi::RowGather> gather;
-  ChannelResult result = mpi::ComputeChannelDistributed(cameras, mesh.NumTriangles(), engine,
-                                                        options, accumulation, &info,
-                                                        args.keep_channel ? &gather : nullptr);
+  ChannelResult result =
+      mpi::ComputeChannelDistributed(cameras, mesh.NumTriangles(), engine, options, accumulation,
+                                     &info, args.keep_channel ? &gather : nullptr);
   if (root) out.emplace(args.out);
   if (args.keep_channel) {
     std::unique_ptr<ChannelFileWriter> writer;
@@ -54,20 +54,20 @@ ChannelResult ComputeChannelAcrossRanks(const ChannelArgs& args, const std::vect
     kept.seconds_render =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  mpi_json = {{"ranks", info.ranks},
-              {"threads_per_rank", result.threads},
-              {"views_per_rank", info.views_per_rank},
-              {"distribution", "dynamic: views claimed one at a time from a shared counter"},
-              {"accumulation", args.mpi_accumulate},
-              {"reduction",
-               accumulation == mpi::Accumulation::kOwners
-                   ? "rows cut by triangle owner, each range accumulated in view order by its "
-                     "owner; ranges gathered"
-               : accumulation == mpi::Accumulation::kRows
-                   ? "rows sent to rank 0, accumulated in view order; sums broadcast"
-                   : "per-rank sums in double, fixed-order binomial tree; broadcast"},
-              {"sums_bytes", info.reduce_bytes},
-              {"seconds_reduce", info.seconds_reduce}};
+  mpi_json = {
+      {"ranks", info.ranks},
+      {"threads_per_rank", result.threads},
+      {"views_per_rank", info.views_per_rank},
+      {"distribution", "dynamic: views claimed one at a time from a shared counter"},
+      {"accumulation", args.mpi_accumulate},
+      {"reduction", accumulation == mpi::Accumulation::kOwners
+                        ? "rows cut by triangle owner, each range accumulated in view order by its "
+                          "owner; ranges gathered"
+                    : accumulation == mpi::Accumulation::kRows
+                        ? "rows sent to rank 0, accumulated in view order; sums broadcast"
+                        : "per-rank sums in double, fixed-order binomial tree; broadcast"},
+      {"sums_bytes", info.reduce_bytes},
+      {"seconds_reduce", info.seconds_reduce}};
   return result;
 }
 

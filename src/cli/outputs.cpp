@@ -20,7 +20,8 @@ namespace {
 // Buffered writer that flushes large chunks: 20M-row tables must not be written value by value.
 class ChunkedFile {
  public:
-  explicit ChunkedFile(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "wb")) {
+  explicit ChunkedFile(const std::string& path)
+      : path_(path), file_(std::fopen(path.c_str(), "wb")) {
     if (!file_) throw IoError(path + ": cannot open for writing");
     buffer_.reserve(kChunk + 4096);
   }
@@ -41,7 +42,8 @@ class ChunkedFile {
  private:
   static constexpr size_t kChunk = 1 << 20;
   void Flush() {
-    if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
+    if (!buffer_.empty() &&
+        std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
       throw IoError(path_ + ": write failed (disk full?)");
     }
     buffer_.clear();
@@ -97,8 +99,8 @@ void WriteViewpointsCsv(const std::string& path, const std::vector<Camera>& came
     b += std::to_string(k);
     b += ',';
     AppendCsvText(b, cameras[k].name);  // photo names may hold commas or quotes
-    AppendFields(b, {c.x, c.y, c.z, v.p[k], v.vmi[k], v.i2[k], v.i3[k], v.vq1[k], v.vq2[k],
-                     v.vq3[k]});
+    AppendFields(b,
+                 {c.x, c.y, c.z, v.p[k], v.vmi[k], v.i2[k], v.i3[k], v.vq1[k], v.vq2[k], v.vq3[k]});
     f.MaybeFlush();
   }
   f.Close();
@@ -106,8 +108,8 @@ void WriteViewpointsCsv(const std::string& path, const std::vector<Camera>& came
 
 PolygonalTable ReadPolygonalCsv(const std::string& path, size_t expected_triangles) {
   static constexpr const char* kHeader = "triangle,seen,p,i1,i2,i3,i1_tsallis,i2_tsallis";
-  static constexpr const char* kFields[8] = {"triangle", "seen", "p", "i1", "i2", "i3",
-                                             "i1_tsallis", "i2_tsallis"};
+  static constexpr const char* kFields[8] = {"triangle", "seen", "p",          "i1",
+                                             "i2",       "i3",   "i1_tsallis", "i2_tsallis"};
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open (expected a terrainfo channel output folder)");
   std::string line;
@@ -115,7 +117,8 @@ PolygonalTable ReadPolygonalCsv(const std::string& path, size_t expected_triangl
     throw InputError(path + ":1: expected the header '" + std::string(kHeader) + "'");
   }
   PolygonalTable t;
-  for (auto* v : {&t.p, &t.i1, &t.i2, &t.i3, &t.i1_tsallis, &t.i2_tsallis}) v->reserve(expected_triangles);
+  for (auto* v : {&t.p, &t.i1, &t.i2, &t.i3, &t.i1_tsallis, &t.i2_tsallis})
+    v->reserve(expected_triangles);
   t.seen.reserve(expected_triangles);
   size_t line_no = 1;
   while (std::getline(in, line)) {
@@ -159,8 +162,9 @@ PolygonalTable ReadPolygonalCsv(const std::string& path, size_t expected_triangl
     t.i2_tsallis.push_back(values[7]);
   }
   if (t.p.size() != expected_triangles) {
-    throw InputError(path + ": " + std::to_string(t.p.size()) + " rows; expected one per triangle (" +
-                     std::to_string(expected_triangles) + "): another mesh?");
+    throw InputError(path + ": " + std::to_string(t.p.size()) +
+                     " rows; expected one per triangle (" + std::to_string(expected_triangles) +
+                     "): another mesh?");
   }
   return t;
 }
@@ -171,7 +175,8 @@ void WriteTextFile(const std::string& path, const std::string& text) {
   f.Close();
 }
 
-void WriteCamerasJson(const std::string& path, const std::vector<Camera>& cameras, const Vec3d& origin) {
+void WriteCamerasJson(const std::string& path, const std::vector<Camera>& cameras,
+                      const Vec3d& origin) {
   using json = nlohmann::json;
   std::string text = "[\n";  // one camera per line
   for (size_t i = 0; i < cameras.size(); ++i) {
@@ -179,12 +184,23 @@ void WriteCamerasJson(const std::string& path, const std::vector<Camera>& camera
     const Vec3d centre = c.center + origin;
     json r = json::array();
     for (double x : c.cam_from_world) r.push_back(x);
-    const json j = {{"name", c.name}, {"center", {centre.x, centre.y, centre.z}}, {"R", r},
-                    {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width},
-                    {"height", c.height}, {"k1", c.distortion.k1}, {"k2", c.distortion.k2},
-                    {"k3", c.distortion.k3}, {"p1", c.distortion.p1}, {"p2", c.distortion.p2}};
+    const json j = {{"name", c.name},
+                    {"center", {centre.x, centre.y, centre.z}},
+                    {"R", r},
+                    {"fx", c.fx},
+                    {"fy", c.fy},
+                    {"cx", c.cx},
+                    {"cy", c.cy},
+                    {"width", c.width},
+                    {"height", c.height},
+                    {"k1", c.distortion.k1},
+                    {"k2", c.distortion.k2},
+                    {"k3", c.distortion.k3},
+                    {"p1", c.distortion.p1},
+                    {"p2", c.distortion.p2}};
     // Names from pose files need not be UTF-8: invalid bytes become U+FFFD.
-    text += " " + j.dump(-1, ' ', false, json::error_handler_t::replace) + (i + 1 < cameras.size() ? ",\n" : "\n");
+    text += " " + j.dump(-1, ' ', false, json::error_handler_t::replace) +
+            (i + 1 < cameras.size() ? ",\n" : "\n");
   }
   WriteTextFile(path, text + "]\n");
 }

@@ -32,7 +32,8 @@ PolygonalTable ReadPolygonalCsv(const std::string& path, size_t expected_triangl
 // cameras.json (docs/cli.md, `terrainfo views`): one JSON object per camera and line, {name,
 // center (world, the origin added back), R (row-major world->camera), fx, fy, cx, cy, width,
 // height, k1, k2, k3, p1, p2}.
-void WriteCamerasJson(const std::string& path, const std::vector<Camera>& cameras, const Vec3d& origin);
+void WriteCamerasJson(const std::string& path, const std::vector<Camera>& cameras,
+                      const Vec3d& origin);
 
 // Writes `text` to `path`, throwing IoError on failure.
 void WriteTextFile(const std::string& path, const std::string& text);

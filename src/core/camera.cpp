@@ -40,9 +40,7 @@ Vec3d Camera::RayDirection(double u, double v) const {
       .Normalized();
 }
 
-Vec3d Camera::Forward() const {
-  return {cam_from_world[6], cam_from_world[7], cam_from_world[8]};
-}
+Vec3d Camera::Forward() const { return {cam_from_world[6], cam_from_world[7], cam_from_world[8]}; }
 
 Camera LookAtCamera(const std::string& name, const Vec3d& eye, const Vec3d& target,
                     const Vec3d& up_hint, double fov_deg, int width_px, int height_px) {
@@ -54,8 +52,8 @@ Camera LookAtCamera(const std::string& name, const Vec3d& eye, const Vec3d& targ
   Camera cam;
   cam.name = name;
   cam.center = eye;
-  cam.cam_from_world = {right.x, right.y, right.z, down.x, down.y, down.z,
-                        forward.x, forward.y, forward.z};
+  cam.cam_from_world = {right.x, right.y,   right.z,   down.x,   down.y,
+                        down.z,  forward.x, forward.y, forward.z};
   cam.width = width_px;
   cam.height = height_px;
   const double half = fov_deg * std::numbers::pi / 360.0;

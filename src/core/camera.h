@@ -24,11 +24,11 @@ std::array<double, 2> Distort(const Distortion& d, double x, double y);
 
 struct Camera {
   std::string name;
-  Vec3d center;                      // C, metres, in the mesh frame (relative to Frame::origin)
+  Vec3d center;  // C, metres, in the mesh frame (relative to Frame::origin)
   std::array<double, 9> cam_from_world{1, 0, 0, 0, 1, 0, 0, 0, 1};  // R, row-major, world→camera
-  double fx = 0, fy = 0;             // focal lengths, pixels
-  double cx = 0, cy = 0;             // principal point, pixels from the top-left image corner
-  int width = 0, height = 0;         // image size, pixels
+  double fx = 0, fy = 0;                                            // focal lengths, pixels
+  double cx = 0, cy = 0;      // principal point, pixels from the top-left image corner
+  int width = 0, height = 0;  // image size, pixels
   Distortion distortion;
 
   // Camera-frame coordinates of a world point.

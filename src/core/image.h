@@ -14,12 +14,14 @@ struct Image8 {
 
   size_t NumPixels() const { return static_cast<size_t>(width) * static_cast<size_t>(height); }
   uint8_t* At(int x, int y) {
-    return pixels.data() + (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) *
-                               static_cast<size_t>(channels);
+    return pixels.data() +
+           (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) *
+               static_cast<size_t>(channels);
   }
   const uint8_t* At(int x, int y) const {
-    return pixels.data() + (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) *
-                               static_cast<size_t>(channels);
+    return pixels.data() +
+           (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) *
+               static_cast<size_t>(channels);
   }
   bool HasAlpha() const { return channels == 2 || channels == 4; }
 };

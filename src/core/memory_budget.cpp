@@ -31,7 +31,8 @@ std::string FormatBytes(double bytes) {
 std::string MemoryBudgetText() {
   const char* env = std::getenv("TERRAINFO_MAX_MEMORY_MB");
   return "the memory budget of " + FormatBytes(static_cast<double>(MemoryBudgetBytes())) +
-         (env && *env ? " (TERRAINFO_MAX_MEMORY_MB)" : " (three quarters of the RAM; TERRAINFO_MAX_MEMORY_MB sets it)");
+         (env && *env ? " (TERRAINFO_MAX_MEMORY_MB)"
+                      : " (three quarters of the RAM; TERRAINFO_MAX_MEMORY_MB sets it)");
 }
 
 }  // namespace terrainfo

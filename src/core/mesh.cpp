@@ -17,7 +17,8 @@ std::vector<double> VertexValues(const Mesh& mesh, const std::vector<double>& pe
     const auto& tri = mesh.triangles[t];
     const Vec3d a = mesh.vertices[tri[0]].ToDouble();
     const double area =
-        0.5 * (mesh.vertices[tri[1]].ToDouble() - a).Cross(mesh.vertices[tri[2]].ToDouble() - a).Norm();
+        0.5 *
+        (mesh.vertices[tri[1]].ToDouble() - a).Cross(mesh.vertices[tri[2]].ToDouble() - a).Norm();
     for (uint32_t v : tri) {
       sum[v] += area * value;
       weight[v] += area;

@@ -24,8 +24,8 @@ struct Frame {
 };
 
 struct Mesh {
-  std::vector<Vec3f> vertices;                    // metres, relative to frame.origin
-  std::vector<std::array<uint32_t, 3>> triangles; // counter-clockwise seen from the front side
+  std::vector<Vec3f> vertices;                     // metres, relative to frame.origin
+  std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from the front side
   Frame frame;
 
   size_t NumTriangles() const { return triangles.size(); }
@@ -42,7 +42,8 @@ std::vector<double> VertexValues(const Mesh& mesh, const std::vector<double>& pe
 struct DemGrid {
   static constexpr uint32_t kNoCell = 0xFFFFFFFFu;
   int width = 0, height = 0;
-  std::array<double, 6> geotransform{};  // GDAL affine: x = g0 + col*g1 + row*g2, y = g3 + col*g4 + row*g5
+  std::array<double, 6>
+      geotransform{};  // GDAL affine: x = g0 + col*g1 + row*g2, y = g3 + col*g4 + row*g5
   std::string crs_wkt;
   std::vector<uint32_t> first_triangle;  // size width*height
 };

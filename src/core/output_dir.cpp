@@ -100,7 +100,8 @@ void InstallSignalCleanup() {
   std::call_once(once, [] {
     for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
       struct sigaction old {};
-      if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL) continue;  // keep a caller's own
+      if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL)
+        continue;  // keep a caller's own
       struct sigaction sa {};
       sa.sa_handler = OnTerminatingSignal;
       ::sigemptyset(&sa.sa_mask);
@@ -193,8 +194,8 @@ void FsyncPath(const fs::path& p, bool directory) {
 // fsync every file and folder of a tree (the staged outputs before they are published).
 void FsyncTree(const fs::path& root) {
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
+  for (auto it = fs::recursive_directory_iterator(root, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     const bool dir = it->is_directory(ec);
     if (dir || it->is_regular_file(ec)) FsyncPath(it->path(), dir);
   }
@@ -208,7 +209,8 @@ void MoveEntry(const fs::path& from, const fs::path& to) {
   if (errno != EXDEV) {
     throw IoError(to.string() + ": cannot move output into place: " + std::strerror(errno));
   }
-  const fs::path tmp = to.parent_path() / (std::string(kInPlaceStem) + ".copy-" + std::to_string(::getpid()));
+  const fs::path tmp =
+      to.parent_path() / (std::string(kInPlaceStem) + ".copy-" + std::to_string(::getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::copy(from, tmp, fs::copy_options::recursive | fs::copy_options::copy_symlinks, ec);
@@ -216,7 +218,10 @@ void MoveEntry(const fs::path& from, const fs::path& to) {
     fs::remove_all(tmp, ec);
     throw IoError(to.string() + ": cannot copy output into place: " + ec.message());
   }
-  if (fs::is_directory(tmp)) FsyncTree(tmp); else FsyncPath(tmp, false);
+  if (fs::is_directory(tmp))
+    FsyncTree(tmp);
+  else
+    FsyncPath(tmp, false);
   if (::rename(tmp.c_str(), to.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     fs::remove_all(tmp, ec);
@@ -240,7 +245,8 @@ bool Replaceable(const fs::path& dir, bool in_place) {
   bool empty = true;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    if (in_place && StartsWith(n, std::string(kInPlaceStem) + ".old-")) return true;  // a commit to roll back
+    if (in_place && StartsWith(n, std::string(kInPlaceStem) + ".old-"))
+      return true;  // a commit to roll back
     if (in_place && StartsWith(n, kInPlaceStem)) continue;
     if (n == "summary.json" || n == "report.json") return true;
     empty = false;
@@ -251,17 +257,21 @@ bool Replaceable(const fs::path& dir, bool in_place) {
 // An existing target is replaced entry by entry, in place, when it cannot be renamed: the root, a
 // mount point (another device than its parent's), or a folder whose parent is not writable.
 bool ReplacedInPlace(const fs::path& target) {
-  struct stat ts {}, ps {};
+  struct stat ts {
+  }, ps{};
   const fs::path parent = target.parent_path();
-  return target == target.root_path() || ::stat(target.c_str(), &ts) != 0 || ::stat(parent.c_str(), &ps) != 0 ||
-         ts.st_dev != ps.st_dev || ::access(parent.c_str(), W_OK) != 0;
+  return target == target.root_path() || ::stat(target.c_str(), &ts) != 0 ||
+         ::stat(parent.c_str(), &ps) != 0 || ts.st_dev != ps.st_dev ||
+         ::access(parent.c_str(), W_OK) != 0;
 }
 
 void RequireReplaceable(const fs::path& destination, const fs::path& target, bool in_place) {
   if (!Replaceable(target, in_place)) {
-    ThrowInput(destination.string(), "the output folder exists and holds files that are not an earlier "
-               "terrainfo output (no summary.json or report.json); terrainfo replaces its output folder "
-               "as a whole, so choose a new or empty folder");
+    ThrowInput(
+        destination.string(),
+        "the output folder exists and holds files that are not an earlier "
+        "terrainfo output (no summary.json or report.json); terrainfo replaces its output folder "
+        "as a whole, so choose a new or empty folder");
   }
 }
 
@@ -285,7 +295,8 @@ void RecoverInPlace(const fs::path& target, const fs::path& old_dir) {
   std::error_code ec;
   if (fs::exists(old_dir / kDone)) {
     fs::remove_all(old_dir, ec);
-    Warn(target.string() + ": completed an interrupted commit (removed " + old_dir.filename().string() + ")");
+    Warn(target.string() + ": completed an interrupted commit (removed " +
+         old_dir.filename().string() + ")");
     return;
   }
   std::set<std::string> old_names;
@@ -304,7 +315,8 @@ void RecoverInPlace(const fs::path& target, const fs::path& old_dir) {
     }
   }  // no journal: nothing had been moved yet
   fs::remove_all(old_dir, ec);
-  Warn(target.string() + ": rolled back an interrupted commit; the folder holds its earlier outputs");
+  Warn(target.string() +
+       ": rolled back an interrupted commit; the folder holds its earlier outputs");
 }
 
 OutputGroup* g_group = nullptr;
@@ -312,16 +324,20 @@ fs::path g_group_destination;  // as given, absolute (for RecordedPath)
 
 }  // namespace
 
-void OutputDir::SetCommitHook(std::function<void(const std::string&)> hook) { Hook() = std::move(hook); }
+void OutputDir::SetCommitHook(std::function<void(const std::string&)> hook) {
+  Hook() = std::move(hook);
+}
 void OutputDir::SetExchangeForTests(bool exchange) { g_exchange = exchange; }
 
 void OutputDir::CheckDestination(const fs::path& destination) {
   const fs::path target = Resolved(destination);
-  if (g_group && (target == g_group->dir().target() || IsUnder(target, g_group->dir().target()))) return;
+  if (g_group && (target == g_group->dir().target() || IsUnder(target, g_group->dir().target())))
+    return;
   std::error_code ec;
   const fs::file_status st = fs::status(target, ec);
   if (!fs::exists(st)) return;
-  if (!fs::is_directory(st)) ThrowInput(destination.string(), "output path exists and is not a folder");
+  if (!fs::is_directory(st))
+    ThrowInput(destination.string(), "output path exists and is not a folder");
   RequireReplaceable(destination, target, ReplacedInPlace(target));
 }
 
@@ -329,7 +345,8 @@ OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
   target_ = Resolved(destination_);
   std::error_code ec;
   // Inside an OutputGroup: stage within its staging folder, commit with it.
-  if (g_group && (target_ == g_group->dir().target() || IsUnder(target_, g_group->dir().target()))) {
+  if (g_group &&
+      (target_ == g_group->dir().target() || IsUnder(target_, g_group->dir().target()))) {
     nested_ = true;
     staging_ = g_group->dir().staging() / target_.lexically_relative(g_group->dir().target());
     fs::create_directories(staging_, ec);
@@ -357,7 +374,8 @@ OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
     }
   }
   const fs::path home = in_place_ ? target_ : parent;
-  const std::string stem = in_place_ ? std::string(kInPlaceStem) : Stem(target_.filename().string());
+  const std::string stem =
+      in_place_ ? std::string(kInPlaceStem) : Stem(target_.filename().string());
   const std::string pid = std::to_string(::getpid());
   InstallSignalCleanup();
 
@@ -368,19 +386,24 @@ OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
     if (fd < 0) {
       const std::string why = std::strerror(errno);
       RemoveCreatedParents();
-      throw IoError(destination_.string() + ": cannot create output folder (lock " + lock_path_.string() + "): " + why);
+      throw IoError(destination_.string() + ": cannot create output folder (lock " +
+                    lock_path_.string() + "): " + why);
     }
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const bool busy = errno == EWOULDBLOCK;
       ::close(fd);
       if (busy) {
-        throw IoError(destination_.string() + ": another terrainfo run is writing this output folder (lock " +
-                      lock_path_.string() + "); wait for it to finish or choose another output folder");
+        throw IoError(
+            destination_.string() + ": another terrainfo run is writing this output folder (lock " +
+            lock_path_.string() + "); wait for it to finish or choose another output folder");
       }
-      throw IoError(destination_.string() + ": cannot lock the output folder: " + std::strerror(errno));
+      throw IoError(destination_.string() +
+                    ": cannot lock the output folder: " + std::strerror(errno));
     }
-    struct stat a {}, b {};
-    if (::fstat(fd, &a) == 0 && ::stat(lock_path_.c_str(), &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev) {
+    struct stat a {
+    }, b{};
+    if (::fstat(fd, &a) == 0 && ::stat(lock_path_.c_str(), &b) == 0 && a.st_ino == b.st_ino &&
+        a.st_dev == b.st_dev) {
       lock_fd_ = fd;  // still the file at that path (not one a finishing run just removed)
     } else {
       ::close(fd);
@@ -402,7 +425,8 @@ OutputDir::OutputDir(const fs::path& destination) : destination_(destination) {
         RecoverInPlace(target_, e.path());
       } else if (!fs::exists(target_)) {
         fs::rename(e.path(), target_, ec);
-        Warn(target_.string() + ": restored from " + n + " (a run was interrupted while replacing it)");
+        Warn(target_.string() + ": restored from " + n +
+             " (a run was interrupted while replacing it)");
       } else {
         fs::remove_all(e.path(), ec);
         Warn(e.path().string() + ": removed the earlier outputs an interrupted run had set aside");
@@ -462,10 +486,12 @@ void OutputDir::Commit() {
   if (!in_place) {
     if (!fs::exists(fs::symlink_status(target_, ec))) {
       if (::rename(staging_.c_str(), target_.c_str()) != 0) {
-        throw IoError(destination_.string() + ": cannot move output into place: " + std::strerror(errno));
+        throw IoError(destination_.string() +
+                      ": cannot move output into place: " + std::strerror(errno));
       }
       Step("renamed");
-    } else if (g_exchange ? ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0
+    } else if (g_exchange ? ::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(),
+                                        RENAME_EXCHANGE) == 0
                           : (errno = EINVAL, false)) {
       Step("swapped");
       fs::remove_all(staging_, ec);  // now the earlier outputs
@@ -474,7 +500,8 @@ void OutputDir::Commit() {
       // comes before the new one is in), then the new one in.
       const fs::path old = parent / (Stem(target_.filename().string()) + ".old-" + pid);
       if (::rename(target_.c_str(), old.c_str()) != 0) {
-        throw IoError(destination_.string() + ": cannot replace the output folder: " + std::strerror(errno));
+        throw IoError(destination_.string() +
+                      ": cannot replace the output folder: " + std::strerror(errno));
       }
       Step("old-aside");
       if (::rename(staging_.c_str(), target_.c_str()) != 0) {
@@ -487,14 +514,16 @@ void OutputDir::Commit() {
     } else if (errno == EXDEV || errno == EBUSY) {
       in_place = true;  // e.g. a folder of an overlay's lower layer: entry by entry, below
     } else {
-      throw IoError(destination_.string() + ": cannot move output into place: " + std::strerror(errno));
+      throw IoError(destination_.string() +
+                    ": cannot move output into place: " + std::strerror(errno));
     }
   }
   if (in_place) {
     // The folder itself stays (a mount point): its entries are replaced, journalled.
     const fs::path old = target_ / (std::string(kInPlaceStem) + ".old-" + pid);
     fs::create_directory(old, ec);
-    if (ec) throw IoError(destination_.string() + ": cannot replace the output folder: " + ec.message());
+    if (ec)
+      throw IoError(destination_.string() + ": cannot replace the output folder: " + ec.message());
     const std::vector<std::string> olds = Entries(target_, kInPlaceStem);
     std::vector<std::string> olds_here;
     for (const std::string& n : olds) {
@@ -539,9 +568,11 @@ void OutputGroup::Commit() {
 fs::path OutputGroup::Staged(const fs::path& path) const {
   const fs::path abs = PlainAbsolute(path);
   if (abs == g_group_destination) return dir_.staging();
-  if (IsUnder(abs, g_group_destination)) return dir_.staging() / abs.lexically_relative(g_group_destination);
+  if (IsUnder(abs, g_group_destination))
+    return dir_.staging() / abs.lexically_relative(g_group_destination);
   const fs::path r = Resolved(path);
-  if (r == dir_.target() || IsUnder(r, dir_.target())) return dir_.staging() / r.lexically_relative(dir_.target());
+  if (r == dir_.target() || IsUnder(r, dir_.target()))
+    return dir_.staging() / r.lexically_relative(dir_.target());
   return path;
 }
 
@@ -562,11 +593,13 @@ void CheckOutputAgainstInputs(const std::string& out_what, const fs::path& out,
     const fs::path r = Resolved(p);
     if (r == o) {
       ThrowInput(out.string(), out_what + " is the folder of the input " + what + " " + p.string() +
-                 "; write the outputs into another folder");
+                                   "; write the outputs into another folder");
     }
     if (IsUnder(r, o)) {
-      ThrowInput(out.string(), out_what + " holds the input " + what + " " + p.string() +
-                 ", which replacing the folder would delete; write the outputs into another folder");
+      ThrowInput(
+          out.string(),
+          out_what + " holds the input " + what + " " + p.string() +
+              ", which replacing the folder would delete; write the outputs into another folder");
     }
   }
 }

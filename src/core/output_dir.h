@@ -16,9 +16,10 @@
 //
 // An existing destination must be a folder that is empty or holds an earlier terrainfo output
 // (summary.json or report.json): a folder of other files is refused, never replaced. An advisory
-// lock (flock on `.NAME.lock`) makes a second run into the same destination fail at once; SIGINT and
-// SIGTERM remove the staging folder; staging folders of interrupted runs are removed by the next
-// run into the same destination, with a warning. Symlinks in the destination are resolved first.
+// lock (flock on `.NAME.lock`) makes a second run into the same destination fail at once; SIGINT
+// and SIGTERM remove the staging folder; staging folders of interrupted runs are removed by the
+// next run into the same destination, with a warning. Symlinks in the destination are resolved
+// first.
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -63,8 +64,8 @@ class OutputDir {
   std::filesystem::path staging_;
   std::filesystem::path lock_path_;
   int lock_fd_ = -1;
-  bool in_place_ = false;  // staging inside the target (a mount point)
-  bool nested_ = false;    // inside an OutputGroup: the group commits
+  bool in_place_ = false;                               // staging inside the target (a mount point)
+  bool nested_ = false;                                 // inside an OutputGroup: the group commits
   std::vector<std::filesystem::path> created_parents_;  // innermost first
   bool committed_ = false;
 };
@@ -95,7 +96,8 @@ std::filesystem::path RecordedPath(const std::filesystem::path& path);
 // inputs: `out` equal to an input folder, or an input file or folder inside `out`; paths compared
 // after resolving symlinks and "..". `inputs` are (what, path) pairs, e.g. {"--dem", "r/dem.tif"};
 // the message names both.
-void CheckOutputAgainstInputs(const std::string& out_what, const std::filesystem::path& out,
-                              const std::vector<std::pair<std::string, std::filesystem::path>>& inputs);
+void CheckOutputAgainstInputs(
+    const std::string& out_what, const std::filesystem::path& out,
+    const std::vector<std::pair<std::string, std::filesystem::path>>& inputs);
 
 }  // namespace terrainfo

@@ -8,8 +8,12 @@
 namespace terrainfo {
 
 Progress::Progress(std::string label, size_t total, bool quiet, std::string unit)
-    : label_(std::move(label)), unit_(std::move(unit)), total_(total), quiet_(quiet),
-      tty_(::isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()),
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      quiet_(quiet),
+      tty_(::isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()),
       last_print_(start_) {}
 
 Progress::~Progress() { Finish(); }

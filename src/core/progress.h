@@ -1,6 +1,7 @@
 #pragma once
 // Progress on stderr for long work: items done, rate and ETA. Thread-safe; silent when quiet.
-// On a terminal the line is redrawn in place; otherwise a line is printed at most every few seconds.
+// On a terminal the line is redrawn in place; otherwise a line is printed at most every few
+// seconds.
 #include <chrono>
 #include <cstddef>
 #include <mutex>

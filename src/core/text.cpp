@@ -54,8 +54,8 @@ std::string Frame::Describe() const {
   std::string s;
   if (local_enu) {
     s = "local east-north-up frame (metres) tangent to WGS84 at lat " + FormatDouble(enu_lat0_deg) +
-        " lon " + FormatDouble(enu_lon0_deg) + " h " + FormatDouble(enu_h0_m) +
-        "; input CRS " + (crs_name.empty() ? "geographic" : crs_name);
+        " lon " + FormatDouble(enu_lon0_deg) + " h " + FormatDouble(enu_h0_m) + "; input CRS " +
+        (crs_name.empty() ? "geographic" : crs_name);
   } else {
     s = "CRS " + (crs_name.empty() ? std::string("unknown") : crs_name);
   }

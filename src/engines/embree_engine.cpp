@@ -50,7 +50,8 @@ constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // Triangles by vertex (counting sort, ascending ids per vertex): the triangles sharing an edge
 // are found among those of one of its vertices.
-void IndexIncidence(const Mesh& mesh, std::vector<uint32_t>& first, std::vector<uint32_t>& incident) {
+void IndexIncidence(const Mesh& mesh, std::vector<uint32_t>& first,
+                    std::vector<uint32_t>& incident) {
   const size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
   first.assign(nv + 1, 0);
   incident.resize(3 * nt);
@@ -72,8 +73,11 @@ constexpr int kMaxBackFaces = 64;
 class EmbreeSource : public ItemSource {
  public:
   EmbreeSource(const EmbreeEngine::State& state, const Mesh& mesh, const RasterOptions& options)
-      : state_(state), mesh_(mesh), snapper_(mesh, options),
-        near_(options.near_m), cull_(options.cull == CullMode::kBack) {}
+      : state_(state),
+        mesh_(mesh),
+        snapper_(mesh, options),
+        near_(options.near_m),
+        cull_(options.cull == CullMode::kBack) {}
 
   void RenderItems(const Camera& cam, ItemBuffer& buf) override {
     buf.width = cam.width;
@@ -121,7 +125,8 @@ class EmbreeSource : public ItemSource {
               valid[k] = 0;
               continue;
             }
-            if (cull_ && SeesBack(mesh_, rh.hit.primID[k], rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k])) {
+            if (cull_ && SeesBack(mesh_, rh.hit.primID[k], rh.ray.dir_x[k], rh.ray.dir_y[k],
+                                  rh.ray.dir_z[k])) {
               rh.ray.tnear[k] = std::nextafter(rh.ray.tfar[k], INFINITY);
               rh.ray.tfar[k] = INFINITY;
               rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
@@ -204,18 +209,19 @@ EmbreeEngine::EmbreeEngine(const Mesh& mesh, const RasterOptions& options)
   rtcSetSceneBuildQuality(s.scene, RTC_BUILD_QUALITY_MEDIUM);
   RTCGeometry geom = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_TRIANGLE);
   // Embree reads vertices with 16-byte loads: its own buffers are padded for that.
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                        mesh.vertices.size()));
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
   auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
                                                              RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
                                                              mesh.triangles.size()));
   if (v == nullptr || idx == nullptr) {
     rtcReleaseGeometry(geom);
-    throw Error("embree engine: " + (s.error.empty() ? std::string("buffer allocation failed") : s.error));
+    throw Error("embree engine: " +
+                (s.error.empty() ? std::string("buffer allocation failed") : s.error));
   }
   for (size_t k = 0; k < mesh.vertices.size(); ++k) {
-    v[3 * k] = mesh.vertices[k].x, v[3 * k + 1] = mesh.vertices[k].y, v[3 * k + 2] = mesh.vertices[k].z;
+    v[3 * k] = mesh.vertices[k].x, v[3 * k + 1] = mesh.vertices[k].y,
+          v[3 * k + 2] = mesh.vertices[k].z;
   }
   for (size_t k = 0; k < mesh.triangles.size(); ++k) {
     for (int q = 0; q < 3; ++q) idx[3 * k + q] = mesh.triangles[k][q];

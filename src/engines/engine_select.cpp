@@ -43,9 +43,11 @@ double MeanFraming(const Mesh& mesh, const std::vector<Camera>& cameras) {
     for (size_t z = 0; z < nt; z += tri_step, ++tested) {
       const auto& t = mesh.triangles[z];
       const Vec3d c = (mesh.vertices[t[0]].ToDouble() + mesh.vertices[t[1]].ToDouble() +
-                       mesh.vertices[t[2]].ToDouble()) * (1.0 / 3.0);
+                       mesh.vertices[t[2]].ToDouble()) *
+                      (1.0 / 3.0);
       const auto uv = cam.Project(c);
-      inside += uv && (*uv)[0] >= 0 && (*uv)[0] < cam.width && (*uv)[1] >= 0 && (*uv)[1] < cam.height;
+      inside +=
+          uv && (*uv)[0] >= 0 && (*uv)[0] < cam.width && (*uv)[1] >= 0 && (*uv)[1] < cam.height;
     }
     sum += static_cast<double>(inside) / static_cast<double>(tested);
   }
@@ -63,22 +65,26 @@ EngineChoice ChooseEngine(EngineKind requested, const Mesh& mesh, const AreaSpec
   // logarithmically with |Z|, after a BVH build (docs/engines.md, measured crossovers).
   const size_t n = mesh.NumTriangles();
   const std::string millions = std::to_string(kEmbreeFromTriangles / 1000000) + "M";
-  if (n < kEmbreeFromTriangles) return {EngineKind::kRaster, "pixel counts on < " + millions + " triangles"};
+  if (n < kEmbreeFromTriangles)
+    return {EngineKind::kRaster, "pixel counts on < " + millions + " triangles"};
   const double framing = MeanFraming(mesh, cameras);
   const std::string share = std::to_string(std::lround(100 * framing)) + " %";
   if (framing <= kFramedShare) {
-    return {EngineKind::kRaster, "pixel counts on >= " + millions + " triangles, but the views frame " + share +
+    return {EngineKind::kRaster, "pixel counts on >= " + millions +
+                                     " triangles, but the views frame " + share +
                                      " of the mesh each: the rasterizer skips the rest"};
   }
-  return {EngineKind::kEmbree, "pixel counts on >= " + millions + " triangles, views framing " + share + " of the mesh each"};
+  return {EngineKind::kEmbree, "pixel counts on >= " + millions + " triangles, views framing " +
+                                   share + " of the mesh each"};
 }
 
 std::string EngineLibraries() {
-  return std::string("Embree ") + RTC_VERSION_STRING + ", OSMesa " + std::to_string(OSMESA_MAJOR_VERSION) + "." +
-         std::to_string(OSMESA_MINOR_VERSION);
+  return std::string("Embree ") + RTC_VERSION_STRING + ", OSMesa " +
+         std::to_string(OSMESA_MAJOR_VERSION) + "." + std::to_string(OSMESA_MINOR_VERSION);
 }
 
-std::unique_ptr<VisibilityEngine> MakeEngine(EngineKind kind, const Mesh& mesh, const RasterOptions& options) {
+std::unique_ptr<VisibilityEngine> MakeEngine(EngineKind kind, const Mesh& mesh,
+                                             const RasterOptions& options) {
   switch (kind) {
     case EngineKind::kEmbree: return std::make_unique<EmbreeEngine>(mesh, options);
     case EngineKind::kOsmesa: return std::make_unique<OsmesaEngine>(mesh, options);

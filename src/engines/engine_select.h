@@ -40,6 +40,7 @@ EngineChoice ChooseEngine(EngineKind requested, const Mesh& mesh, const AreaSpec
 std::string EngineLibraries();
 
 // The engine of `kind` (not kAuto) for `mesh`, which it borrows.
-std::unique_ptr<VisibilityEngine> MakeEngine(EngineKind kind, const Mesh& mesh, const RasterOptions& options);
+std::unique_ptr<VisibilityEngine> MakeEngine(EngineKind kind, const Mesh& mesh,
+                                             const RasterOptions& options);
 
 }  // namespace terrainfo

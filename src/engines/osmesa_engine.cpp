@@ -28,9 +28,21 @@ void main() { item = uint(gl_PrimitiveID); }
 )";
 
 OSMesaContext CoreContext() {
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         4,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         5,
+                         0};
   return OSMesaCreateContextAttribs(attribs, nullptr);
 }
 
@@ -42,7 +54,8 @@ std::array<float, 16> ClipFromWorld(const Camera& c, double near_m) {
   const double t[3] = {-(r[0] * c.center.x + r[1] * c.center.y + r[2] * c.center.z),
                        -(r[3] * c.center.x + r[4] * c.center.y + r[5] * c.center.z),
                        -(r[6] * c.center.x + r[7] * c.center.y + r[8] * c.center.z)};
-  double view[4][4] = {{r[0], r[1], r[2], t[0]}, {r[3], r[4], r[5], t[1]}, {r[6], r[7], r[8], t[2]}, {0, 0, 0, 1}};
+  double view[4][4] = {
+      {r[0], r[1], r[2], t[0]}, {r[3], r[4], r[5], t[1]}, {r[6], r[7], r[8], t[2]}, {0, 0, 0, 1}};
   const double proj[4][4] = {{2 * c.fx / c.width, 0, 2 * c.cx / c.width - 1, 0},
                              {0, 2 * c.fy / c.height, 2 * c.cy / c.height - 1, 0},
                              {0, 0, 0, near_m},
@@ -86,7 +99,8 @@ class OsmesaSource : public ItemSource {
     glClearBufferfv(GL_DEPTH, 0, &far_depth);
     const auto m = ClipFromWorld(cam, options_.near_m);
     glUniformMatrix4fv(clip_from_world_, 1, GL_FALSE, m.data());
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * mesh_.triangles.size()), GL_UNSIGNED_INT, nullptr);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * mesh_.triangles.size()), GL_UNSIGNED_INT,
+                   nullptr);
     buf.width = cam.width;
     buf.height = cam.height;
     buf.items.resize(static_cast<size_t>(cam.width) * cam.height);
@@ -118,7 +132,8 @@ class OsmesaSource : public ItemSource {
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vec3f), nullptr);
     glEnableVertexAttribArray(0);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers_[1]);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh_.triangles.size() * 3 * sizeof(uint32_t)),
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(mesh_.triangles.size() * 3 * sizeof(uint32_t)),
                  mesh_.triangles.data(), GL_STATIC_DRAW);
     // GL 4.5, not among libOSMesa's exported symbols: looked up.
     using ClipControl = void (*)(GLenum, GLenum);
@@ -148,7 +163,8 @@ class OsmesaSource : public ItemSource {
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
     if (w > max_size || h > max_size) {
       throw InputError("osmesa engine: a " + std::to_string(w) + "x" + std::to_string(h) +
-                       " view exceeds the largest render buffer, " + std::to_string(max_size) + " a side");
+                       " view exceeds the largest render buffer, " + std::to_string(max_size) +
+                       " a side");
     }
     glBindRenderbuffer(GL_RENDERBUFFER, rb_[0]);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_R32UI, w, h);

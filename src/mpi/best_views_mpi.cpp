@@ -148,7 +148,8 @@ BestViewsResult SelectBestViewsDistributed(const DistributedChannel& dc,
       selectable[l] = 0;
       for (uint64_t k = ch.row_begin[l]; k < ch.row_begin[l + 1]; ++k) {
         const uint32_t z = ch.ids[k];
-        if (!r.covered[z]) header[0] += Weight(ch.areas[k], s.sum[z], importance[z]);  // stored order
+        if (!r.covered[z])
+          header[0] += Weight(ch.areas[k], s.sum[z], importance[z]);  // stored order
       }
       for (uint64_t k = ch.row_begin[l]; k < ch.row_begin[l + 1]; ++k) {
         const uint32_t z = ch.ids[k];
@@ -195,7 +196,8 @@ BestViewsResult SelectBestViewsDistributed(const DistributedChannel& dc,
       areas.assign(ch.areas.begin() + static_cast<std::ptrdiff_t>(ch.row_begin[l]),
                    ch.areas.begin() + static_cast<std::ptrdiff_t>(ch.row_begin[l + 1]));
       if (rank != 0) {
-        MPI_Send(ids.data(), static_cast<int>(ids.size()), MPI_UINT32_T, 0, kTagIds, MPI_COMM_WORLD);
+        MPI_Send(ids.data(), static_cast<int>(ids.size()), MPI_UINT32_T, 0, kTagIds,
+                 MPI_COMM_WORLD);
         MPI_Send(areas.data(), static_cast<int>(areas.size()), MPI_DOUBLE, 0, kTagAreas,
                  MPI_COMM_WORLD);
       }
@@ -207,7 +209,8 @@ BestViewsResult SelectBestViewsDistributed(const DistributedChannel& dc,
       ids.resize(static_cast<size_t>(count));
       areas.resize(static_cast<size_t>(count));
       MPI_Recv(ids.data(), count, MPI_UINT32_T, owner, kTagIds, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      MPI_Recv(areas.data(), count, MPI_DOUBLE, owner, kTagAreas, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      MPI_Recv(areas.data(), count, MPI_DOUBLE, owner, kTagAreas, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
     }
     if (rank != 0) continue;
     for (size_t k = 0; k < ids.size(); ++k) {

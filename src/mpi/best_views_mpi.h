@@ -19,9 +19,9 @@
 namespace terrainfo::mpi {
 
 struct DistributedChannel {
-  ChannelFile file;             // header and size; `file.channel` holds this rank's rows only
-  std::vector<size_t> views;    // the whole-channel index of each local row (ascending)
-  ChannelTriangleStats stats;   // over every row, in view order: bitwise ComputeTriangleStats
+  ChannelFile file;            // header and size; `file.channel` holds this rank's rows only
+  std::vector<size_t> views;   // the whole-channel index of each local row (ascending)
+  ChannelTriangleStats stats;  // over every row, in view order: bitwise ComputeTriangleStats
   size_t num_views = 0, nonzeros = 0;  // of the whole channel
 };
 

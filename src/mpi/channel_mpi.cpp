@@ -305,7 +305,10 @@ class RowGatherImpl final : public RowGather {
   RowGatherImpl(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
                 std::unique_ptr<SparseChannelStore> store, std::vector<size_t> mine,
                 std::vector<int> owner)
-      : cameras_(cameras), engine_(engine), store_(std::move(store)), mine_(std::move(mine)),
+      : cameras_(cameras),
+        engine_(engine),
+        store_(std::move(store)),
+        mine_(std::move(mine)),
         owner_(std::move(owner)) {}
 
   void ForEachRow(const std::function<void(size_t, const ViewHits&)>& consume) override {
@@ -397,8 +400,10 @@ size_t ReceiveRow(int source, ViewHits& row) {
   row.areas.resize(h.count);
   row.log2_areas.resize(h.count);
   row.pow_areas.resize(h.count);
-  MPI_Recv(row.ids.data(), n, MPI_UINT32_T, source, kTagPass1Data, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  MPI_Recv(row.areas.data(), n, MPI_DOUBLE, source, kTagPass1Data, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(row.ids.data(), n, MPI_UINT32_T, source, kTagPass1Data, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  MPI_Recv(row.areas.data(), n, MPI_DOUBLE, source, kTagPass1Data, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
   MPI_Recv(row.log2_areas.data(), n, MPI_DOUBLE, source, kTagPass1Data, MPI_COMM_WORLD,
            MPI_STATUS_IGNORE);
   MPI_Recv(row.pow_areas.data(), n, MPI_DOUBLE, source, kTagPass1Data, MPI_COMM_WORLD,
@@ -564,8 +569,8 @@ void PassOneRows(const std::vector<Camera>& cameras, const VisibilityEngine& eng
 // receives and adds between renders, and waits on nothing — every rank sends to every rank, so
 // none may block until another takes its slices.
 struct SliceHeader {
-  uint64_t view, count, hits;  // entries in this slice; entries in the whole row
-  uint64_t area_codes;         // ViewHits::area_codes of the row
+  uint64_t view, count, hits;                  // entries in this slice; entries in the whole row
+  uint64_t area_codes;                         // ViewHits::area_codes of the row
   double total, entropy_bits, log_at, at_pow;  // a_t(v), H(Z|v), log2 a_t(v), a_t(v)^(1−α)
 };
 
@@ -579,8 +584,14 @@ class OwnersPassOne {
  public:
   OwnersPassOne(size_t num_triangles, size_t num_views, double alpha,
                 PolygonalAccumulator& accumulator, bool quiet)
-      : rank_(Rank()), size_(Size()), nv_(num_views), alpha_(alpha), accumulator_(accumulator),
-        bounds_(static_cast<size_t>(size_) + 1), views_(num_views), registered_(num_views, 0),
+      : rank_(Rank()),
+        size_(Size()),
+        nv_(num_views),
+        alpha_(alpha),
+        accumulator_(accumulator),
+        bounds_(static_cast<size_t>(size_) + 1),
+        views_(num_views),
+        registered_(num_views, 0),
         progress_("channel pass 1/2", num_views, quiet) {
     for (int r = 0; r <= size_; ++r) {
       bounds_[r] = num_triangles * static_cast<size_t>(r) / static_cast<size_t>(size_);
@@ -613,10 +624,12 @@ class OwnersPassOne {
       if (!ids.empty()) Owner(ids.back(), v);  // throws beyond the mesh
       size_t begin = 0;
       for (int r = 0; r < size_; ++r) {
-        const size_t end = r + 1 == size_ ? ids.size()
-                                          : static_cast<size_t>(std::lower_bound(
-                                                ids.begin() + static_cast<std::ptrdiff_t>(begin),
-                                                ids.end(), bounds_[r + 1]) - ids.begin());
+        const size_t end =
+            r + 1 == size_ ? ids.size()
+                           : static_cast<size_t>(
+                                 std::lower_bound(ids.begin() + static_cast<std::ptrdiff_t>(begin),
+                                                  ids.end(), bounds_[r + 1]) -
+                                 ids.begin());
         slices[r] = {header, row, begin, end};
         begin = end;
       }
@@ -875,8 +888,8 @@ void PassOneOwners(const std::vector<Camera>& cameras, const VisibilityEngine& e
 
 ChannelResult ComputeChannelDistributed(const std::vector<Camera>& cameras, size_t num_triangles,
                                         const VisibilityEngine& engine,
-                                        const ChannelOptions& options,
-                                        Accumulation accumulation, DistributedChannelInfo* info,
+                                        const ChannelOptions& options, Accumulation accumulation,
+                                        DistributedChannelInfo* info,
                                         std::unique_ptr<RowGather>* gather) {
   options.Check();
   const int rank = Rank(), size = Size();
@@ -971,7 +984,8 @@ ChannelResult ComputeChannelDistributed(const std::vector<Camera>& cameras, size
     for (int r = 0; r < size; ++r) {
       for (int k = 0; k < counts[r]; ++k, ++at) {
         const auto v = static_cast<size_t>(owned[at]);
-        if (v >= nv || owner[v] >= 0) throw Error("MPI: view " + std::to_string(v) + " claimed twice");
+        if (v >= nv || owner[v] >= 0)
+          throw Error("MPI: view " + std::to_string(v) + " claimed twice");
         owner[v] = r;
       }
     }
@@ -1031,7 +1045,10 @@ ChannelResult ComputeChannelDistributed(const std::vector<Camera>& cameras, size
         ViewHits hits;
       };
       ParallelFor(
-          used.size(), result.threads, [&] { return Renderer{engine.NewWorker(), {}}; },
+          used.size(), result.threads,
+          [&] {
+            return Renderer{engine.NewWorker(), {}};
+          },
           [&](size_t j, Renderer& r) {
             r.worker->Render(cameras[mine[used[j]]], r.hits);
             evaluate(j, r.hits);
@@ -1056,9 +1073,8 @@ ChannelResult ComputeChannelDistributed(const std::vector<Camera>& cameras, size
   if (root) {
     std::vector<ViewpointEvaluator::Row> rows(nv);
     for (size_t at = 0; at + 6 <= rows_all.size(); at += 6) {
-      rows[static_cast<size_t>(rows_all[at])] = {rows_all[at + 1], rows_all[at + 2],
-                                                 rows_all[at + 3], rows_all[at + 4],
-                                                 rows_all[at + 5]};
+      rows[static_cast<size_t>(rows_all[at])] = {
+          rows_all[at + 1], rows_all[at + 2], rows_all[at + 3], rows_all[at + 4], rows_all[at + 5]};
     }
     result.viewpoints = evaluator.Assemble(rows);
   }

@@ -19,8 +19,8 @@ int g_provided = MPI_THREAD_SINGLE;
 
 bool LaunchedByMpi() {
   // Open MPI's mpirun, PMIx (Open MPI 5, prrte), MPICH/Hydra (PMI), Slurm's srun.
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE",
-                           "SLURM_PROCID"}) {
+  for (const char* name :
+       {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "SLURM_PROCID"}) {
     if (std::getenv(name) != nullptr) return true;
   }
   return false;

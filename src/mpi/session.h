@@ -20,11 +20,11 @@ class Session {
   Session& operator=(const Session&) = delete;
 };
 
-bool LaunchedByMpi();  // the environment of an MPI launcher
-bool Active();         // MPI is initialised (a Session started it)
-int Rank();            // 0 when not active
-int Size();            // 1 when not active
-int RanksOnThisNode(); // ranks sharing this node's memory (1 when not active)
+bool LaunchedByMpi();   // the environment of an MPI launcher
+bool Active();          // MPI is initialised (a Session started it)
+int Rank();             // 0 when not active
+int Size();             // 1 when not active
+int RanksOnThisNode();  // ranks sharing this node's memory (1 when not active)
 // The CPUs this node's ranks may run on: the union of their affinity masks (collective: every
 // rank calls it; empty when not active or when the masks cannot be read). A launcher binds each
 // rank to its own core (Open MPI does by default for two ranks), so a rank that works on alone

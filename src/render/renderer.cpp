@@ -6,7 +6,6 @@
 #include <GL/glext.h>
 #include <malloc.h>
 
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -111,7 +110,8 @@ int TexturedMaterial(const RenderScene& s, size_t z) {
   return static_cast<int>(m);
 }
 
-std::array<uint8_t, 4> CornerColor(const RenderScene& s, const RenderOptions& o, size_t z, uint32_t v) {
+std::array<uint8_t, 4> CornerColor(const RenderScene& s, const RenderOptions& o, size_t z,
+                                   uint32_t v) {
   if (!s.triangle_grey.empty() || !s.vertex_grey.empty()) {
     const double g = s.triangle_grey.empty() ? s.vertex_grey[v] : s.triangle_grey[z];
     if (!std::isfinite(g)) return Rgba(o.unseen_color);
@@ -132,15 +132,17 @@ void AppendMarkers(const RenderScene& s, std::vector<Corner>& corners) {
   for (const RenderMarker& m : s.markers) {
     for (const Vec3d& u : unit) {
       const Vec3d p = m.center + u * m.radius_m;
-      corners.push_back({{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)},
-                         {0, 0},
-                         {m.color[0], m.color[1], m.color[2], 255}});
+      corners.push_back(
+          {{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)},
+           {0, 0},
+           {m.color[0], m.color[1], m.color[2], 255}});
     }
   }
 }
 
 // Corners grouped by textured material (one draw each), then the colour-only triangles and markers.
-std::vector<Corner> BuildCorners(const RenderScene& s, const RenderOptions& o, std::vector<Group>& groups) {
+std::vector<Corner> BuildCorners(const RenderScene& s, const RenderOptions& o,
+                                 std::vector<Group>& groups) {
   const Mesh& mesh = *s.mesh;
   const size_t nt = mesh.NumTriangles();
   std::vector<int> mat(nt);
@@ -181,7 +183,8 @@ std::vector<Corner> BuildCorners(const RenderScene& s, const RenderOptions& o, s
 
 // RGB or RGBA 8-bit pixels, downsampled (OpenImageIO, box-filtered resize) when a side exceeds
 // max_side. Grey images are expanded to RGB (8-bit, no float copy).
-Image8 UploadableImage(const Image8& in, int max_side, const std::string& what, std::vector<std::string>& notes) {
+Image8 UploadableImage(const Image8& in, int max_side, const std::string& what,
+                       std::vector<std::string>& notes) {
   Image8 img;
   const Image8* src = &in;
   if (in.channels < 3) {
@@ -217,13 +220,25 @@ GLuint UploadTexture(const Image8& image) {
 }
 
 OSMesaContext CreateContext() {
-  const int core[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                      OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                      OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int core[] = {OSMESA_FORMAT,
+                      OSMESA_RGBA,
+                      OSMESA_DEPTH_BITS,
+                      24,
+                      OSMESA_STENCIL_BITS,
+                      0,
+                      OSMESA_ACCUM_BITS,
+                      0,
+                      OSMESA_PROFILE,
+                      OSMESA_CORE_PROFILE,
+                      OSMESA_CONTEXT_MAJOR_VERSION,
+                      3,
+                      OSMESA_CONTEXT_MINOR_VERSION,
+                      3,
+                      0};
   OSMesaContext ctx = OSMesaCreateContextAttribs(core, nullptr);
   if (ctx != nullptr) return ctx;
-  const int compat[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE,
-                        OSMESA_COMPAT_PROFILE, 0};
+  const int compat[] = {
+      OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
   return OSMesaCreateContextAttribs(compat, nullptr);
 }
 
@@ -235,9 +250,12 @@ std::array<float, 16> CamFromWorld(const Camera& cam) {
                 -(r[6] * cam.center.x + r[7] * cam.center.y + r[8] * cam.center.z)};
   std::array<float, 16> m{};
   for (int row = 0; row < 3; ++row) {
-    for (int col = 0; col < 3; ++col) m[static_cast<size_t>(col * 4 + row)] = static_cast<float>(r[static_cast<size_t>(row * 3 + col)]);
+    for (int col = 0; col < 3; ++col)
+      m[static_cast<size_t>(col * 4 + row)] =
+          static_cast<float>(r[static_cast<size_t>(row * 3 + col)]);
   }
-  m[12] = static_cast<float>(t.x), m[13] = static_cast<float>(t.y), m[14] = static_cast<float>(t.z), m[15] = 1;
+  m[12] = static_cast<float>(t.x), m[13] = static_cast<float>(t.y), m[14] = static_cast<float>(t.z),
+  m[15] = 1;
   return m;
 }
 
@@ -258,7 +276,8 @@ GLuint CompileShader(GLenum kind, const char* src, const std::string& who) {
 
 }  // namespace
 
-unsigned LinkGlProgram(const char* vertex_source, const char* fragment_source, const std::string& who) {
+unsigned LinkGlProgram(const char* vertex_source, const char* fragment_source,
+                       const std::string& who) {
   const GLuint p = glCreateProgram();
   const GLuint vs = CompileShader(GL_VERTEX_SHADER, vertex_source, who);
   const GLuint fs = CompileShader(GL_FRAGMENT_SHADER, fragment_source, who);
@@ -295,7 +314,8 @@ std::vector<Vec3d> UnitSphereTriangles(int subdivisions) {
   for (int sx = -1; sx <= 1; sx += 2) {
     for (int sy = -1; sy <= 1; sy += 2) {
       for (int sz = -1; sz <= 1; sz += 2) {
-        oct.insert(oct.end(), {Vec3d{1.0 * sx, 0, 0}, Vec3d{0, 1.0 * sy, 0}, Vec3d{0, 0, 1.0 * sz}});
+        oct.insert(oct.end(),
+                   {Vec3d{1.0 * sx, 0, 0}, Vec3d{0, 1.0 * sy, 0}, Vec3d{0, 0, 1.0 * sz}});
       }
     }
   }
@@ -338,7 +358,8 @@ void TuneMallocForLlvmpipe() {
 
 std::optional<std::string> OffscreenUnavailable() {
   OSMesaContext ctx = CreateContext();
-  if (ctx == nullptr) return std::string("OSMesa could not create a GL context (core 3.3 or compatibility)");
+  if (ctx == nullptr)
+    return std::string("OSMesa could not create a GL context (core 3.3 or compatibility)");
   std::vector<uint8_t> buf(4 * 4 * 4);
   const bool ok = OSMesaMakeCurrent(ctx, buf.data(), GL_UNSIGNED_BYTE, 4, 4) != 0;
   OSMesaDestroyContext(ctx);
@@ -367,24 +388,28 @@ RenderResult RenderView(const RenderScene& scene, const Camera& cam, const Rende
   const auto t0 = std::chrono::steady_clock::now();
   o.Check();
   CheckScene(scene);
-  if (cam.width <= 0 || cam.height <= 0 || cam.width > kMaxImageSide || cam.height > kMaxImageSide ||
-      !(cam.fx > 0) || !(cam.fy > 0)) {
-    throw InputError("render: camera '" + cam.name + "': expected an image of 1.." + std::to_string(kMaxImageSide) +
-                     " pixels a side and positive focal lengths");
+  if (cam.width <= 0 || cam.height <= 0 || cam.width > kMaxImageSide ||
+      cam.height > kMaxImageSide || !(cam.fx > 0) || !(cam.fy > 0)) {
+    throw InputError("render: camera '" + cam.name + "': expected an image of 1.." +
+                     std::to_string(kMaxImageSide) + " pixels a side and positive focal lengths");
   }
   TuneMallocForLlvmpipe();
   OSMesaContext ctx = CreateContext();
-  if (ctx == nullptr) throw Error("render: OSMesa could not create a GL context (core 3.3 or compatibility)");
-  std::unique_ptr<std::remove_pointer_t<OSMesaContext>, void (*)(OSMesaContext)> guard(ctx, OSMesaDestroyContext);
+  if (ctx == nullptr)
+    throw Error("render: OSMesa could not create a GL context (core 3.3 or compatibility)");
+  std::unique_ptr<std::remove_pointer_t<OSMesaContext>, void (*)(OSMesaContext)> guard(
+      ctx, OSMesaDestroyContext);
   std::vector<uint8_t> frame(4 * static_cast<size_t>(cam.width) * static_cast<size_t>(cam.height));
   if (!OSMesaMakeCurrent(ctx, frame.data(), GL_UNSIGNED_BYTE, cam.width, cam.height)) {
-    throw Error("render: OSMesaMakeCurrent failed for " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
+    throw Error("render: OSMesaMakeCurrent failed for " + std::to_string(cam.width) + "x" +
+                std::to_string(cam.height));
   }
   RenderResult res;
   res.gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   res.gl_version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &res.max_texture_size);
-  const int max_side = o.max_texture_side > 0 ? std::min(o.max_texture_side, res.max_texture_size) : res.max_texture_size;
+  const int max_side = o.max_texture_side > 0 ? std::min(o.max_texture_side, res.max_texture_size)
+                                              : res.max_texture_size;
 
   std::vector<Group> groups;
   const std::vector<Corner> corners = BuildCorners(scene, o, groups);
@@ -393,10 +418,14 @@ RenderResult RenderView(const RenderScene& scene, const Camera& cam, const Rende
   glBindVertexArray(vao);
   glGenBuffers(1, &vbo);
   glBindBuffer(GL_ARRAY_BUFFER, vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(corners.size() * sizeof(Corner)), corners.data(), GL_STATIC_DRAW);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Corner), reinterpret_cast<void*>(offsetof(Corner, p)));
-  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(Corner), reinterpret_cast<void*>(offsetof(Corner, uv)));
-  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Corner), reinterpret_cast<void*>(offsetof(Corner, c)));
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(corners.size() * sizeof(Corner)),
+               corners.data(), GL_STATIC_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Corner),
+                        reinterpret_cast<void*>(offsetof(Corner, p)));
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(Corner),
+                        reinterpret_cast<void*>(offsetof(Corner, uv)));
+  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Corner),
+                        reinterpret_cast<void*>(offsetof(Corner, c)));
   for (GLuint a = 0; a < 3; ++a) glEnableVertexAttribArray(a);
 
   const GLuint prog = LinkGlProgram(kVertexShader, kFragmentShader, "render");
@@ -415,14 +444,16 @@ RenderResult RenderView(const RenderScene& scene, const Camera& cam, const Rende
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
-  glClearColor(o.background[0] / 255.0f, o.background[1] / 255.0f, o.background[2] / 255.0f, o.background[3] / 255.0f);
+  glClearColor(o.background[0] / 255.0f, o.background[1] / 255.0f, o.background[2] / 255.0f,
+               o.background[3] / 255.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const GLint use_tex = glGetUniformLocation(prog, "use_texture");
   for (const Group& g : groups) {
     GLuint tex = 0;
     if (g.material >= 0) {
       const Image8& img = *scene.material_textures[static_cast<size_t>(g.material)];
-      tex = UploadTexture(UploadableImage(img, max_side, "texture of material " + std::to_string(g.material), res.notes));
+      tex = UploadTexture(UploadableImage(
+          img, max_side, "texture of material " + std::to_string(g.material), res.notes));
     }
     glUniform1i(use_tex, tex != 0 ? 1 : 0);
     glDrawArrays(GL_TRIANGLES, g.first, g.count);

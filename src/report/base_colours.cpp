@@ -16,7 +16,9 @@ std::array<double, 4> SampleBilinear(const Image8& image, double u, double v) {
   const double x = coord(u) * w - 0.5, y = (1.0 - coord(v)) * h - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);
   const double tx = x - fx, ty = y - fy;
-  auto clamp = [](double k, int n) { return static_cast<int>(std::min<double>(std::max<double>(k, 0), n - 1)); };
+  auto clamp = [](double k, int n) {
+    return static_cast<int>(std::min<double>(std::max<double>(k, 0), n - 1));
+  };
   const int x0 = clamp(fx, w), x1 = clamp(fx + 1, w), y0 = clamp(fy, h), y1 = clamp(fy + 1, h);
   std::array<double, 4> out{0, 0, 0, 0};
   const int xs[4] = {x0, x1, x0, x1}, ys[4] = {y0, y0, y1, y1};
@@ -27,7 +29,8 @@ std::array<double, 4> SampleBilinear(const Image8& image, double u, double v) {
     const double r = p[0], g = grey ? p[0] : p[1], b = grey ? p[0] : p[2];
     const double a = image.HasAlpha() ? p[ch - 1] / 255.0 : 1.0;
     // Premultiplied by alpha, so that transparent texels (no data) do not darken the mean.
-    out[0] += ws[k] * a * r / 255.0, out[1] += ws[k] * a * g / 255.0, out[2] += ws[k] * a * b / 255.0;
+    out[0] += ws[k] * a * r / 255.0, out[1] += ws[k] * a * g / 255.0,
+        out[2] += ws[k] * a * b / 255.0;
     out[3] += ws[k] * a;
   }
   return out;
@@ -39,8 +42,10 @@ namespace {
 // corners have UVs; nullptr otherwise.
 const Image8* TextureOf(const ColourSources& s, size_t z) {
   const uint32_t m = z < s.triangle_material.size() ? s.triangle_material[z] : ColourSources::kNone;
-  const Image8* image = m != ColourSources::kNone && m < s.material_images.size() ? s.material_images[m] : nullptr;
-  if (!image || image->width <= 0 || image->height <= 0 || z >= s.triangle_uvs.size()) return nullptr;
+  const Image8* image =
+      m != ColourSources::kNone && m < s.material_images.size() ? s.material_images[m] : nullptr;
+  if (!image || image->width <= 0 || image->height <= 0 || z >= s.triangle_uvs.size())
+    return nullptr;
   for (uint32_t uv : s.triangle_uvs[z]) {
     if (uv == ColourSources::kNone) return nullptr;
   }
@@ -55,11 +60,17 @@ std::array<std::vector<double>, 3> TriangleColours(const Mesh& mesh, const Colou
   std::array<std::vector<double>, 3> out;
   for (auto& f : out) f.assign(n, nan);
   // Barycentric points and weights of the 7-point rule (exact for cubics).
-  static const double kPts[7][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5},
+  static const double kPts[7][3] = {{1, 0, 0},
+                                    {0, 1, 0},
+                                    {0, 0, 1},
+                                    {0.5, 0.5, 0},
+                                    {0, 0.5, 0.5},
+                                    {0.5, 0, 0.5},
                                     {1.0 / 3, 1.0 / 3, 1.0 / 3}};
   static const double kW[7] = {3, 3, 3, 8, 8, 8, 27};
   for (size_t z = 0; z < n; ++z) {
-    const uint32_t m = z < s.triangle_material.size() ? s.triangle_material[z] : ColourSources::kNone;
+    const uint32_t m =
+        z < s.triangle_material.size() ? s.triangle_material[z] : ColourSources::kNone;
     if (const Image8* image = TextureOf(s, z)) {
       const auto& t = s.triangle_uvs[z];
       double num[3] = {0, 0, 0}, den = 0;
@@ -82,20 +93,23 @@ std::array<std::vector<double>, 3> TriangleColours(const Mesh& mesh, const Colou
       const auto& t = mesh.triangles[z];
       for (int q = 0; q < 3; ++q) {
         double sum = 0;
-        for (int c = 0; c < 3; ++c) sum += s.vertex_colors[t[static_cast<size_t>(c)]][static_cast<size_t>(q)];
+        for (int c = 0; c < 3; ++c)
+          sum += s.vertex_colors[t[static_cast<size_t>(c)]][static_cast<size_t>(q)];
         out[static_cast<size_t>(q)][z] = sum / (3 * 255.0);
       }
       continue;
     }
     if (m != ColourSources::kNone && m < s.material_kd.size() && m < s.material_has_kd.size() &&
         s.material_has_kd[m]) {
-      for (int q = 0; q < 3; ++q) out[static_cast<size_t>(q)][z] = s.material_kd[m][static_cast<size_t>(q)];
+      for (int q = 0; q < 3; ++q)
+        out[static_cast<size_t>(q)][z] = s.material_kd[m][static_cast<size_t>(q)];
     }
   }
   return out;
 }
 
-TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& s, const std::vector<bool>& coloured) {
+TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& s,
+                                    const std::vector<bool>& coloured) {
   TexturedViewerMesh out;
   const size_t n = mesh.NumTriangles();
   // Texture of each triangle (-1: none), images numbered in order of first use.
@@ -113,7 +127,8 @@ TexturedViewerMesh SplitForTextures(const Mesh& mesh, const ColourSources& s, co
   for (size_t z = 0; z < n; ++z) order[z] = static_cast<uint32_t>(z);
   const int none = static_cast<int>(out.images.size());
   auto key = [&](uint32_t z) { return tex[z] < 0 ? none : tex[z]; };
-  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key(a) < key(b); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return key(a) < key(b); });
   std::unordered_map<uint64_t, uint32_t> split;  // (vertex, uv index + 1, or 0) -> viewer vertex
   split.reserve(mesh.NumVertices() * 2);
   out.triangles.reserve(n);

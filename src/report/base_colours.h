@@ -18,12 +18,12 @@ namespace terrainfo {
 // material at its corners' UVs, the vertex colours, the material's Kd.
 struct ColourSources {
   static constexpr uint32_t kNone = 0xFFFFFFFFu;
-  std::vector<std::array<float, 2>> uvs;             // (u, v), v up; repeat outside [0, 1]
+  std::vector<std::array<float, 2>> uvs;              // (u, v), v up; repeat outside [0, 1]
   std::vector<std::array<uint32_t, 3>> triangle_uvs;  // per triangle (kNone: corner has none)
-  std::vector<uint32_t> triangle_material;           // per triangle, into the two below (kNone: none)
-  std::vector<const Image8*> material_images;        // per material; nullptr: no texture
-  std::vector<std::array<double, 3>> material_kd;    // per material, 0..1
-  std::vector<bool> material_has_kd;                 // per material: Kd was given (defined material)
+  std::vector<uint32_t> triangle_material;         // per triangle, into the two below (kNone: none)
+  std::vector<const Image8*> material_images;      // per material; nullptr: no texture
+  std::vector<std::array<double, 3>> material_kd;  // per material, 0..1
+  std::vector<bool> material_has_kd;               // per material: Kd was given (defined material)
   std::vector<std::array<uint8_t, 3>> vertex_colors;  // sRGB 0..255 per vertex; empty when none
 };
 

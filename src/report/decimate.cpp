@@ -69,8 +69,9 @@ DecimateResult Cluster(const Mesh& m, const std::vector<std::vector<double>>& fi
   r.mesh.vertices.resize(clusters);
   for (uint32_t c = 0; c < clusters; ++c) {
     const double n = std::max(centre[c][3], 1.0);
-    r.mesh.vertices[c] = Vec3f{static_cast<float>(centre[c][0] / n), static_cast<float>(centre[c][1] / n),
-                               static_cast<float>(centre[c][2] / n)};
+    r.mesh.vertices[c] =
+        Vec3f{static_cast<float>(centre[c][0] / n), static_cast<float>(centre[c][1] / n),
+              static_cast<float>(centre[c][2] / n)};
   }
   // Merge triangles joining the same three cells (same corner cycle); keep first-seen order.
   std::map<std::array<uint32_t, 3>, size_t> index;
@@ -83,7 +84,8 @@ DecimateResult Cluster(const Mesh& m, const std::vector<std::vector<double>>& fi
     auto [it, fresh] = index.emplace(c, acc.size());
     if (fresh) {
       r.mesh.triangles.push_back(c);
-      acc.push_back({0, std::vector<double>(fields.size(), 0), std::vector<double>(fields.size(), 0)});
+      acc.push_back(
+          {0, std::vector<double>(fields.size(), 0), std::vector<double>(fields.size(), 0)});
     }
     Accum& a = acc[it->second];
     const double w = std::max(TriangleArea(m, t), 1e-30);
@@ -103,7 +105,8 @@ DecimateResult Cluster(const Mesh& m, const std::vector<std::vector<double>>& fi
 
 }  // namespace
 
-DecimateResult DecimateForViewer(const Mesh& mesh, const std::vector<std::vector<double>>& face_fields,
+DecimateResult DecimateForViewer(const Mesh& mesh,
+                                 const std::vector<std::vector<double>>& face_fields,
                                  const DecimateOptions& options) {
   options.Check();
   for (size_t f = 0; f < face_fields.size(); ++f) {

@@ -24,13 +24,14 @@ struct DecimateOptions {
 };
 
 struct DecimateResult {
-  Mesh mesh;                                      // the viewer's mesh (frame copied)
-  std::vector<std::vector<double>> face_fields;   // per-triangle fields of `mesh`
-  bool decimated = false;                         // false: the input was within the budget
-  double cell_size_m = 0;                         // grid cell size used (0 when not decimated)
+  Mesh mesh;                                     // the viewer's mesh (frame copied)
+  std::vector<std::vector<double>> face_fields;  // per-triangle fields of `mesh`
+  bool decimated = false;                        // false: the input was within the budget
+  double cell_size_m = 0;                        // grid cell size used (0 when not decimated)
 };
 
-DecimateResult DecimateForViewer(const Mesh& mesh, const std::vector<std::vector<double>>& face_fields,
+DecimateResult DecimateForViewer(const Mesh& mesh,
+                                 const std::vector<std::vector<double>>& face_fields,
                                  const DecimateOptions& options = {});
 
 }  // namespace terrainfo

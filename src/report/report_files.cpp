@@ -49,7 +49,8 @@ std::vector<uint8_t> Base64Decode(const std::string& text) {
   for (char c : text) {
     if (c == '=') break;
     const char* at = std::strchr(kAlphabet, c);
-    if (c == '\0' || at == nullptr) throw InputError(std::string("base64: unexpected character '") + c + "'");
+    if (c == '\0' || at == nullptr)
+      throw InputError(std::string("base64: unexpected character '") + c + "'");
     acc = acc << 6 | static_cast<uint32_t>(at - kAlphabet);
     bits += 6;
     if (bits >= 8) {
@@ -66,7 +67,9 @@ Buffer Float32Buffer(const std::string& name, const std::vector<float>& values) 
 Buffer Uint32Buffer(const std::string& name, const std::vector<uint32_t>& values) {
   return MakeBuffer(name, "u32", values);
 }
-Buffer Uint8Buffer(const std::string& name, const std::vector<uint8_t>& values) { return {name, "u8", values}; }
+Buffer Uint8Buffer(const std::string& name, const std::vector<uint8_t>& values) {
+  return {name, "u8", values};
+}
 
 std::string DataScript(const std::string& meta_json, const std::vector<Buffer>& buffers) {
   std::string s = "// Written by terrainfo report (docs/report.md): the viewer's data.\n";
@@ -85,8 +88,10 @@ WebAssets FindWebAssets() {
   a.dir = ReportWebDir();
   for (const char* f : {"index.html", "viewer.js", "report.css"}) {
     if (!fs::is_regular_file(a.dir / f)) {
-      throw IoError((a.dir / f).string() + ": the report's web files are missing (reinstall terrainfo, "
-                    "or set TERRAINFO_REPORT_WEB to a folder holding index.html, viewer.js and report.css)");
+      throw IoError(
+          (a.dir / f).string() +
+          ": the report's web files are missing (reinstall terrainfo, "
+          "or set TERRAINFO_REPORT_WEB to a folder holding index.html, viewer.js and report.css)");
     }
   }
   const fs::path vendor = a.dir / "vendor";
@@ -103,8 +108,10 @@ WebAssets FindWebAssets() {
     }
   }
   if (!a.libraries_found) {
-    a.libraries_hint = vendor.string() + ": " + missing + " missing; the report has no 3-D viewer and "
-                       "no charts (reinstall terrainfo, or point TERRAINFO_REPORT_WEB at a complete web folder)";
+    a.libraries_hint =
+        vendor.string() + ": " + missing +
+        " missing; the report has no 3-D viewer and "
+        "no charts (reinstall terrainfo, or point TERRAINFO_REPORT_WEB at a complete web folder)";
   }
   return a;
 }

@@ -26,7 +26,8 @@ struct Transpose {
   std::unique_ptr<double[]> weight;
 };
 
-// p(v|z) I'k(z) of one channel entry: always this expression, so that every use gives the same bits.
+// p(v|z) I'k(z) of one channel entry: always this expression, so that every use gives the same
+// bits.
 inline double Weight(double area, double sum, double importance) { return area / sum * importance; }
 
 // Builds the transpose and, in the same pass over the rows, each view's score over the
@@ -149,9 +150,11 @@ CoverageCriterion ParseCriterion(const std::string& text) {
 }
 
 void BestViewsOptions::Check() const {
-  if (max_views < 1) throw InputError("--n " + std::to_string(max_views) + ": expected at least 1 view");
+  if (max_views < 1)
+    throw InputError("--n " + std::to_string(max_views) + ": expected at least 1 view");
   if (!(coverage_target > 0 && coverage_target <= 1)) {
-    throw InputError("--coverage " + FormatDouble(coverage_target) + ": expected a fraction in (0, 1]");
+    throw InputError("--coverage " + FormatDouble(coverage_target) +
+                     ": expected a fraction in (0, 1]");
   }
   if (criterion.quality && !(criterion.tau >= 0 && criterion.tau < 1)) {
     throw InputError("--criterion " + criterion.Name() + ": expected 0 <= T < 1");
@@ -195,7 +198,9 @@ ChannelTriangleStats ComputeTriangleStats(const SparseChannel& ch) {
 }
 
 std::vector<double> ScaledImportance(const ChannelTriangleStats& s, ViewScore score) {
-  const std::vector<double>& f = score == ViewScore::kVq1 ? s.i1 : score == ViewScore::kVq2 ? s.i2 : s.i3;
+  const std::vector<double>& f = score == ViewScore::kVq1   ? s.i1
+                                 : score == ViewScore::kVq2 ? s.i2
+                                                            : s.i3;
   double lo = INFINITY, hi = -INFINITY;
   for (size_t z = 0; z < f.size(); ++z) {
     if (!s.seen[z]) continue;
@@ -271,7 +276,8 @@ BestViewsResult SelectBestViews(const SparseChannel& ch, const ChannelTriangleSt
     step.view = v;
     for (uint64_t k = ch.row_begin[v]; k < ch.row_begin[v + 1]; ++k) {
       const uint32_t z = ch.ids[k];
-      if (!r.covered[z]) step.gain += Weight(ch.areas[k], s.sum[z], importance[z]);  // in stored order
+      if (!r.covered[z])
+        step.gain += Weight(ch.areas[k], s.sum[z], importance[z]);  // in stored order
     }
     for (uint64_t k = ch.row_begin[v]; k < ch.row_begin[v + 1]; ++k) {
       const uint32_t z = ch.ids[k];

@@ -27,8 +27,8 @@ namespace terrainfo {
 enum class ViewScore { kVq1, kVq2, kVq3 };
 
 struct CoverageCriterion {
-  bool quality = false;  // false: `any`; true: `quality:τ`
-  double tau = 0.5;      // quality threshold τ in [0, 1)
+  bool quality = false;      // false: `any`; true: `quality:τ`
+  double tau = 0.5;          // quality threshold τ in [0, 1)
   std::string Name() const;  // "any" or "quality:0.5"
 };
 
@@ -48,11 +48,11 @@ struct BestViewsOptions {
 
 // Per-triangle quantities of the channel needed by every selection.
 struct ChannelTriangleStats {
-  std::vector<double> sum;      // S_z = Σ_v a_z(v)
-  std::vector<double> max;      // m_z = max_v a_z(v)
+  std::vector<double> sum;         // S_z = Σ_v a_z(v)
+  std::vector<double> max;         // m_z = max_v a_z(v)
   std::vector<double> i1, i2, i3;  // polygonal information, bits (NaN unseen), SPEC.md §4
   std::vector<uint8_t> seen;
-  double total_area = 0;        // A
+  double total_area = 0;  // A
 };
 
 // Computes S_z, m_z and I1–I3 from the channel (the project's one-pass accumulator).
@@ -83,13 +83,13 @@ struct BestViewsStep {
 
 struct BestViewsResult {
   std::vector<BestViewsStep> steps;
-  double initial_coverage = 0;         // before the first pick (from initially_covered)
-  double total_importance = 0;         // Σ_{seen} I'k(z): the gain of covering everything
-  std::vector<uint8_t> covered;        // per triangle, after the run
-  std::vector<int64_t> best_view;      // per triangle: selected view with the highest q (first
-                                       // selected on ties); -1 when no selected view sees it
-  std::vector<double> best_quality;    // its q (NaN when none)
-  std::string stop_reason;             // "n", "coverage", "no view sees an uncovered triangle"
+  double initial_coverage = 0;       // before the first pick (from initially_covered)
+  double total_importance = 0;       // Σ_{seen} I'k(z): the gain of covering everything
+  std::vector<uint8_t> covered;      // per triangle, after the run
+  std::vector<int64_t> best_view;    // per triangle: selected view with the highest q (first
+                                     // selected on ties); -1 when no selected view sees it
+  std::vector<double> best_quality;  // its q (NaN when none)
+  std::string stop_reason;           // "n", "coverage", "no view sees an uncovered triangle"
 };
 
 // The SPEC.md §7 greedy. importance: I'k per triangle. allowed (optional, per view): only those
@@ -103,7 +103,8 @@ BestViewsResult SelectBestViews(const SparseChannel& channel, const ChannelTrian
 
 // Triangles covered by a set of views under a criterion (for "what the flown set covered").
 std::vector<uint8_t> CoveredBy(const SparseChannel& channel, const ChannelTriangleStats& stats,
-                               const std::vector<size_t>& views, const CoverageCriterion& criterion);
+                               const std::vector<size_t>& views,
+                               const CoverageCriterion& criterion);
 
 // Σ_{covered} m_z / Σ_{seen} m_z.
 double CoverageOf(const ChannelTriangleStats& stats, const std::vector<uint8_t>& covered);

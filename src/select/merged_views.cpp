@@ -68,7 +68,8 @@ int64_t Best(const MergedSet& set, const std::vector<size_t>& options, double* v
 
 }  // namespace
 
-std::vector<double> TargetDistribution(const SparseChannel& ch, const std::vector<double>& importance) {
+std::vector<double> TargetDistribution(const SparseChannel& ch,
+                                       const std::vector<double>& importance) {
   std::vector<double> t(ch.num_triangles, 0.0);
   for (size_t k = 0; k < ch.NumNonzeros(); ++k) t[ch.ids[k]] += ch.areas[k];
   if (!importance.empty()) {
@@ -143,7 +144,8 @@ std::vector<std::vector<size_t>> SphereNeighbours(const std::vector<Vec3d>& d) {
       by_angle.push_back({std::acos(c), u});
     }
     const size_t k = std::min<size_t>(6, by_angle.size());
-    std::partial_sort(by_angle.begin(), by_angle.begin() + static_cast<std::ptrdiff_t>(k), by_angle.end());
+    std::partial_sort(by_angle.begin(), by_angle.begin() + static_cast<std::ptrdiff_t>(k),
+                      by_angle.end());
     for (size_t i = 0; i < k; ++i) {
       if (by_angle[i].first <= 1.3 * by_angle[0].first) out[v].push_back(by_angle[i].second);
     }

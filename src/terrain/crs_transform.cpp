@@ -17,8 +17,9 @@ std::string Short(const std::string& crs) {
 std::shared_ptr<OGRSpatialReference> Srs(const std::string& crs) {
   auto srs = std::make_shared<OGRSpatialReference>();
   if (crs.empty() || srs->SetFromUserInput(crs.c_str()) != OGRERR_NONE) {
-    ThrowInput("CRS '" + Short(crs) + "'", "unknown coordinate reference system; expected "
-                                           "EPSG:n or WKT");
+    ThrowInput("CRS '" + Short(crs) + "'",
+               "unknown coordinate reference system; expected "
+               "EPSG:n or WKT");
   }
   srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   return srs;
@@ -26,7 +27,8 @@ std::shared_ptr<OGRSpatialReference> Srs(const std::string& crs) {
 
 }  // namespace
 
-std::function<Vec3d(const Vec3d&)> MakeCrsTransform(const std::string& from, const std::string& to) {
+std::function<Vec3d(const Vec3d&)> MakeCrsTransform(const std::string& from,
+                                                    const std::string& to) {
   const auto src = Srs(from), dst = Srs(to);
   std::shared_ptr<OGRCoordinateTransformation> ct(
       OGRCreateCoordinateTransformation(src.get(), dst.get()));

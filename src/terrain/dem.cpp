@@ -25,8 +25,9 @@
 namespace terrainfo {
 
 void DemOptions::Check() const {
-  if (band < 1) ThrowInput("DemOptions.band", "must be >= 1 (bands are numbered from 1), got " +
-                                                  std::to_string(band));
+  if (band < 1)
+    ThrowInput("DemOptions.band",
+               "must be >= 1 (bands are numbered from 1), got " + std::to_string(band));
   if (max_cells == 0) ThrowInput("DemOptions.max_cells", "must be > 0");
   if (!std::isfinite(z_scale) || z_scale == 0) {
     ThrowInput("DemOptions.z_scale", "must be finite and non-zero, got " + FormatDouble(z_scale));
@@ -54,11 +55,13 @@ GDALDatasetUniquePtr OpenRaster(const std::string& path, gdal::ErrorScope& error
     ThrowInput(path, "file not found");
   }
   if (VSI_ISDIR(st.st_mode)) ThrowInput(path, "is a folder, expected a DEM raster file");
-  GDALDatasetUniquePtr ds(GDALDataset::Open(
-      path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR));
+  GDALDatasetUniquePtr ds(
+      GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR));
   if (!ds) {
-    ThrowInput(path, "is not a raster GDAL can read (expected a DEM such as GeoTIFF or ESRI ASCII"
-                     " grid)" + errors.Suffix());
+    ThrowInput(path,
+               "is not a raster GDAL can read (expected a DEM such as GeoTIFF or ESRI ASCII"
+               " grid)" +
+                   errors.Suffix());
   }
   return ds;
 }
@@ -77,7 +80,8 @@ void CheckSize(const std::string& path, int64_t w, int64_t h, const DemOptions& 
   }
   if (cells > kMaxIndexableCells) {
     ThrowInput(path, "grid of " + std::to_string(cells) + " cells exceeds " +
-                         std::to_string(kMaxIndexableCells) + ", the most 32-bit triangle ids hold");
+                         std::to_string(kMaxIndexableCells) +
+                         ", the most 32-bit triangle ids hold");
   }
   const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGE_SIZE);
   if (pages > 0 && page_size > 0) {
@@ -138,8 +142,9 @@ CrsInfo ReadCrs(const std::string& path, GDALDataset& ds) {
   }
   info.wkt = ds.GetProjectionRef();
   info.name = CrsName(*srs);
-  if (srs->IsGeocentric()) ThrowInput(path, "has a geocentric CRS (" + info.name +
-                                                "); expected a projected or geographic DEM");
+  if (srs->IsGeocentric())
+    ThrowInput(path,
+               "has a geocentric CRS (" + info.name + "); expected a projected or geographic DEM");
   if (srs->IsDerivedGeographic()) {
     ThrowInput(path, "has a derived (e.g. rotated-pole) geographic CRS (" + info.name +
                          "), which is not supported; reproject it first, e.g. with gdalwarp");
@@ -154,7 +159,8 @@ CrsInfo ReadCrs(const std::string& path, GDALDataset& ds) {
   const double metres = srs->GetLinearUnits(&unit);
   if (std::abs(metres - 1.0) > 1e-9) {
     ThrowInput(path, "CRS " + info.name + " measures in '" + (unit ? unit : "?") + "' (" +
-                         FormatDouble(metres) + " m); terrainfo needs a metre-based CRS: "
+                         FormatDouble(metres) +
+                         " m); terrainfo needs a metre-based CRS: "
                          "reproject it first, e.g. with gdalwarp -t_srs");
   }
   return info;
@@ -207,7 +213,11 @@ struct Corner {
 class CornerMesher {
  public:
   CornerMesher(int width, int height, bool flip)
-      : w_(width), h_(height), flip_(flip), prev_(w_, kNaN), idx_prev_(w_ + 1, kNoVertex),
+      : w_(width),
+        h_(height),
+        flip_(flip),
+        prev_(w_, kNaN),
+        idx_prev_(w_ + 1, kNoVertex),
         idx_cur_(w_ + 1, kNoVertex) {
     const size_t cells = static_cast<size_t>(w_) * h_;
     first_triangle.assign(cells, DemGrid::kNoCell);
@@ -267,8 +277,8 @@ class CornerMesher {
 
   void FindBlock(const std::vector<double>& cur) {
     for (int c = 0; c + 1 < w_ && !has_2x2_block; ++c) {
-      has_2x2_block = !std::isnan(prev_[c]) && !std::isnan(prev_[c + 1]) &&
-                      !std::isnan(cur[c]) && !std::isnan(cur[c + 1]);
+      has_2x2_block = !std::isnan(prev_[c]) && !std::isnan(prev_[c + 1]) && !std::isnan(cur[c]) &&
+                      !std::isnan(cur[c + 1]);
     }
   }
 
@@ -287,11 +297,9 @@ constexpr double kMaxPlausibleElevation = 1e5;  // metres, after --z-scale
 
 // Reads cell row r as double and turns it into scaled elevations, NaN for invalid cells.
 void ReadRow(const std::string& path, GDALRasterBand& band, int r, const NodataRule& rule,
-             double z_scale, std::vector<double>& row, CellStats& stats,
-             gdal::ErrorScope& errors) {
+             double z_scale, std::vector<double>& row, CellStats& stats, gdal::ErrorScope& errors) {
   const int w = static_cast<int>(row.size());
-  if (band.RasterIO(GF_Read, 0, r, w, 1, row.data(), w, 1, GDT_Float64, 0, 0, nullptr) !=
-      CE_None) {
+  if (band.RasterIO(GF_Read, 0, r, w, 1, row.data(), w, 1, GDT_Float64, 0, 0, nullptr) != CE_None) {
     ThrowInput(path, "cannot read row " + std::to_string(r) +
                          " of the raster (corrupt or truncated file?)" + errors.Suffix());
   }
@@ -305,9 +313,11 @@ void ReadRow(const std::string& path, GDALRasterBand& band, int r, const NodataR
     // No terrain on Earth lies 100 km from sea level: such a value is an undeclared nodata marker
     // (3.4e38, -3.4e38, 1e30), which would otherwise become a spike that hides the whole terrain.
     if (std::abs(z) > kMaxPlausibleElevation) {
-      ThrowInput(path, "cell (column " + std::to_string(c) + ", row " + std::to_string(r) + ") holds " +
-                           FormatDouble(v) + ", which is no elevation (more than 100 km from sea level): "
-                           "an undeclared nodata value? Set the band's nodata (gdal_edit.py -a_nodata)");
+      ThrowInput(path,
+                 "cell (column " + std::to_string(c) + ", row " + std::to_string(r) + ") holds " +
+                     FormatDouble(v) +
+                     ", which is no elevation (more than 100 km from sea level): "
+                     "an undeclared nodata value? Set the band's nodata (gdal_edit.py -a_nodata)");
     }
     v = z;
     ++stats.valid;
@@ -371,7 +381,8 @@ void CheckValidCells(const std::string& path, int w, int h, const CellStats& sta
   }
   if (!has_2x2_block) {
     ThrowInput(path, "has no 2 x 2 block of valid cells (" + std::to_string(stats.valid) +
-                         " valid of " + grid + " cells); a DEM mesh needs at least 2 x 2"
+                         " valid of " + grid +
+                         " cells); a DEM mesh needs at least 2 x 2"
                          " adjacent valid cells");
   }
 }

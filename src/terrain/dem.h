@@ -3,9 +3,10 @@
 //
 // Meshing contract. Vertices sit on the DEM's cell corners; a corner's elevation is the mean of the
 // valid cells that share it. Every valid cell (row-major index k) becomes two triangles, split
-// along its NW–SE diagonal: first_triangle[k] = (NW, SW, SE) and first_triangle[k]+1 = (NW, SE, NE),
-// both counter-clockwise seen from above (+z), so back-face culling keeps the top side. Nodata and
-// NaN cells produce no triangles. Each output raster therefore maps 1:1 onto the DEM's own cells.
+// along its NW–SE diagonal: first_triangle[k] = (NW, SW, SE) and first_triangle[k]+1 = (NW, SE,
+// NE), both counter-clockwise seen from above (+z), so back-face culling keeps the top side. Nodata
+// and NaN cells produce no triangles. Each output raster therefore maps 1:1 onto the DEM's own
+// cells.
 //
 // Frames. A projected CRS is kept: vertices are CRS metres minus Frame::origin (the grid centre at
 // the minimum elevation, in double). A geographic CRS is converted with GeographicLib's
@@ -18,10 +19,10 @@
 namespace terrainfo {
 
 struct DemOptions {
-  int band = 1;                          // raster band to read (1-based)
-  uint64_t max_cells = 200'000'000;      // refuse grids with more cells than this (absurd size)
-  double z_scale = 1.0;                  // elevation multiplier (e.g. 0.3048 for feet)
-  void Check() const;                    // throws InputError naming the wrong field
+  int band = 1;                      // raster band to read (1-based)
+  uint64_t max_cells = 200'000'000;  // refuse grids with more cells than this (absurd size)
+  double z_scale = 1.0;              // elevation multiplier (e.g. 0.3048 for feet)
+  void Check() const;                // throws InputError naming the wrong field
 };
 
 struct DemResult {

@@ -73,8 +73,8 @@ GDALDatasetUniquePtr CreateGeoTiff(const std::string& path, const DemGrid& grid,
   create_options.SetNameValue("COMPRESS", "DEFLATE");
   create_options.SetNameValue("PREDICTOR", "3");  // floating-point predictor: better DEFLATE
   create_options.SetNameValue("BIGTIFF", "IF_SAFER");
-  GDALDatasetUniquePtr ds(driver->Create(path.c_str(), grid.width, grid.height, 1, GDT_Float32,
-                                         create_options.List()));
+  GDALDatasetUniquePtr ds(
+      driver->Create(path.c_str(), grid.width, grid.height, 1, GDT_Float32, create_options.List()));
   if (!ds) ThrowIo(path, "cannot create GeoTIFF" + errors.Suffix());
   return ds;
 }
@@ -100,8 +100,8 @@ void WriteRows(const std::string& path, GDALRasterBand& band, const DemGrid& gri
     for (size_t c = 0; c < w; ++c) {
       row[c] = static_cast<float>(std::isnan(src[c]) ? nodata : src[c]);
     }
-    if (band.RasterIO(GF_Write, 0, r, grid.width, 1, row.data(), grid.width, 1, GDT_Float32, 0,
-                      0, nullptr) != CE_None) {
+    if (band.RasterIO(GF_Write, 0, r, grid.width, 1, row.data(), grid.width, 1, GDT_Float32, 0, 0,
+                      nullptr) != CE_None) {
       ThrowIo(path, "cannot write row " + std::to_string(r) + errors.Suffix());
     }
   }

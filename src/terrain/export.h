@@ -24,8 +24,9 @@ struct FaceField {
 
 // Binary little-endian PLY: vertex x,y,z (float, mesh frame) and one float property per vertex
 // field (values per vertex: tools such as CloudCompare show these as scalar fields), face
-// vertex_indices (uint32) and one float property per face field. Header comments record the frame: "comment origin X Y Z",
-// "comment crs NAME", "comment crs_wkt WKT-ON-ONE-LINE", "comment frame DESCRIPTION".
+// vertex_indices (uint32) and one float property per face field. Header comments record the frame:
+// "comment origin X Y Z", "comment crs NAME", "comment crs_wkt WKT-ON-ONE-LINE", "comment frame
+// DESCRIPTION".
 void WritePly(const std::string& path, const Mesh& mesh, const std::vector<FaceField>& fields,
               const std::vector<FaceField>& vertex_fields = {});
 

@@ -23,7 +23,9 @@ using json = nlohmann::json;
 constexpr int kFloat = 5126, kUint = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
-double SrgbToLinear(double s) { return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4); }
+double SrgbToLinear(double s) {
+  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+}
 
 class Builder {
  public:
@@ -47,13 +49,18 @@ class Builder {
   }
   int Accessor(const std::vector<float>& values, int comps, const char* type, bool minmax) {
     const int view = View(values.data(), values.size() * sizeof(float), kArrayBuffer);
-    json a = {{"bufferView", view}, {"componentType", kFloat},
-              {"count", values.size() / static_cast<size_t>(comps)}, {"type", type}};
+    json a = {{"bufferView", view},
+              {"componentType", kFloat},
+              {"count", values.size() / static_cast<size_t>(comps)},
+              {"type", type}};
     if (minmax) {
-      std::vector<float> lo(static_cast<size_t>(comps), INFINITY), hi(static_cast<size_t>(comps), -INFINITY);
+      std::vector<float> lo(static_cast<size_t>(comps), INFINITY),
+          hi(static_cast<size_t>(comps), -INFINITY);
       for (size_t k = 0; k < values.size(); ++k) {
-        lo[k % static_cast<size_t>(comps)] = std::min(lo[k % static_cast<size_t>(comps)], values[k]);
-        hi[k % static_cast<size_t>(comps)] = std::max(hi[k % static_cast<size_t>(comps)], values[k]);
+        lo[k % static_cast<size_t>(comps)] =
+            std::min(lo[k % static_cast<size_t>(comps)], values[k]);
+        hi[k % static_cast<size_t>(comps)] =
+            std::max(hi[k % static_cast<size_t>(comps)], values[k]);
       }
       a["min"] = lo;
       a["max"] = hi;
@@ -63,8 +70,10 @@ class Builder {
   }
   int Indices(const std::vector<uint32_t>& idx) {
     const int view = View(idx.data(), idx.size() * sizeof(uint32_t), kElementArrayBuffer);
-    doc["accessors"].push_back(
-        {{"bufferView", view}, {"componentType", kUint}, {"count", idx.size()}, {"type", "SCALAR"}});
+    doc["accessors"].push_back({{"bufferView", view},
+                                {"componentType", kUint},
+                                {"count", idx.size()},
+                                {"type", "SCALAR"}});
     return static_cast<int>(doc["accessors"].size()) - 1;
   }
 };
@@ -94,7 +103,8 @@ void AddCorner(Primitive& p, const TexturedMesh& m, uint32_t v, uint32_t uv, boo
     if (textured) p.uv.insert(p.uv.end(), {m.uvs[uv][0], 1.0f - m.uvs[uv][1]});  // glTF v down
     if (coloured) {
       for (int c = 0; c < 3; ++c) {
-        p.color.push_back(static_cast<float>(SrgbToLinear(m.vertex_colors[v][static_cast<size_t>(c)] / 255.0)));
+        p.color.push_back(
+            static_cast<float>(SrgbToLinear(m.vertex_colors[v][static_cast<size_t>(c)] / 255.0)));
       }
     }
   }
@@ -114,7 +124,8 @@ void WriteGlb(const std::string& path, const TexturedMesh& m, const std::string&
     Primitive& p = prims[{mat, textured}];
     for (int k = 0; k < 3; ++k) {
       const uint32_t uv = textured ? m.triangle_uvs[z][static_cast<size_t>(k)] : 0;
-      AddCorner(p, m, mesh.triangles[z][static_cast<size_t>(k)], uv, textured, coloured && !textured);
+      AddCorner(p, m, mesh.triangles[z][static_cast<size_t>(k)], uv, textured,
+                coloured && !textured);
     }
   }
   Builder b;
@@ -141,7 +152,8 @@ void WriteGlb(const std::string& path, const TexturedMesh& m, const std::string&
       if (it == texture_of.end()) {
         const std::string png = ReadBytes((std::filesystem::path(texture_dir) / file).string());
         const int view = b.View(png.data(), png.size(), 0);
-        b.doc["images"].push_back({{"bufferView", view}, {"mimeType", "image/png"}, {"name", file}});
+        b.doc["images"].push_back(
+            {{"bufferView", view}, {"mimeType", "image/png"}, {"name", file}});
         b.doc["textures"].push_back({{"sampler", 0}, {"source", b.doc["images"].size() - 1}});
         it = texture_of.emplace(file, static_cast<int>(b.doc["textures"].size()) - 1).first;
       }
@@ -158,8 +170,10 @@ void WriteGlb(const std::string& path, const TexturedMesh& m, const std::string&
                           {"mode", 4}});
   }
   if (!texture_of.empty()) {
-    // Linear magnification, trilinear minification, repeat wrapping (the glTF defaults made explicit).
-    b.doc["samplers"] = json::array({{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 10497}}});
+    // Linear magnification, trilinear minification, repeat wrapping (the glTF defaults made
+    // explicit).
+    b.doc["samplers"] = json::array(
+        {{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 10497}}});
   }
   b.doc["materials"] = materials;
   b.doc["meshes"] = json::array({{{"name", "terrain"}, {"primitives", primitives}}});

@@ -28,7 +28,8 @@ class OutFile {
     if (f_) std::fclose(f_);
   }
   void Write(const void* data, size_t n) {
-    if (n > 0 && std::fwrite(data, 1, n, f_) != n) throw IoError(path_ + ": write failed (disk full?)");
+    if (n > 0 && std::fwrite(data, 1, n, f_) != n)
+      throw IoError(path_ + ": write failed (disk full?)");
   }
   void Write(const std::string& s) { Write(s.data(), s.size()); }
   void Close() {
@@ -47,7 +48,8 @@ std::string FrameComments(const Frame& f, const char* prefix) {
   s += std::string(prefix) + "frame " + OneLine(f.Describe()) + "\n";
   s += std::string(prefix) + "origin " + FormatDouble(f.origin.x) + " " + FormatDouble(f.origin.y) +
        " " + FormatDouble(f.origin.z) + "\n";
-  s += std::string(prefix) + "crs " + (f.crs_name.empty() ? std::string("none") : OneLine(f.crs_name)) + "\n";
+  s += std::string(prefix) + "crs " +
+       (f.crs_name.empty() ? std::string("none") : OneLine(f.crs_name)) + "\n";
   s += std::string(prefix) + "crs_wkt " + OneLine(f.crs_wkt) + "\n";
   return s;
 }
@@ -92,7 +94,8 @@ void WriteObj(const std::string& obj_path, const std::string& mtl_path, const Te
     s += "v ";
     AppendFloat(s, v.x), s += ' ', AppendFloat(s, v.y), s += ' ', AppendFloat(s, v.z);
     if (colours) {
-      for (int c = 0; c < 3; ++c) s += ' ', AppendFloat(s, m.vertex_colors[k][static_cast<size_t>(c)] / 255.0);
+      for (int c = 0; c < 3; ++c)
+        s += ' ', AppendFloat(s, m.vertex_colors[k][static_cast<size_t>(c)] / 255.0);
     }
     s += '\n';
     if (s.size() > (1u << 20)) obj.Write(s), s.clear();
@@ -108,7 +111,8 @@ void WriteObj(const std::string& obj_path, const std::string& mtl_path, const Te
     if (mat != current && mat != TexturedMesh::kNone) s += "usemtl " + m.materials[mat].name + "\n";
     current = mat;
     const bool uv = !m.triangle_uvs.empty() && m.triangle_uvs[z][0] != TexturedMesh::kNone &&
-                    m.triangle_uvs[z][1] != TexturedMesh::kNone && m.triangle_uvs[z][2] != TexturedMesh::kNone;
+                    m.triangle_uvs[z][1] != TexturedMesh::kNone &&
+                    m.triangle_uvs[z][2] != TexturedMesh::kNone;
     s += 'f';
     for (int k = 0; k < 3; ++k) {
       s += ' ' + std::to_string(mesh.triangles[z][static_cast<size_t>(k)] + 1);
@@ -150,7 +154,8 @@ void WriteColoredPly(const std::string& path, const TexturedMesh& m) {
   if (textured) {
     for (const std::string& f : files) h += "comment TextureFile " + f + "\n";
   }
-  h += "element vertex " + std::to_string(nv) + "\nproperty float x\nproperty float y\nproperty float z\n";
+  h += "element vertex " + std::to_string(nv) +
+       "\nproperty float x\nproperty float y\nproperty float z\n";
   if (colours) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   for (const FaceField& f : m.vertex_fields) h += "property float " + f.name + "\n";
   h += "element face " + std::to_string(nt) + "\nproperty list uchar uint vertex_indices\n";
@@ -177,10 +182,12 @@ void WriteColoredPly(const std::string& path, const TexturedMesh& m) {
       b += static_cast<char>(6);
       const bool t = m.Textured(z);
       for (int k = 0; k < 3; ++k) {
-        const auto uv = t ? m.uvs[m.triangle_uvs[z][static_cast<size_t>(k)]] : std::array<float, 2>{0, 0};
+        const auto uv =
+            t ? m.uvs[m.triangle_uvs[z][static_cast<size_t>(k)]] : std::array<float, 2>{0, 0};
         put(uv[0]), put(uv[1]);
       }
-      put(static_cast<int32_t>(t ? material_tex[m.triangle_material[z]] : 0));  // 0: MeshLab refuses -1
+      put(static_cast<int32_t>(t ? material_tex[m.triangle_material[z]]
+                                 : 0));  // 0: MeshLab refuses -1
     }
     for (const FaceField& f : m.face_fields) put(static_cast<float>(f.values[z]));
     if (b.size() > (1u << 20)) out.Write(b), b.clear();

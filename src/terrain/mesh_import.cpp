@@ -25,9 +25,9 @@ namespace terrainfo {
 void MeshImportOptions::Check() const {
   if (max_triangles == 0) ThrowInput("MeshImportOptions.max_triangles", "must be > 0");
   if (max_triangles > 0xFFFFFFFEull) {
-    ThrowInput("MeshImportOptions.max_triangles",
-               "must be at most 4294967294 (32-bit triangle ids), got " +
-                   std::to_string(max_triangles));
+    ThrowInput(
+        "MeshImportOptions.max_triangles",
+        "must be at most 4294967294 (32-bit triangle ids), got " + std::to_string(max_triangles));
   }
 }
 
@@ -73,8 +73,10 @@ void RawMesh::AddPolygon(const uint32_t* v, const uint32_t* uv, size_t n, uint32
   if (materials) triangle_material.resize(triangles.size(), kNone);
   for (size_t k = 1; k + 1 < n; ++k) {
     triangles.push_back({v[0], v[k], v[k + 1]});
-    if (uv) triangle_uvs.push_back({uv[0], uv[k], uv[k + 1]});
-    else if (uvs) triangle_uvs.push_back({kNone, kNone, kNone});
+    if (uv)
+      triangle_uvs.push_back({uv[0], uv[k], uv[k + 1]});
+    else if (uvs)
+      triangle_uvs.push_back({kNone, kNone, kNone});
     if (materials) triangle_material.push_back(material);
   }
 }
@@ -193,14 +195,15 @@ bool AcceptReference(RawMesh& raw, const FileRef& ref, const MeshImportOptions& 
     const std::string msg = where + ": " + what + " resolves to " + ref.path.string() +
                             ", outside the model's folder " + model_dir.string();
     if (!options.allow_outside_textures) {
-      throw InputError(msg + "; copy it into that folder, or pass --allow-outside-textures to "
-                             "use it");
+      throw InputError(msg +
+                       "; copy it into that folder, or pass --allow-outside-textures to "
+                       "use it");
     }
     raw.Warning(msg + "; used because of --allow-outside-textures");
   }
   if (!ref.found) {
-    const std::string msg = where + ": " + what + ": " + kind + " " + ref.path.string() +
-                            " not found";
+    const std::string msg =
+        where + ": " + what + ": " + kind + " " + ref.path.string() + " not found";
     if (!options.allow_missing_textures) {
       throw InputError(msg + "; pass --allow-missing-textures to go on without it");
     }
@@ -296,8 +299,8 @@ void CheckFinite(const RawMesh& raw) {
   for (size_t i = 0; i < raw.positions.size(); ++i) {
     const Vec3d& v = raw.positions[i];
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-      ThrowInput(raw.path, "vertex " + std::to_string(i + 1) +
-                               " has a non-finite coordinate (nan or inf)");
+      ThrowInput(raw.path,
+                 "vertex " + std::to_string(i + 1) + " has a non-finite coordinate (nan or inf)");
     }
   }
 }
@@ -329,9 +332,9 @@ void Orient(RawMesh& raw, const std::vector<Vec3d>& local, const MeshImportOptio
   }
   out.orientation = report;
   if (report.inconsistent_edges > 0) {
-    raw.Warning(raw.path + ": inconsistent face orientation: " +
-                std::to_string(report.inconsistent_edges) + " of " +
-                std::to_string(report.shared_edges) +
+    raw.Warning(raw.path +
+                ": inconsistent face orientation: " + std::to_string(report.inconsistent_edges) +
+                " of " + std::to_string(report.shared_edges) +
                 " shared edges are used twice in the same direction" +
                 (options.repair ? " even after --repair (non-orientable or non-manifold parts)"
                                 : "; use --repair to orient it, or --cull none to count both "
@@ -339,7 +342,8 @@ void Orient(RawMesh& raw, const std::vector<Vec3d>& local, const MeshImportOptio
   } else if (report.facing_away_fraction > 0.5 && !options.repair) {
     char share[32];
     std::snprintf(share, sizeof share, "%.1f%%", 100.0 * report.facing_away_fraction);
-    raw.Warning(raw.path + ": " + share + " of the surface faces away (open parts facing down, "
+    raw.Warning(raw.path + ": " + share +
+                " of the surface faces away (open parts facing down, "
                 "closed parts inward); with --cull back the views see its back side: use "
                 "--repair to turn it up (or outward), or --cull none");
   }
@@ -348,8 +352,9 @@ void Orient(RawMesh& raw, const std::vector<Vec3d>& local, const MeshImportOptio
 ImportedMesh Finish(RawMesh& raw, MeshFormat format, const MeshImportOptions& options) {
   if (raw.positions.empty()) ThrowInput(raw.path, "has no vertices; nothing to mesh");
   if (raw.triangles.empty()) {
-    ThrowInput(raw.path, "has no faces (" + std::to_string(raw.positions.size()) +
-                             " vertices: a point cloud?); a mesh of triangles or polygons is needed");
+    ThrowInput(raw.path,
+               "has no faces (" + std::to_string(raw.positions.size()) +
+                   " vertices: a point cloud?); a mesh of triangles or polygons is needed");
   }
   CheckFinite(raw);
   ImportedMesh out;
@@ -388,7 +393,8 @@ ImportedMesh Finish(RawMesh& raw, MeshFormat format, const MeshImportOptions& op
   out.vertex_colors = std::move(raw.colors);
   if (out.degenerate_dropped > 0) {
     raw.Warning(raw.path + ": dropped " + std::to_string(out.degenerate_dropped) + " of " +
-                std::to_string(triangles_read) + " triangles as degenerate (zero area or a "
+                std::to_string(triangles_read) +
+                " triangles as degenerate (zero area or a "
                 "repeated vertex)");
   }
   Orient(raw, local, options, out);

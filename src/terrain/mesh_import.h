@@ -34,8 +34,8 @@ struct MeshImportOptions {
                                         // it (default: InputError; it is never used silently)
   bool repair = false;                  // orient consistently with CGAL (see the contract above)
   uint64_t max_triangles = 2'147'483'647;  // refuse more triangles than this (32-bit triangle ids)
-  bool print_warnings = true;           // false: warnings only in ImportedMesh::warnings (a re-read)
-  void Check() const;                   // throws InputError naming the wrong field
+  bool print_warnings = true;  // false: warnings only in ImportedMesh::warnings (a re-read)
+  void Check() const;          // throws InputError naming the wrong field
 };
 
 enum class MeshFormat { kObj, kPly, kVtp };
@@ -45,8 +45,8 @@ const char* MeshFormatName(MeshFormat format);  // "obj", "ply", "vtp"
 struct MeshMaterial {
   std::string name;
   std::array<double, 3> diffuse{0.8, 0.8, 0.8};  // Kd, linear RGB in [0, 1]
-  std::string texture;       // map_Kd as written in the file ("" when none)
-  std::string texture_path;  // resolved against the MTL's folder, backslashes read as '/'
+  std::string texture;                           // map_Kd as written in the file ("" when none)
+  std::string texture_path;      // resolved against the MTL's folder, backslashes read as '/'
   bool texture_found = false;    // texture_path is an existing file
   bool texture_outside = false;  // texture_path lies outside the model's folder
   bool defined = true;           // false: used by usemtl but defined in no MTL
@@ -64,9 +64,9 @@ struct OrientationReport {
   // parts whose summed area vector points down (-z). Parts: joined through two-triangle edges.
   double facing_away_fraction = 0;
   bool repair_requested = false;
-  bool repaired = false;              // repair changed something (flipped_triangles > 0)
-  uint64_t flipped_triangles = 0;     // triangles the repair reversed
-  uint64_t inconsistent_before = 0;   // inconsistent_edges before the repair
+  bool repaired = false;             // repair changed something (flipped_triangles > 0)
+  uint64_t flipped_triangles = 0;    // triangles the repair reversed
+  uint64_t inconsistent_before = 0;  // inconsistent_edges before the repair
   bool consistent() const { return inconsistent_edges == 0; }
   // "consistent", "inconsistent" or "repaired" (repair changed something and left it consistent)
   std::string Status() const;
@@ -88,11 +88,11 @@ struct ImportedMesh {
   // Per-vertex colours (sRGB 0..255), empty when the file has none.
   std::vector<std::array<uint8_t, 3>> vertex_colors;
 
-  uint64_t polygons = 0;             // faces read (before triangulation)
-  uint64_t degenerate_dropped = 0;   // triangles dropped as degenerate
-  uint64_t vertices_read = 0;        // vertices in the file
-  uint64_t unused_vertices = 0;      // vertices no kept triangle uses (dropped)
-  uint64_t duplicate_vertices = 0;   // kept vertices at the position of another kept vertex
+  uint64_t polygons = 0;            // faces read (before triangulation)
+  uint64_t degenerate_dropped = 0;  // triangles dropped as degenerate
+  uint64_t vertices_read = 0;       // vertices in the file
+  uint64_t unused_vertices = 0;     // vertices no kept triangle uses (dropped)
+  uint64_t duplicate_vertices = 0;  // kept vertices at the position of another kept vertex
   OrientationReport orientation;
   std::vector<std::string> warnings;  // also printed with Warn() as they arise
 };

@@ -21,7 +21,7 @@ struct RawMesh {
   explicit RawMesh(std::string file, uint64_t max_triangles, bool print_warnings = true)
       : path(std::move(file)), print_warnings_(print_warnings), max_triangles_(max_triangles) {}
 
-  std::string path;                          // as given, for messages
+  std::string path;  // as given, for messages
   std::string format_detail;
   std::vector<Vec3d> positions;
   std::vector<std::array<uint8_t, 3>> colors;  // empty or one per position

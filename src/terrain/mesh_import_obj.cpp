@@ -29,16 +29,17 @@ namespace fs = std::filesystem;
 
 // Statements of the OBJ format that carry nothing a triangle mesh needs.
 const std::set<std::string_view> kSkippedObj = {
-    "vn",   "vp",    "g",     "o",    "s",     "l",        "p",        "cstype", "deg",
-    "bmat", "step",  "curv",  "curv2", "surf", "parm",     "trim",     "hole",   "scrv",
-    "sp",   "end",   "con",   "mg",   "bevel", "c_interp", "d_interp", "lod",    "usemap",
-    "maplib", "shadow_obj", "trace_obj", "ctech", "stech", "call", "csh"};
+    "vn",         "vp",        "g",        "o",        "s",    "l",      "p",
+    "cstype",     "deg",       "bmat",     "step",     "curv", "curv2",  "surf",
+    "parm",       "trim",      "hole",     "scrv",     "sp",   "end",    "con",
+    "mg",         "bevel",     "c_interp", "d_interp", "lod",  "usemap", "maplib",
+    "shadow_obj", "trace_obj", "ctech",    "stech",    "call", "csh"};
 
 // Options of map_Kd and how many values each takes at most (-o, -s, -t take 1 to 3 numbers).
 const std::map<std::string_view, int> kMapOptions = {
-    {"-blendu", 1}, {"-blendv", 1}, {"-bm", 1},   {"-boost", 1}, {"-cc", 1},   {"-clamp", 1},
-    {"-imfchan", 1}, {"-mm", 2},    {"-o", 3},    {"-s", 3},     {"-t", 3},    {"-texres", 1},
-    {"-type", 1}};
+    {"-blendu", 1}, {"-blendv", 1},  {"-bm", 1},  {"-boost", 1}, {"-cc", 1},
+    {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2},  {"-o", 3},     {"-s", 3},
+    {"-t", 3},      {"-texres", 1},  {"-type", 1}};
 
 std::string Where(const std::string& file, size_t line) {
   return file + ":" + std::to_string(line);
@@ -49,7 +50,8 @@ bool IsNumber(std::string_view s) { return ParseDouble(s).has_value(); }
 double Number(std::string_view field, const std::string& where, const char* what) {
   const auto v = ParseDouble(field);
   if (!v) ThrowInput(where, std::string(what) + " " + Quote(field) + " is not a number");
-  if (!std::isfinite(*v)) ThrowInput(where, std::string(what) + " " + Quote(field) + " is not finite");
+  if (!std::isfinite(*v))
+    ThrowInput(where, std::string(what) + " " + Quote(field) + " is not finite");
   return *v;
 }
 
@@ -60,8 +62,7 @@ uint8_t ColorByte(double c) {
 class ObjReader {
  public:
   ObjReader(RawMesh& raw, const MeshImportOptions& options)
-      : raw_(raw), options_(options),
-        model_dir_(fs::absolute(fs::path(raw.path)).parent_path()) {}
+      : raw_(raw), options_(options), model_dir_(fs::absolute(fs::path(raw.path)).parent_path()) {}
 
   void Read() {
     const std::string text = ReadWholeFile(raw_.path, 6.0);
@@ -109,14 +110,15 @@ class ObjReader {
 
   void Statement(std::string_view stmt, const std::string& where) {
     if (stmt.size() >= 3 && static_cast<unsigned char>(stmt[0]) == 0xEF &&
-        static_cast<unsigned char>(stmt[1]) == 0xBB && static_cast<unsigned char>(stmt[2]) == 0xBF) {
+        static_cast<unsigned char>(stmt[1]) == 0xBB &&
+        static_cast<unsigned char>(stmt[2]) == 0xBF) {
       stmt = Trim(stmt.substr(3));  // UTF-8 byte-order mark
     }
     if (stmt.empty() || stmt[0] == '#') return;
     const size_t cut = stmt.find_first_of(" \t");
     const std::string_view key = stmt.substr(0, cut);
-    const std::string_view rest = cut == std::string_view::npos ? std::string_view()
-                                                                : Trim(stmt.substr(cut));
+    const std::string_view rest =
+        cut == std::string_view::npos ? std::string_view() : Trim(stmt.substr(cut));
     if (key == "v") return Vertex(rest, where);
     if (key == "vt") return TexCoord(rest, where);
     if (key == "f" || key == "fo") return Face(rest, where);
@@ -160,11 +162,11 @@ class ObjReader {
   }
 
   // One index of a face corner: 1-based, or negative counting back from the last defined.
-  uint32_t Index(std::string_view field, size_t defined, const std::string& where,
-                 const char* what, const char* whats, size_t corner) {
+  uint32_t Index(std::string_view field, size_t defined, const std::string& where, const char* what,
+                 const char* whats, size_t corner) {
     const auto i = ParseInt(field);
-    const std::string name = std::string(what) + " index " + Quote(field) + " of corner " +
-                             std::to_string(corner + 1);
+    const std::string name =
+        std::string(what) + " index " + Quote(field) + " of corner " + std::to_string(corner + 1);
     if (!i) ThrowInput(where, name + " is not an integer");
     const long long n = static_cast<long long>(defined);
     const long long idx = *i > 0 ? *i - 1 : n + *i;
@@ -180,8 +182,8 @@ class ObjReader {
   void Face(std::string_view rest, const std::string& where) {
     const std::vector<std::string_view> corners = Fields(rest);
     if (corners.size() < 3) {
-      ThrowInput(where, "a face needs at least 3 corners, this one has " +
-                            std::to_string(corners.size()));
+      ThrowInput(where,
+                 "a face needs at least 3 corners, this one has " + std::to_string(corners.size()));
     }
     vertex_.clear();
     uv_.clear();
@@ -189,7 +191,8 @@ class ObjReader {
     for (size_t k = 0; k < corners.size(); ++k) {
       const std::string_view c = corners[k];
       const size_t s1 = c.find('/');
-      vertex_.push_back(Index(c.substr(0, s1), raw_.positions.size(), where, "vertex", "vertices", k));
+      vertex_.push_back(
+          Index(c.substr(0, s1), raw_.positions.size(), where, "vertex", "vertices", k));
       uint32_t uv = kNone;
       if (s1 != std::string_view::npos) {
         const std::string_view after = c.substr(s1 + 1);
@@ -199,10 +202,10 @@ class ObjReader {
           ThrowInput(where, "corner " + std::to_string(k + 1) + " " + Quote(c) +
                                 " has too many '/'; expected v, v/vt, v//vn or v/vt/vn");
         }
-        if (!t.empty()) uv = Index(t, raw_.uvs.size(), where, "texture coordinate",
-                                  "texture coordinates", k);
-        const std::string_view n = s2 == std::string_view::npos ? std::string_view()
-                                                                 : after.substr(s2 + 1);
+        if (!t.empty())
+          uv = Index(t, raw_.uvs.size(), where, "texture coordinate", "texture coordinates", k);
+        const std::string_view n =
+            s2 == std::string_view::npos ? std::string_view() : after.substr(s2 + 1);
         if (!n.empty() && !ParseInt(n)) {
           ThrowInput(where, "normal index " + Quote(n) + " of corner " + std::to_string(k + 1) +
                                 " is not an integer");
@@ -242,8 +245,10 @@ class ObjReader {
     if (rest.empty()) ThrowInput(where, "mtllib without a file name");
     const fs::path base = model_dir_;
     std::vector<std::string_view> names;
-    if (ResolveReference(rest, base, model_dir_).found) names.push_back(rest);
-    else names = Fields(rest);
+    if (ResolveReference(rest, base, model_dir_).found)
+      names.push_back(rest);
+    else
+      names = Fields(rest);
     for (const std::string_view name : names) {
       ++libraries_;
       const FileRef r = ResolveReference(name, base, model_dir_);
@@ -271,14 +276,16 @@ class ObjReader {
       const std::string where = Where(file, line_no);
       const size_t cut = stmt.find_first_of(" \t");
       const std::string_view key = stmt.substr(0, cut);
-      const std::string_view rest = cut == std::string_view::npos ? std::string_view()
-                                                                  : Trim(stmt.substr(cut));
+      const std::string_view rest =
+          cut == std::string_view::npos ? std::string_view() : Trim(stmt.substr(cut));
       if (key == "newmtl") {
         current = Define(rest, where);
       } else if (key == "Kd" || key == "map_Kd") {
         if (current == kNone) ThrowInput(where, std::string(key) + " before any newmtl");
-        if (key == "Kd") Diffuse(rest, where, raw_.materials[current]);
-        else Texture(rest, where, dir, current);
+        if (key == "Kd")
+          Diffuse(rest, where, raw_.materials[current]);
+        else
+          Texture(rest, where, dir, current);
       }
     }
   }

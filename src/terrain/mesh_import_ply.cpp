@@ -44,9 +44,13 @@ std::optional<Type> ParseType(std::string_view s) {
 
 size_t Size(Type t) {
   switch (t) {
-    case Type::kInt8: case Type::kUint8: return 1;
-    case Type::kInt16: case Type::kUint16: return 2;
-    case Type::kInt32: case Type::kUint32: case Type::kFloat32: return 4;
+    case Type::kInt8:
+    case Type::kUint8: return 1;
+    case Type::kInt16:
+    case Type::kUint16: return 2;
+    case Type::kInt32:
+    case Type::kUint32:
+    case Type::kFloat32: return 4;
     case Type::kFloat64: return 8;
   }
   return 0;
@@ -99,7 +103,8 @@ struct Header {
 
 Header ParseHeader(RawMesh& raw, const std::string& bytes) {
   const std::string& path = raw.path;
-  if (bytes.compare(0, 3, "ply") != 0 || (bytes.size() > 3 && bytes[3] != '\n' && bytes[3] != '\r')) {
+  if (bytes.compare(0, 3, "ply") != 0 ||
+      (bytes.size() > 3 && bytes[3] != '\n' && bytes[3] != '\r')) {
     ThrowInput(path, "is not a PLY file (it does not start with the line 'ply')");
   }
   Header h;
@@ -118,12 +123,18 @@ Header ParseHeader(RawMesh& raw, const std::string& bytes) {
     if (key == "end_header") {
       ended = true;
     } else if (key == "format") {
-      if (f.size() != 3 || f[2] != "1.0") ThrowInput(where, "expected 'format ENCODING 1.0', got " + Quote(line));
-      if (f[1] == "ascii") h.encoding = Encoding::kAscii;
-      else if (f[1] == "binary_little_endian") h.encoding = Encoding::kLittle;
-      else if (f[1] == "binary_big_endian") h.encoding = Encoding::kBig;
-      else ThrowInput(where, "unknown PLY format " + Quote(f[1]) + "; expected ascii, "
-                             "binary_little_endian or binary_big_endian");
+      if (f.size() != 3 || f[2] != "1.0")
+        ThrowInput(where, "expected 'format ENCODING 1.0', got " + Quote(line));
+      if (f[1] == "ascii")
+        h.encoding = Encoding::kAscii;
+      else if (f[1] == "binary_little_endian")
+        h.encoding = Encoding::kLittle;
+      else if (f[1] == "binary_big_endian")
+        h.encoding = Encoding::kBig;
+      else
+        ThrowInput(where, "unknown PLY format " + Quote(f[1]) +
+                              "; expected ascii, "
+                              "binary_little_endian or binary_big_endian");
       format_seen = true;
       raw.format_detail = "ply " + std::string(f[1]);
     } else if (key == "comment" || key == "obj_info") {
@@ -158,13 +169,16 @@ Header ParseHeader(RawMesh& raw, const std::string& bytes) {
         if (ok) p.type = *t, p.name = std::string(f[2]);
       }
       if (!ok) {
-        ThrowInput(where, "cannot read the property " + Quote(line) + "; expected 'property TYPE "
-                          "NAME' or 'property list COUNT-TYPE TYPE NAME' with the PLY types char, "
-                          "uchar, short, ushort, int, uint, float, double (or int8 ... float64)");
+        ThrowInput(where,
+                   "cannot read the property " + Quote(line) +
+                       "; expected 'property TYPE "
+                       "NAME' or 'property list COUNT-TYPE TYPE NAME' with the PLY types char, "
+                       "uchar, short, ushort, int, uint, float, double (or int8 ... float64)");
       }
       h.elements.back().properties.push_back(p);
     } else {
-      raw.Warning(where + ": header line " + Quote(line) + " is not PLY; skipped (read as a comment)");
+      raw.Warning(where + ": header line " + Quote(line) +
+                  " is not PLY; skipped (read as a comment)");
     }
   }
   if (!ended) ThrowInput(path, "has no end_header line (truncated or not a PLY file)");
@@ -330,8 +344,9 @@ class PlyReader {
               v = e.Find({"t", "v", "texture_v", "texture_t"});
     const bool colors = r >= 0 && g >= 0 && b >= 0, uvs = u >= 0 && v >= 0;
     if (e.count >= kNone) {
-      ThrowInput(raw_.path, "has " + std::to_string(e.count) + " vertices, more than 32-bit "
-                            "indices hold");
+      ThrowInput(raw_.path, "has " + std::to_string(e.count) +
+                                " vertices, more than 32-bit "
+                                "indices hold");
     }
     raw_.positions.reserve(e.count);
     if (colors) raw_.colors.reserve(e.count);
@@ -383,9 +398,9 @@ class PlyReader {
           const double value = body.Read(p.type, what);
           if (static_cast<int>(k) == tn && !raw_.materials.empty()) {
             if (value < 0 || value >= static_cast<double>(raw_.materials.size())) {
-              ThrowInput(body.Where(what), "texnumber " + FormatDouble(value) + " is out of range: " +
-                                               std::to_string(raw_.materials.size()) +
-                                               " TextureFile comments");
+              ThrowInput(body.Where(what),
+                         "texnumber " + FormatDouble(value) + " is out of range: " +
+                             std::to_string(raw_.materials.size()) + " TextureFile comments");
             }
             material = static_cast<uint32_t>(value);
           }
@@ -397,7 +412,8 @@ class PlyReader {
         uv.clear();
         for (size_t c = 0; c < corners.size(); ++c) {
           uv.push_back(static_cast<uint32_t>(raw_.uvs.size()));
-          raw_.uvs.push_back({static_cast<float>(wedge[2 * c]), static_cast<float>(wedge[2 * c + 1])});
+          raw_.uvs.push_back(
+              {static_cast<float>(wedge[2 * c]), static_cast<float>(wedge[2 * c + 1])});
         }
         uv_ptr = uv.data();
         wedge_used_ = true;
@@ -417,7 +433,8 @@ class PlyReader {
                    std::vector<uint32_t>& out) {
     const double n = body.Read(p.count_type, what + " (count)");
     if (n < 0) ThrowInput(body.Where(what), "negative list length");
-    if (!body.ascii() && n * static_cast<double>(Size(p.type)) > static_cast<double>(body.remaining())) {
+    if (!body.ascii() &&
+        n * static_cast<double>(Size(p.type)) > static_cast<double>(body.remaining())) {
       ThrowInput(raw_.path, what + ": the file ends early (truncated?)");
     }
     for (double k = 0; k < n; ++k) {
@@ -445,8 +462,10 @@ class PlyReader {
     for (uint64_t i = 0; i < e.count; ++i) {
       for (const Property& p : e.properties) {
         const std::string what = Instance(e, i, p);
-        if (p.list) SkipList(p, body, what);
-        else body.Read(p.type, what);
+        if (p.list)
+          SkipList(p, body, what);
+        else
+          body.Read(p.type, what);
       }
     }
   }
@@ -461,7 +480,8 @@ class PlyReader {
         if (v >= n) {
           ThrowInput(raw_.path, "face " + std::to_string(face) + ": vertex index " +
                                     std::to_string(v) + " is out of range (" + std::to_string(n) +
-                                    " vertices: indices 0 to " + std::to_string(n ? n - 1 : 0) + ")");
+                                    " vertices: indices 0 to " + std::to_string(n ? n - 1 : 0) +
+                                    ")");
         }
       }
     }

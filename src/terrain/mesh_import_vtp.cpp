@@ -133,9 +133,7 @@ void ReadCells(vtkPolyData* poly, RawMesh& raw) {
   const bool uv = !raw.uvs.empty();
   std::vector<uint32_t> corners;
   vtkIdType cell = 0;
-  auto ids = [&](vtkIdType npts, const vtkIdType* pts) {
-    corners.assign(pts, pts + npts);
-  };
+  auto ids = [&](vtkIdType npts, const vtkIdType* pts) { corners.assign(pts, pts + npts); };
   vtkCellArray* polys = poly->GetPolys();
   vtkIdType npts = 0;
   const vtkIdType* pts = nullptr;
@@ -183,8 +181,9 @@ void ReadVtp(RawMesh& raw) {
   reader->Update();
   vtkPolyData* poly = reader->GetOutput();
   if (reader->GetErrorCode() != 0 || !errors.last().empty() || !poly || !poly->GetPoints()) {
-    ThrowInput(raw.path, "cannot be read as VTK XML PolyData (corrupt or truncated?)" +
-                             (errors.last().empty() ? std::string() : " (VTK: " + errors.last() + ")"));
+    ThrowInput(raw.path,
+               "cannot be read as VTK XML PolyData (corrupt or truncated?)" +
+                   (errors.last().empty() ? std::string() : " (VTK: " + errors.last() + ")"));
   }
   const vtkIdType n = poly->GetNumberOfPoints();
   raw.positions.resize(static_cast<size_t>(n));

@@ -31,8 +31,8 @@ struct OrthoOptions {
 };
 
 struct DrapedTexture {
-  Image8 image;            // RGBA, north-up over the DEM's extent
-  double coverage = 0;     // share of texels with orthophoto data
+  Image8 image;         // RGBA, north-up over the DEM's extent
+  double coverage = 0;  // share of texels with orthophoto data
   int ortho_width = 0, ortho_height = 0, ortho_bands = 0;
   std::string ortho_crs_name;  // "" when none
   bool reprojected = false;    // the CRS differs from the DEM's

@@ -17,7 +17,8 @@ constexpr int kBandRows = 32;
 // result never depends on which worker ran an item).
 template <typename Body>
 void ParallelFor(size_t n, int threads, Body body) {
-  const int workers = static_cast<int>(std::min<size_t>(static_cast<size_t>(threads), std::max<size_t>(n, 1)));
+  const int workers =
+      static_cast<int>(std::min<size_t>(static_cast<size_t>(threads), std::max<size_t>(n, 1)));
   std::atomic<size_t> next{0};
   auto run = [&] {
     for (size_t k = next++; k < n; k = next++) body(k);
@@ -59,11 +60,14 @@ void RasterTriangle(const AtlasTriangle& t, const PixelTriangle& p, int width, i
     for (int i = i0; i <= i1; ++i) {
       const double cx = i + 0.5;
       // Barycentric weights of corners 0, 1, 2 (signed areas of the opposite sub-triangles).
-      const double w1 = ((cx - p.x[0]) * (p.y[2] - p.y[0]) - (p.x[2] - p.x[0]) * (cy - p.y[0])) * inv;
-      const double w2 = ((p.x[1] - p.x[0]) * (cy - p.y[0]) - (cx - p.x[0]) * (p.y[1] - p.y[0])) * inv;
+      const double w1 =
+          ((cx - p.x[0]) * (p.y[2] - p.y[0]) - (p.x[2] - p.x[0]) * (cy - p.y[0])) * inv;
+      const double w2 =
+          ((p.x[1] - p.x[0]) * (cy - p.y[0]) - (cx - p.x[0]) * (p.y[1] - p.y[0])) * inv;
       const double w0 = 1.0 - w1 - w2;
       if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
-      const size_t at = static_cast<size_t>(j) * static_cast<size_t>(width) + static_cast<size_t>(i);
+      const size_t at =
+          static_cast<size_t>(j) * static_cast<size_t>(width) + static_cast<size_t>(i);
       field[at] = static_cast<float>(w0 * t.g[0] + w1 * t.g[1] + w2 * t.g[2]);
       covered[at] = 1;
     }
@@ -72,7 +76,8 @@ void RasterTriangle(const AtlasTriangle& t, const PixelTriangle& p, int width, i
 
 // Multi-source breadth-first fill: every uncovered texel takes the value of the covered texel
 // that reached it first (8-neighbourhood, sources and neighbours in scan order).
-uint64_t PadField(int width, int height, std::vector<float>& field, const std::vector<uint8_t>& covered) {
+uint64_t PadField(int width, int height, std::vector<float>& field,
+                  const std::vector<uint8_t>& covered) {
   const size_t w = static_cast<size_t>(width), n = w * static_cast<size_t>(height);
   std::vector<uint8_t> done(covered);
   std::vector<uint32_t> queue;
@@ -139,7 +144,8 @@ std::vector<float> BakeGreyField(int width, int height, const std::vector<AtlasT
     const double ymax = std::max({px[z].y[0], px[z].y[1], px[z].y[2]});
     if (!(ymax >= 0.0) || !(ymin <= height)) continue;  // also skips NaN UVs
     const long long j0 = std::max(0LL, static_cast<long long>(std::ceil(ymin - 0.5)));
-    const long long j1 = std::min<long long>(height - 1, static_cast<long long>(std::floor(ymax - 0.5)));
+    const long long j1 =
+        std::min<long long>(height - 1, static_cast<long long>(std::floor(ymax - 0.5)));
     for (long long b = j0 / kBandRows; b <= j1 / kBandRows && j0 <= j1; ++b) {
       bins[static_cast<size_t>(b)].push_back(static_cast<uint32_t>(z));
     }

@@ -82,10 +82,10 @@ void BlendOptions::Check() const {
 
 Rgb Thermal(double g) {
   const double x = Clamp01(g) * 4.0;
-  if (x <= 1.0) return {0.0, x, 1.0};              // blue -> cyan
-  if (x <= 2.0) return {0.0, 1.0, 2.0 - x};        // cyan -> green
-  if (x <= 3.0) return {x - 2.0, 1.0, 0.0};        // green -> yellow
-  return {1.0, 4.0 - x, 0.0};                      // yellow -> red
+  if (x <= 1.0) return {0.0, x, 1.0};        // blue -> cyan
+  if (x <= 2.0) return {0.0, 1.0, 2.0 - x};  // cyan -> green
+  if (x <= 3.0) return {x - 2.0, 1.0, 0.0};  // green -> yellow
+  return {1.0, 4.0 - x, 0.0};                // yellow -> red
 }
 
 double Luminance(const Rgb& c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
@@ -105,18 +105,14 @@ Rgb BlendColor(const Rgb& t, double g, const BlendOptions& o) {
       const double f = 1.0 + o.weight * (g / o.mean_grey - 1.0);
       return {t[0] * f, t[1] * f, t[2] * f};
     }
-    case BlendMode::kThermal:
-      return Mix(t, Thermal(g), o.weight);
-    case BlendMode::kMultiply:
-      return Mix(t, {t[0] * g, t[1] * g, t[2] * g}, o.opacity);
+    case BlendMode::kThermal: return Mix(t, Thermal(g), o.weight);
+    case BlendMode::kMultiply: return Mix(t, {t[0] * g, t[1] * g, t[2] * g}, o.opacity);
     case BlendMode::kOverlay:
       return Mix(t, {Overlay(t[0], g), Overlay(t[1], g), Overlay(t[2], g)}, o.opacity);
     case BlendMode::kSoftLight:
       return Mix(t, {SoftLight(t[0], g), SoftLight(t[1], g), SoftLight(t[2], g)}, o.opacity);
-    case BlendMode::kLuminosity:
-      return Mix(t, SetLuminance(t, g), o.opacity);
-    case BlendMode::kEqualize:
-      return t;
+    case BlendMode::kLuminosity: return Mix(t, SetLuminance(t, g), o.opacity);
+    case BlendMode::kEqualize: return t;
   }
   return t;
 }
@@ -142,9 +138,9 @@ Image8 EqualizeImage(const Image8& image, double opacity) {
   for (size_t v = 0; v < 256; ++v) {
     if (cdf_min == 0 && hist[v] > 0) cdf_min = hist[v];
     cdf += hist[v];
-    map[v] = total > cdf_min ? 255.0 * static_cast<double>(cdf - cdf_min) /
-                                   static_cast<double>(total - cdf_min)
-                             : static_cast<double>(v);
+    map[v] = total > cdf_min
+                 ? 255.0 * static_cast<double>(cdf - cdf_min) / static_cast<double>(total - cdf_min)
+                 : static_cast<double>(v);
   }
   Image8 out = image;
   for (size_t k = 0; k < n; ++k) {

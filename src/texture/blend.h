@@ -13,7 +13,8 @@
 //   softlight   (1 − o)·T + o·B, B the W3C compositing soft light of backdrop T, source g
 //   luminosity  (1 − o)·T + o·SetLum(T, g)       T with its luminance replaced by g (hue and
 //                                                saturation kept, W3C ClipColor)
-//   equalize    the image-space baseline: histogram equalisation of the texture alone (EqualizeImage)
+//   equalize    the image-space baseline: histogram equalisation of the texture alone
+//   (EqualizeImage)
 // Luminance is Rec. 709 on linear RGB: 0.2126 R + 0.7152 G + 0.0722 B.
 #include <array>
 #include <cstdint>

@@ -73,8 +73,8 @@ std::string PngChunkProblem(const std::string& path) {
     const uint64_t len = uint64_t{h[0]} << 24 | uint64_t{h[1]} << 16 | uint64_t{h[2]} << 8 | h[3];
     const std::string type(reinterpret_cast<const char*>(h + 4), 4);
     if (len > 0x7FFFFFFFu || static_cast<uint64_t>(at) + 12 + len > static_cast<uint64_t>(size)) {
-      problem = "chunk '" + type + "' at byte " + std::to_string(at) + " declares " + std::to_string(len) +
-                " bytes, more than the file holds (corrupt or truncated)";
+      problem = "chunk '" + type + "' at byte " + std::to_string(at) + " declares " +
+                std::to_string(len) + " bytes, more than the file holds (corrupt or truncated)";
       break;
     }
     at += static_cast<long>(12 + len);
@@ -89,7 +89,8 @@ std::string PngChunkProblem(const std::string& path) {
 // malformed input (found by fuzz_image: a heap-buffer-overflow in decode_iptc_iim). APP0 (JFIF),
 // APP2 (ICC) and APP14 (Adobe colour transform) are kept. Empty when `bytes` is not a JPEG; throws
 // InputError for a segment that runs past the file.
-std::vector<unsigned char> JpegWithoutMetadata(const std::string& path, const std::vector<unsigned char>& b) {
+std::vector<unsigned char> JpegWithoutMetadata(const std::string& path,
+                                               const std::vector<unsigned char>& b) {
   std::vector<unsigned char> out;
   if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return out;
   out.insert(out.end(), b.begin(), b.begin() + 2);
@@ -106,7 +107,8 @@ std::vector<unsigned char> JpegWithoutMetadata(const std::string& path, const st
       if (marker == 0xD9) break;
       continue;
     }
-    if (m + 2 >= b.size()) ThrowInput(path, "corrupt or truncated JPEG: marker segment past the end of the file");
+    if (m + 2 >= b.size())
+      ThrowInput(path, "corrupt or truncated JPEG: marker segment past the end of the file");
     const size_t len = size_t{b[m + 1]} << 8 | b[m + 2];
     if (len < 2 || m + 1 + len > b.size()) {
       ThrowInput(path, "corrupt or truncated JPEG: a marker segment at byte " + std::to_string(at) +
@@ -117,10 +119,12 @@ std::vector<unsigned char> JpegWithoutMetadata(const std::string& path, const st
       out.insert(out.end(), b.begin() + static_cast<long>(m), b.end());
       return out;
     }
-    const bool metadata = marker == 0xE1 || (marker >= 0xE3 && marker <= 0xED) || marker == 0xEF || marker == 0xFE;
+    const bool metadata =
+        marker == 0xE1 || (marker >= 0xE3 && marker <= 0xED) || marker == 0xEF || marker == 0xFE;
     if (!metadata) {
       out.push_back(0xFF);
-      out.insert(out.end(), b.begin() + static_cast<long>(m), b.begin() + static_cast<long>(m + 1 + len));
+      out.insert(out.end(), b.begin() + static_cast<long>(m),
+                 b.begin() + static_cast<long>(m + 1 + len));
     }
     at = m + 1 + len;
   }
@@ -130,14 +134,16 @@ std::vector<unsigned char> JpegWithoutMetadata(const std::string& path, const st
 // A whole JPEG ends with the end-of-image marker FF D9 (trailing zero padding allowed).
 bool EndsWithJpegEoi(const std::vector<unsigned char>& b) {
   size_t n = b.size();
-  while (n > 0 && (b[n - 1] == '\0' || b[n - 1] == '\n' || b[n - 1] == '\r' || b[n - 1] == ' ')) --n;
+  while (n > 0 && (b[n - 1] == '\0' || b[n - 1] == '\n' || b[n - 1] == '\r' || b[n - 1] == ' '))
+    --n;
   return n >= 2 && b[n - 2] == 0xFF && b[n - 1] == 0xD9;
 }
 }  // namespace
 
 Image8 ReadImage(const std::string& path) {
   if (!std::filesystem::exists(path)) ThrowInput(path, "texture image not found");
-  if (const std::string problem = PngChunkProblem(path); !problem.empty()) ThrowInput(path, problem);
+  if (const std::string problem = PngChunkProblem(path); !problem.empty())
+    ThrowInput(path, problem);
   // JPEGs reach the decoder from memory, without their metadata segments (see JpegWithoutMetadata).
   std::vector<unsigned char> jpeg;
   bool jpeg_whole = true;
@@ -148,7 +154,8 @@ Image8 ReadImage(const std::string& path) {
     if (is_jpeg) {
       std::error_code ec;
       const auto size = std::filesystem::file_size(path, ec);
-      if (!ec && double(size) > double(MemoryBudgetBytes())) ThrowInput(path, "file larger than " + MemoryBudgetText());
+      if (!ec && double(size) > double(MemoryBudgetBytes()))
+        ThrowInput(path, "file larger than " + MemoryBudgetText());
       std::vector<unsigned char> bytes(ec ? 0 : size);
       std::fseek(f, 0, SEEK_SET);
       bytes.resize(std::fread(bytes.data(), 1, bytes.size(), f));
@@ -161,7 +168,8 @@ Image8 ReadImage(const std::string& path) {
   std::unique_ptr<OIIO::ImageInput> in;
   {
     QuietStderr quiet;
-    in = jpeg.empty() ? OIIO::ImageInput::open(path) : OIIO::ImageInput::open(path, nullptr, &memory);
+    in = jpeg.empty() ? OIIO::ImageInput::open(path)
+                      : OIIO::ImageInput::open(path, nullptr, &memory);
   }
   if (!in) {
     ThrowInput(path, "is not an image OpenImageIO can read (expected PNG, JPEG or TIFF) (" +
@@ -171,9 +179,10 @@ Image8 ReadImage(const std::string& path) {
   const OIIO::TypeDesc f = spec.format;
   const bool integer8 = f == OIIO::TypeDesc::UINT8, integer16 = f == OIIO::TypeDesc::UINT16;
   if (!(integer8 || integer16) || spec.nchannels < 1 || spec.nchannels > 4) {
-    ThrowInput(path, std::string("unsupported pixel format (") + f.c_str() + ", " +
-                         std::to_string(spec.nchannels) +
-                         " channels); expected 8- or 16-bit unsigned grey, grey+alpha, RGB or RGBA");
+    ThrowInput(path,
+               std::string("unsupported pixel format (") + f.c_str() + ", " +
+                   std::to_string(spec.nchannels) +
+                   " channels); expected 8- or 16-bit unsigned grey, grey+alpha, RGB or RGBA");
   }
   if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1) {
     ThrowInput(path, "unsupported image shape (expected a 2-D image)");
@@ -187,14 +196,17 @@ Image8 ReadImage(const std::string& path) {
                          std::to_string(kMaxTexturePixels) + " pixels (16384 x 16384)");
   }
   if (bytes > double(MemoryBudgetBytes())) {
-    ThrowInput(path, "the header says " + size + " pixels (" + FormatBytes(bytes) + "), above " + MemoryBudgetText());
+    ThrowInput(path, "the header says " + size + " pixels (" + FormatBytes(bytes) + "), above " +
+                         MemoryBudgetText());
   }
   std::error_code ec;
   const double file_bytes = double(std::filesystem::file_size(path, ec));
   // Deflate cannot compress by more than about 1032:1: a PNG smaller than that is not whole.
-  if (!ec && std::string(in->format_name()) == "png" && file_bytes * 1032.0 < bytes * (integer16 ? 2 : 1)) {
+  if (!ec && std::string(in->format_name()) == "png" &&
+      file_bytes * 1032.0 < bytes * (integer16 ? 2 : 1)) {
     ThrowInput(path, "the header says " + size + " pixels, but the file holds only " +
-                         std::to_string(static_cast<long long>(file_bytes)) + " bytes (corrupt or truncated)");
+                         std::to_string(static_cast<long long>(file_bytes)) +
+                         " bytes (corrupt or truncated)");
   }
   Image8 image;
   image.width = spec.width;
@@ -204,10 +216,12 @@ Image8 ReadImage(const std::string& path) {
   bool read = false;
   {
     QuietStderr quiet;
-    read = in->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data()) && !in->has_error();
+    read = in->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data()) &&
+           !in->has_error();
   }
   if (!read) {
-    ThrowInput(path, "cannot read the image's pixels (corrupt or truncated file) (" + in->geterror() + ")");
+    ThrowInput(path, "cannot read the image's pixels (corrupt or truncated file) (" +
+                         in->geterror() + ")");
   }
   const std::string format = in->format_name();
   in->close();
@@ -222,8 +236,8 @@ void WritePng(const std::string& path, const Image8& image) {
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw IoError(path + ": cannot create a PNG writer");
   OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
-  if (!out->open(path, spec) ||
-      !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close()) {
+  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) ||
+      !out->close()) {
     throw IoError(path + ": cannot write the PNG (" + out->geterror() + ")");
   }
 }
@@ -233,8 +247,8 @@ void WriteJpeg(const std::string& path, const Image8& image, int quality) {
   if (!out) throw IoError(path + ": cannot create a JPEG writer");
   OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
   spec.attribute("Compression", "jpeg:" + std::to_string(quality));
-  if (!out->open(path, spec) ||
-      !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close()) {
+  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) ||
+      !out->close()) {
     throw IoError(path + ": cannot write the JPEG (" + out->geterror() + ")");
   }
 }
@@ -247,9 +261,11 @@ Image8 DownsampleToFit(const Image8& in, int max_side) {
   const OIIO::ImageSpec spec(in.width, in.height, in.channels, OIIO::TypeDesc::UINT8);
   const OIIO::ImageBuf buf(spec, const_cast<uint8_t*>(in.pixels.data()));
   OIIO::ImageBuf small(OIIO::ImageSpec(w, h, in.channels, OIIO::TypeDesc::UINT8));
-  if (!OIIO::ImageBufAlgo::resize(small, buf)) throw Error("downsampling an image failed: " + small.geterror());
-  Image8 out{w, h, in.channels, std::vector<uint8_t>(static_cast<size_t>(w) * static_cast<size_t>(h) *
-                                                      static_cast<size_t>(in.channels))};
+  if (!OIIO::ImageBufAlgo::resize(small, buf))
+    throw Error("downsampling an image failed: " + small.geterror());
+  Image8 out{w, h, in.channels,
+             std::vector<uint8_t>(static_cast<size_t>(w) * static_cast<size_t>(h) *
+                                  static_cast<size_t>(in.channels))};
   small.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, out.pixels.data());
   return out;
 }

@@ -41,7 +41,8 @@ double BoundingRadius(const Mesh& mesh) {
 double TriangleObscurance(const Mesh& mesh, size_t z, const ObscuranceOptions& o, double d_max,
                           double lift, const RayDistance& cast) {
   const auto& t = mesh.triangles[z];
-  const Vec3d a = ToD(mesh.vertices[t[0]]), b = ToD(mesh.vertices[t[1]]), c = ToD(mesh.vertices[t[2]]);
+  const Vec3d a = ToD(mesh.vertices[t[0]]), b = ToD(mesh.vertices[t[1]]),
+              c = ToD(mesh.vertices[t[2]]);
   const Vec3d e1 = b - a, e2 = c - a;
   Vec3d n = e1.Cross(e2);
   const double len = n.Norm();
@@ -57,7 +58,8 @@ double TriangleObscurance(const Mesh& mesh, size_t z, const ObscuranceOptions& o
     if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
     const Vec3d p = a + e1 * u + e2 * v + n * lift;
     const double r1 = rng.Uniform(), r2 = rng.Uniform();
-    const double phi = 2.0 * std::numbers::pi * r1, sin_t = std::sqrt(r2), cos_t = std::sqrt(1.0 - r2);
+    const double phi = 2.0 * std::numbers::pi * r1, sin_t = std::sqrt(r2),
+                 cos_t = std::sqrt(1.0 - r2);
     const Vec3d dir = tx * (sin_t * std::cos(phi)) + ty * (sin_t * std::sin(phi)) + n * cos_t;
     const std::optional<double> d = cast(p, dir, d_max);
     sum += d && *d < d_max ? std::sqrt(std::max(0.0, *d) / d_max) : 1.0;
@@ -69,7 +71,8 @@ double TriangleObscurance(const Mesh& mesh, size_t z, const ObscuranceOptions& o
 
 void ObscuranceOptions::Check() const {
   if (rays < 1 || rays > 65536) {
-    ThrowInput("--obscurance-rays " + std::to_string(rays), "expected 1 to 65536 rays per triangle");
+    ThrowInput("--obscurance-rays " + std::to_string(rays),
+               "expected 1 to 65536 rays per triangle");
   }
   if (!(max_distance_fraction > 0.0) || !std::isfinite(max_distance_fraction)) {
     ThrowInput("--obscurance-distance " + FormatDouble(max_distance_fraction),
@@ -92,8 +95,9 @@ ObscuranceResult ComputeObscurance(const Mesh& mesh, const ObscuranceOptions& o,
   const double lift = 1e-6 * std::max(radius, 1e-9);
   const size_t n = mesh.NumTriangles();
   r.obscurance.assign(n, 0.0);
-  const int workers = o.threads > 0 ? o.threads
-                                    : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers = o.threads > 0
+                          ? o.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::atomic<size_t> next{0};
   constexpr size_t kChunk = 256;
   auto run = [&] {

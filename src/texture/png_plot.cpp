@@ -14,10 +14,10 @@
 namespace terrainfo {
 namespace {
 
-constexpr float kPalette[10][3] = {{0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f},
-                                   {0.84f, 0.15f, 0.16f}, {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f},
-                                   {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f}, {0.74f, 0.74f, 0.13f},
-                                   {0.09f, 0.75f, 0.81f}};
+constexpr float kPalette[10][3] = {
+    {0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f}, {0.84f, 0.15f, 0.16f},
+    {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
+    {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
 
 struct Axis {
   double lo, hi, step;
@@ -52,9 +52,9 @@ class Canvas {
     for (int d = 0; d < width; ++d) {
       const double o = d - (width - 1) / 2.0;
       const bool steep = std::abs(y1 - y0) > std::abs(x1 - x0);
-      OIIO::ImageBufAlgo::render_line(buf_, int(std::lround(x0 + (steep ? o : 0))), int(std::lround(y0 + (steep ? 0 : o))),
-                                      int(std::lround(x1 + (steep ? o : 0))), int(std::lround(y1 + (steep ? 0 : o))),
-                                      {c, 3});
+      OIIO::ImageBufAlgo::render_line(
+          buf_, int(std::lround(x0 + (steep ? o : 0))), int(std::lround(y0 + (steep ? 0 : o))),
+          int(std::lround(x1 + (steep ? o : 0))), int(std::lround(y1 + (steep ? 0 : o))), {c, 3});
     }
   }
   void Box(int x0, int y0, int x1, int y1, const float* c, bool fill) {

@@ -46,9 +46,8 @@ std::string TickLabel(double v) {
 
 // Tableau 10, then golden-angle hues (HSL, s = 0.6, l = 0.45) for further series.
 std::string Colour(size_t index) {
-  static constexpr const char* kPalette[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2",
-                                             "#59a14f", "#edc948", "#b07aa1", "#ff9da7",
-                                             "#9c755f", "#bab0ac"};
+  static constexpr const char* kPalette[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f",
+                                             "#edc948", "#b07aa1", "#ff9da7", "#9c755f", "#bab0ac"};
   constexpr size_t kCount = sizeof kPalette / sizeof kPalette[0];
   if (index < kCount) return kPalette[index];
   const double h = std::fmod(static_cast<double>(index - kCount) * 137.508 + 15.0, 360.0) / 60.0;
@@ -121,7 +120,8 @@ Axis MakeAxis(const std::vector<double>& data, bool log2, double want_min, doubl
     }
     return a.ToUnits(v);
   };
-  const double fixed_lo = check_explicit(want_min, "min"), fixed_hi = check_explicit(want_max, "max");
+  const double fixed_lo = check_explicit(want_min, "min"),
+               fixed_hi = check_explicit(want_max, "max");
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const double v : data) {
     if (!a.Shows(v)) continue;
@@ -150,8 +150,10 @@ Axis MakeAxis(const std::vector<double>& data, bool log2, double want_min, doubl
   } else {
     // Widen the free sides to multiples of the step.
     const double s = step.Value();
-    if (std::isnan(fixed_lo)) lo = StepMultiple(static_cast<long long>(std::floor(lo / s + 1e-9)), step.m, step.e);
-    if (std::isnan(fixed_hi)) hi = StepMultiple(static_cast<long long>(std::ceil(hi / s - 1e-9)), step.m, step.e);
+    if (std::isnan(fixed_lo))
+      lo = StepMultiple(static_cast<long long>(std::floor(lo / s + 1e-9)), step.m, step.e);
+    if (std::isnan(fixed_hi))
+      hi = StepMultiple(static_cast<long long>(std::ceil(hi / s - 1e-9)), step.m, step.e);
     step = ChooseStep(hi - lo);
   }
   a.lo = lo;
@@ -165,7 +167,8 @@ Axis MakeAxis(const std::vector<double>& data, bool log2, double want_min, doubl
     const long long k0 = static_cast<long long>(std::ceil(lo - 1e-9));
     const long long k1 = static_cast<long long>(std::floor(hi + 1e-9));
     const long long every = std::max(1LL, (k1 - k0 + 10) / 10);
-    for (long long k = k0; k <= k1; k += every) a.ticks.push_back(std::ldexp(1.0, static_cast<int>(k)));
+    for (long long k = k0; k <= k1; k += every)
+      a.ticks.push_back(std::ldexp(1.0, static_cast<int>(k)));
   } else {
     const double s = step.Value();
     const long long k0 = static_cast<long long>(std::ceil(lo / s - 1e-9));

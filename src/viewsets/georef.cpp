@@ -42,8 +42,10 @@ PointMap BuildMap(const PoseSet& poses, const Frame& frame, const CrsMapFactory&
   if (pf.kind == PoseFrameKind::kLocal) {
     linear = kIdentity3;
     if (mesh_georef) {
-      notes.push_back(poses.source + ": the poses name no CRS; taken to be in the terrain's world "
-                                     "coordinates (" + frame.Describe() + ")");
+      notes.push_back(poses.source +
+                      ": the poses name no CRS; taken to be in the terrain's world "
+                      "coordinates (" +
+                      frame.Describe() + ")");
     }
     return [frame](const Vec3d& p) { return Translate(p, frame); };
   }
@@ -51,7 +53,8 @@ PointMap BuildMap(const PoseSet& poses, const Frame& frame, const CrsMapFactory&
     ThrowInput(poses.source, "the poses are georeferenced (" + pf.Describe() +
                                  ") but the terrain has no CRS; expected a georeferenced terrain");
   }
-  if (pf.kind == PoseFrameKind::kProjected && !frame.local_enu && SameCrsName(pf.crs, frame.crs_name)) {
+  if (pf.kind == PoseFrameKind::kProjected && !frame.local_enu &&
+      SameCrsName(pf.crs, frame.crs_name)) {
     linear = kIdentity3;
     return [frame](const Vec3d& p) { return Translate(p, frame); };
   }

@@ -10,8 +10,8 @@ namespace terrainfo {
 namespace {
 
 constexpr int kMaxSide = 16384;
-constexpr int kScreenGrid = 9;      // rays per image side when checking that a camera sees terrain
-constexpr int kBisections = 14;     // footprint: steps towards the centre for border rays that miss
+constexpr int kScreenGrid = 9;   // rays per image side when checking that a camera sees terrain
+constexpr int kBisections = 14;  // footprint: steps towards the centre for border rays that miss
 
 bool Finite(const Camera& c) {
   bool ok = std::isfinite(c.center.x) && std::isfinite(c.center.y) && std::isfinite(c.center.z) &&
@@ -65,7 +65,8 @@ std::optional<std::string> ScreenCamera(const Camera& cam, const RayCaster& cast
   int hits = 0, front = 0;
   for (int j = 0; j < kScreenGrid; ++j) {
     for (int i = 0; i < kScreenGrid; ++i) {
-      const double u = cam.width * i / (kScreenGrid - 1.0), v = cam.height * j / (kScreenGrid - 1.0);
+      const double u = cam.width * i / (kScreenGrid - 1.0),
+                   v = cam.height * j / (kScreenGrid - 1.0);
       const auto hit = caster.Cast(cam.center, cam.RayDirection(u, v));
       if (!hit) continue;
       ++hits;
@@ -86,9 +87,10 @@ std::vector<Vec3d> Footprint(const Camera& cam, const RayCaster& caster, int n) 
   for (int k = 0; k < n; ++k) border.push_back({0, h - h * k / n});
   // The inner anchor: the principal point, or failing that the lowest image row's middle.
   std::optional<std::array<double, 2>> inner;
-  for (const std::array<double, 2> c :
-       {std::array<double, 2>{cam.cx, cam.cy}, {0.5 * w, 0.5 * h}, {0.5 * w, 0.75 * h},
-        {0.5 * w, h}}) {
+  for (const std::array<double, 2> c : {std::array<double, 2>{cam.cx, cam.cy},
+                                        {0.5 * w, 0.5 * h},
+                                        {0.5 * w, 0.75 * h},
+                                        {0.5 * w, h}}) {
     if (HitPoint(cam, caster, c[0], c[1])) {
       inner = c;
       break;
@@ -151,9 +153,9 @@ LoadedViews LoadViews(const std::string& spec, const Mesh& mesh, const RayCaster
     out.set.cameras.push_back(ScaleToLongSide(cam, options.photo_long_side_px));
   }
   if (out.set.cameras.empty()) {
-    ThrowInput(poses.source, "no camera can see the terrain (" + std::to_string(out.dropped.size()) +
-                                 " dropped, first: '" + out.dropped.front().name + "' " +
-                                 out.dropped.front().reason +
+    ThrowInput(poses.source, "no camera can see the terrain (" +
+                                 std::to_string(out.dropped.size()) + " dropped, first: '" +
+                                 out.dropped.front().name + "' " + out.dropped.front().reason +
                                  "); expected poses in the terrain's frame");
   }
   return out;

@@ -16,11 +16,11 @@
 namespace terrainfo {
 
 struct ViewSourceOptions {
-  ViewSetOptions generated;        // distance factor and square side of generated sets
-  int photo_long_side_px = 1024;   // photo views: long side in pixels (16..16384); 0 = photo size
-  PoseReadOptions read;            // Bundler image size, anchor long side
-  CrsMapFactory crs;               // CRS transformations (GDAL), for poses in another CRS
-  void Check() const;              // throws InputError naming --resolution
+  ViewSetOptions generated;       // distance factor and square side of generated sets
+  int photo_long_side_px = 1024;  // photo views: long side in pixels (16..16384); 0 = photo size
+  PoseReadOptions read;           // Bundler image size, anchor long side
+  CrsMapFactory crs;              // CRS transformations (GDAL), for poses in another CRS
+  void Check() const;             // throws InputError naming --resolution
 };
 
 struct DroppedView {

@@ -58,8 +58,9 @@ Camera CameraFromCorners(const std::string& name, const Vec3d& c, const Vec3d (&
   const double top = 0.5 * (b[0] + b[1]), bottom = 0.5 * (b[2] + b[3]);
   const double span_a = right - left, span_b = bottom - top;
   if (!(span_a > 0) || !(span_b > 0)) Fail(source, line, "corners", "the image has no extent");
-  const double mismatch = std::max({std::abs(a[0] - a[3]) / span_a, std::abs(a[1] - a[2]) / span_a,
-                                    std::abs(b[0] - b[1]) / span_b, std::abs(b[2] - b[3]) / span_b});
+  const double mismatch =
+      std::max({std::abs(a[0] - a[3]) / span_a, std::abs(a[1] - a[2]) / span_a,
+                std::abs(b[0] - b[1]) / span_b, std::abs(b[2] - b[3]) / span_b});
   if (mismatch > kRectangleTol) {
     Fail(source, line, "corners",
          "the corner rays are not those of a rectangular pinhole image (mismatch " +
@@ -103,8 +104,8 @@ PoseSet ParseAnchorPoses(std::string_view text, const std::string& source, int l
     double v[15];
     for (int i = 0; i < 15; ++i) v[i] = poses::Number(f[1 + i], source, line.number, kFields[i]);
     const Vec3d c{v[0], v[1], v[2]};
-    const Vec3d corners[4] = {{v[3], v[4], v[5]}, {v[6], v[7], v[8]}, {v[9], v[10], v[11]},
-                              {v[12], v[13], v[14]}};
+    const Vec3d corners[4] = {
+        {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, {v[9], v[10], v[11]}, {v[12], v[13], v[14]}};
     set.cameras.push_back(
         CameraFromCorners(std::string(f[0]), c, corners, long_side_px, source, line.number));
   }

@@ -72,10 +72,12 @@ PoseSet ParseBundlerPoses(std::string_view bundle_out, const std::string& source
   }
   size_t next = 0;
   while (next < lines.size() && poses::Trim(lines[next].text).empty()) ++next;
-  if (next >= lines.size()) Fail(source, 0, "header", "empty file; expected '<num_cameras> <num_points>'");
+  if (next >= lines.size())
+    Fail(source, 0, "header", "empty file; expected '<num_cameras> <num_points>'");
   const Line& header = lines[next++];
   const auto hf = poses::SplitWhitespace(header.text);
-  if (hf.size() != 2) Fail(source, header.number, "header", "expected '<num_cameras> <num_points>'");
+  if (hf.size() != 2)
+    Fail(source, header.number, "header", "expected '<num_cameras> <num_points>'");
   const long long n = poses::Integer(hf[0], source, header.number, "num_cameras", 1, 10'000'000);
   const auto list = ParseList(list_txt);
   if (list.size() != static_cast<size_t>(n)) {
@@ -96,7 +98,8 @@ PoseSet ParseBundlerPoses(std::string_view bundle_out, const std::string& source
       continue;
     }
     const int line_of_t = lines[next - 1].number;
-    if (!(fk[0] > 0)) Fail(source, line_of_t - 4, cam_label + " f", "focal length must be positive");
+    if (!(fk[0] > 0))
+      Fail(source, line_of_t - 4, cam_label + " f", "focal length must be positive");
     const Mat3 r{r0[0], r0[1], r0[2], r1[0], r1[1], r1[2], r2[0], r2[1], r2[2]};
     if (OrthonormalityError(r) > 1e-5 || Determinant(r) < 0) {
       Fail(source, line_of_t - 3, cam_label + " R", "not a rotation matrix");

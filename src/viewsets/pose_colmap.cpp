@@ -69,8 +69,8 @@ Intrinsics FromModel(const ModelInfo& m, const std::vector<double>& p) {
   Intrinsics in;
   Camera& c = in.cam;
   const std::string name = m.name;
-  const bool single_f = name.rfind("SIMPLE_", 0) == 0 || name == "RADIAL" ||
-                        name == "RADIAL_FISHEYE";
+  const bool single_f =
+      name.rfind("SIMPLE_", 0) == 0 || name == "RADIAL" || name == "RADIAL_FISHEYE";
   const size_t k0 = single_f ? 3 : 4;  // first distortion parameter
   c.fx = p[0];
   c.fy = single_f ? p[0] : p[1];
@@ -83,8 +83,7 @@ Intrinsics FromModel(const ModelInfo& m, const std::vector<double>& p) {
     c.distortion.k3 = p[8];
     if (p[9] != 0 || p[10] != 0 || p[11] != 0) in.ignored = "rational terms k4, k5, k6";
   }
-  const bool fisheye = name.find("FISHEYE") != std::string::npos || name == "EUCM" ||
-                       name == "FOV";
+  const bool fisheye = name.find("FISHEYE") != std::string::npos || name == "EUCM" || name == "FOV";
   if (fisheye) {
     in.ignored = std::string(m.name) + " projection (" + m.params +
                  ") rendered as a pinhole with the same fx, fy, cx, cy";
@@ -125,11 +124,13 @@ std::map<long long, Intrinsics> ParseCameras(std::string_view text, const std::s
     }
     std::vector<double> p;
     for (size_t i = 4; i < f.size(); ++i) {
-      p.push_back(poses::Number(f[i], source, line.number, "PARAMS[" + std::to_string(i - 4) + "]"));
+      p.push_back(
+          poses::Number(f[i], source, line.number, "PARAMS[" + std::to_string(i - 4) + "]"));
     }
     if (std::string_view(model->name) == "EQUIRECTANGULAR") {
-      Fail(source, line.number, "MODEL", "EQUIRECTANGULAR is not a perspective camera; expected a "
-                                         "pinhole-type model");
+      Fail(source, line.number, "MODEL",
+           "EQUIRECTANGULAR is not a perspective camera; expected a "
+           "pinhole-type model");
     }
     Intrinsics in = FromModel(*model, p);
     in.cam.width = static_cast<int>(poses::Integer(f[2], source, line.number, "WIDTH", 1, 1 << 20));
@@ -160,16 +161,16 @@ Camera ParseImage(const poses::Line& line, const std::string& source,
   double v[7];
   for (int i = 0; i < 7; ++i) v[i] = poses::Number(f[1 + i], source, line.number, kNames[i]);
   const double qn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-  if (!(qn > 1e-9)) Fail(source, line.number, "QW", "the quaternion is zero; expected a unit quaternion");
+  if (!(qn > 1e-9))
+    Fail(source, line.number, "QW", "the quaternion is zero; expected a unit quaternion");
   if (std::abs(qn - 1) > 1e-3) {
-    notes.push_back(source + ":" + std::to_string(line.number) +
-                    ": quaternion of norm " + std::to_string(qn) + " normalised");
+    notes.push_back(source + ":" + std::to_string(line.number) + ": quaternion of norm " +
+                    std::to_string(qn) + " normalised");
   }
   const long long cam_id = poses::Integer(f[8], source, line.number, "CAMERA_ID", 0, 1LL << 62);
   const auto it = cameras.find(cam_id);
   if (it == cameras.end()) {
-    Fail(source, line.number, "CAMERA_ID",
-         std::to_string(cam_id) + " is not in " + cameras_source);
+    Fail(source, line.number, "CAMERA_ID", std::to_string(cam_id) + " is not in " + cameras_source);
   }
   Camera cam = it->second.cam;
   // NAME is the rest of the line (COLMAP writes it last; keep inner spaces).

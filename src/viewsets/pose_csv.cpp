@@ -1,5 +1,6 @@
 // Generic CSV camera poses (docs/viewsets.md, "CSV"): a header row names the columns; positions in
-// a projected CRS or geographic lat/lon/h; omega/phi/kappa or yaw/pitch/roll; focal in pixels or mm.
+// a projected CRS or geographic lat/lon/h; omega/phi/kappa or yaw/pitch/roll; focal in pixels or
+// mm.
 #include <cmath>
 #include <map>
 #include <optional>
@@ -97,23 +98,26 @@ Header ParseHeader(const Line& line, const std::string& source) {
       }
     }
   }
-  const std::string expect = "expected name, x, y, z (or lat, lon, h), omega, phi, kappa (or yaw, "
-                             "pitch, roll), focal_px (or focal_mm and sensor_width_mm), width, height";
+  const std::string expect =
+      "expected name, x, y, z (or lat, lon, h), omega, phi, kappa (or yaw, "
+      "pitch, roll), focal_px (or focal_mm and sensor_width_mm), width, height";
   if (!h.Has("name")) Fail(source, h.line, "header", "missing column 'name'; " + expect);
   h.geographic = HasAny(h, {"lat", "lon", "h"});
   if (h.geographic && HasAny(h, {"x", "y", "z"})) {
     Fail(source, h.line, "header", "both x/y/z and lat/lon/h columns; expected one position");
   }
-  RequireAll(h, h.geographic ? std::vector<std::string>{"lat", "lon", "h"}
-                             : std::vector<std::string>{"x", "y", "z"},
+  RequireAll(h,
+             h.geographic ? std::vector<std::string>{"lat", "lon", "h"}
+                          : std::vector<std::string>{"x", "y", "z"},
              source, "camera position; " + expect);
   h.ypr = HasAny(h, {"yaw", "pitch", "roll"});
   if (h.ypr && HasAny(h, {"omega", "phi", "kappa"})) {
     Fail(source, h.line, "header",
          "both omega/phi/kappa and yaw/pitch/roll columns; expected one orientation");
   }
-  RequireAll(h, h.ypr ? std::vector<std::string>{"yaw", "pitch", "roll"}
-                      : std::vector<std::string>{"omega", "phi", "kappa"},
+  RequireAll(h,
+             h.ypr ? std::vector<std::string>{"yaw", "pitch", "roll"}
+                   : std::vector<std::string>{"omega", "phi", "kappa"},
              source, "camera orientation; " + expect);
   h.focal_mm = !h.Has("focal_px");
   if (h.focal_mm) RequireAll(h, {"focal_mm", "sensor_width_mm"}, source, "focal length; " + expect);
@@ -151,10 +155,10 @@ struct CsvRow {
 };
 
 void ReadIntrinsics(const CsvRow& r, Camera& cam) {
-  cam.width = static_cast<int>(poses::Integer(r.fields[r.h.column.at("width")], r.source, r.line,
-                                              "width", 1, 1 << 20));
-  cam.height = static_cast<int>(poses::Integer(r.fields[r.h.column.at("height")], r.source,
-                                               r.line, "height", 1, 1 << 20));
+  cam.width = static_cast<int>(
+      poses::Integer(r.fields[r.h.column.at("width")], r.source, r.line, "width", 1, 1 << 20));
+  cam.height = static_cast<int>(
+      poses::Integer(r.fields[r.h.column.at("height")], r.source, r.line, "height", 1, 1 << 20));
   if (!r.h.focal_mm) {
     cam.fx = cam.fy = r.Positive("focal_px");
   } else {
@@ -175,11 +179,13 @@ Camera ReadRow(const CsvRow& r) {
   Camera cam;
   cam.name = std::string(r.fields[r.h.column.at("name")]);
   if (cam.name.empty()) Fail(r.source, r.line, "name", "empty view name");
-  const Mat3 cam_from_enu = r.h.ypr ? CamFromWorldYprNed(r.Get("yaw"), r.Get("pitch"), r.Get("roll"))
-                                    : CamFromWorldOpk(r.Get("omega"), r.Get("phi"), r.Get("kappa"));
+  const Mat3 cam_from_enu = r.h.ypr
+                                ? CamFromWorldYprNed(r.Get("yaw"), r.Get("pitch"), r.Get("roll"))
+                                : CamFromWorldOpk(r.Get("omega"), r.Get("phi"), r.Get("kappa"));
   if (r.h.geographic) {
     const double lat = r.Get("lat"), lon = r.Get("lon"), h = r.Get("h");
-    if (std::abs(lat) > 90) Fail(r.source, r.line, "lat", "out of range; expected -90 to 90 degrees");
+    if (std::abs(lat) > 90)
+      Fail(r.source, r.line, "lat", "out of range; expected -90 to 90 degrees");
     if (std::abs(lon) > 360) Fail(r.source, r.line, "lon", "out of range; expected degrees");
     cam.center = GeodeticToEcef(lat, lon, h);
     cam.cam_from_world = Multiply(cam_from_enu, EnuFromEcef(lat, lon));
@@ -219,7 +225,8 @@ PoseSet ParseCsvPoses(std::string_view text, const std::string& source) {
     }
     set.cameras.push_back(ReadRow(CsvRow{*header, fields, source, line.number}));
   }
-  if (!header) Fail(source, 0, "", "no header row; expected a CSV with a header such as name,x,y,z,...");
+  if (!header)
+    Fail(source, 0, "", "no header row; expected a CSV with a header such as name,x,y,z,...");
   if (header->geographic) {
     if (!crs.empty()) set.notes.push_back(source + ": '# crs' ignored: lat/lon/h are WGS84");
     set.frame.kind = PoseFrameKind::kGeocentric;

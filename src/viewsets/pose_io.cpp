@@ -61,7 +61,8 @@ std::string DetectFormat(const fs::path& path) {
   if (ext == ".out") return "bundler";
   if (ext == ".csv" || ext == ".txt") return SniffCsv(ReadWhole(path));
   ThrowInput(path.string(), std::string("cannot tell the pose format from the name; expected "
-                                        "FORMAT:FILE with FORMAT ") + kFormats);
+                                        "FORMAT:FILE with FORMAT ") +
+                                kFormats);
 }
 
 PoseSet ReadColmap(const fs::path& path) {
@@ -69,8 +70,9 @@ PoseSet ReadColmap(const fs::path& path) {
   const fs::path dir = fs::is_directory(path, ec) ? path : path.parent_path();
   const fs::path cameras = dir / "cameras.txt", images = dir / "images.txt";
   if (!fs::exists(cameras, ec) && fs::exists(dir / "cameras.bin", ec)) {
-    ThrowInput(dir.string(), "a binary COLMAP model; expected the text model (colmap "
-                             "model_converter --input_path M --output_path M --output_type TXT)");
+    ThrowInput(dir.string(),
+               "a binary COLMAP model; expected the text model (colmap "
+               "model_converter --input_path M --output_path M --output_type TXT)");
   }
   return ParseColmapPoses(ReadWhole(cameras), cameras.string(), ReadWhole(images), images.string());
 }
@@ -83,14 +85,16 @@ PoseSet ReadBundler(const fs::path& path, const PoseReadOptions& o) {
   fs::path list;
   const std::string file = path.filename().string();
   const std::string suffix = ".bundle.out";
-  if (file.size() > suffix.size() && file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
+  if (file.size() > suffix.size() &&
+      file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
     list = path.parent_path() / (file.substr(0, file.size() - suffix.size()) + ".list.txt");
   }
   if (list.empty() || !fs::exists(list, ec)) list = path.parent_path() / "list.txt";
   if (!fs::exists(list, ec)) list = path.parent_path().parent_path() / "list.txt";
   if (!fs::exists(list, ec)) {
-    ThrowInput(path.string(), "no list.txt beside it or in its parent folder (nor PREFIX.list.txt "
-                              "beside PREFIX.bundle.out); expected Bundler's image list");
+    ThrowInput(path.string(),
+               "no list.txt beside it or in its parent folder (nor PREFIX.list.txt "
+               "beside PREFIX.bundle.out); expected Bundler's image list");
   }
   const fs::path base = list.parent_path();
   const ImageSizeLookup size = [&](const std::string& image) -> std::optional<std::array<int, 2>> {

@@ -26,7 +26,6 @@ struct Sensor {
   std::vector<std::string> ignored;  // terms that a pinhole with Brown–Conrady cannot hold
 };
 
-
 std::vector<double> Numbers(const Element& e, const std::string& source, size_t count) {
   const auto f = poses::SplitWhitespace(e.text);
   if (f.size() != count) {
@@ -54,8 +53,8 @@ std::optional<double> AttrNumber(const Element& e, const char* name, const std::
 int AttrInt(const Element& e, const char* name, const std::string& source) {
   const std::string* a = e.Attribute(name);
   if (!a) Fail(source, e.line, e.name, std::string("missing attribute '") + name + "'");
-  return static_cast<int>(poses::Integer(poses::Trim(*a), source, e.line,
-                                         e.name + " " + name, 1, 1 << 20));
+  return static_cast<int>(
+      poses::Integer(poses::Trim(*a), source, e.line, e.name + " " + name, 1, 1 << 20));
 }
 
 // The adjusted calibration when there is one, else the first.
@@ -73,8 +72,8 @@ Sensor ReadSensor(const Element& s, const std::string& source) {
   Sensor out;
   if (const std::string* t = s.Attribute("type")) out.type = *t;
   const Element* calib = PickCalibration(s);
-  const Element* res = calib && calib->Child("resolution") ? calib->Child("resolution")
-                                                            : s.Child("resolution");
+  const Element* res =
+      calib && calib->Child("resolution") ? calib->Child("resolution") : s.Child("resolution");
   if (!res) Fail(source, s.line, "sensor", "no <resolution width= height=>");
   Camera& c = out.cam;
   c.width = AttrInt(*res, "width", source);
@@ -231,8 +230,9 @@ PoseSet ParseMetashapePoses(std::string_view text, const std::string& source) {
   if (geo) {
     set.frame.kind = PoseFrameKind::kGeocentric;
   } else if (!chunk->Child("transform")) {
-    set.notes.push_back(source + ": the chunk has no transform: cameras are in Metashape's "
-                                 "internal frame (arbitrary position, orientation and scale)");
+    set.notes.push_back(source +
+                        ": the chunk has no transform: cameras are in Metashape's "
+                        "internal frame (arbitrary position, orientation and scale)");
   }
   std::vector<const Element*> cameras;
   CollectCameras(*chunk->Child("cameras"), cameras);

@@ -76,7 +76,8 @@ std::string Shown(std::string_view text) {
 }
 }  // namespace
 
-double Number(std::string_view text, const std::string& source, int line, const std::string& field) {
+double Number(std::string_view text, const std::string& source, int line,
+              const std::string& field) {
   if (text.empty()) Fail(source, line, field, "missing value; expected a number");
   const auto v = ParseDouble(text);
   if (!v) Fail(source, line, field, Shown(text) + " is not a number");

@@ -37,10 +37,10 @@ struct PoseFrame {
 };
 
 struct PoseSet {
-  std::string source;           // the file read (the main file of a two-file format)
-  std::string format;           // csv, colmap, metashape, bundler or anchor
+  std::string source;  // the file read (the main file of a two-file format)
+  std::string format;  // csv, colmap, metashape, bundler or anchor
   PoseFrame frame;
-  std::vector<Camera> cameras;  // file order; centres absolute in `frame` (no origin shift)
+  std::vector<Camera> cameras;     // file order; centres absolute in `frame` (no origin shift)
   std::vector<std::string> notes;  // what was skipped or ignored, one line each (for warnings)
 };
 

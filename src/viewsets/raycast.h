@@ -11,9 +11,9 @@
 namespace terrainfo {
 
 struct RayHit {
-  double t = 0;           // distance along the (unit) direction, metres
+  double t = 0;  // distance along the (unit) direction, metres
   uint32_t triangle = 0;
-  bool front = false;     // the ray meets the triangle's front (counter-clockwise) side
+  bool front = false;  // the ray meets the triangle's front (counter-clockwise) side
 };
 
 class RayCaster {

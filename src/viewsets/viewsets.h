@@ -36,8 +36,8 @@ struct ViewSetOptions {
 struct ViewSet {
   std::string spec;             // the spec as given, e.g. "hemisphere:642"
   BoundingSphere sphere;        // the sphere the cameras frame
-  std::vector<Camera> cameras;  // in icosphere vertex order; names "<kind><N>_<index>", e.g. "hemisphere642_0017"
-                                // where index is the icosphere vertex index
+  std::vector<Camera> cameras;  // in icosphere vertex order; names "<kind><N>_<index>", e.g.
+                                // "hemisphere642_0017" where index is the icosphere vertex index
 };
 
 // Unit directions of the subdivided icosahedron with `count` vertices; throws InputError when

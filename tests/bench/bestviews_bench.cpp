@@ -50,9 +50,9 @@ SparseChannel SyntheticChannel(size_t triangles, size_t views, size_t per_view) 
 }
 
 void BM_SelectBestViews(benchmark::State& state) {
-  const SparseChannel ch = SyntheticChannel(static_cast<size_t>(state.range(0)),
-                                            static_cast<size_t>(state.range(1)),
-                                            static_cast<size_t>(state.range(2)));
+  const SparseChannel ch =
+      SyntheticChannel(static_cast<size_t>(state.range(0)), static_cast<size_t>(state.range(1)),
+                       static_cast<size_t>(state.range(2)));
   auto t0 = std::chrono::steady_clock::now();
   const ChannelTriangleStats stats = ComputeTriangleStats(ch);
   const double stats_s = Seconds(t0);
@@ -71,7 +71,10 @@ void BM_SelectBestViews(benchmark::State& state) {
   state.counters["stats_s"] = stats_s;
   state.counters["peak_rss_GB"] = bench::StatusBytes("VmHWM") / 1e9;
 }
-BENCHMARK(BM_SelectBestViews)->Args({1000000, 642, 100000})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SelectBestViews)
+    ->Args({1000000, 642, 100000})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_ReadVsRender(benchmark::State& state) {
   const int cells = static_cast<int>(std::lround(std::sqrt(state.range(0) / 2.0)));
@@ -93,7 +96,8 @@ void BM_ReadVsRender(benchmark::State& state) {
     auto t0 = std::chrono::steady_clock::now();
     {
       ChannelFileWriter w(path, h);
-      ForEachViewOrdered(views.cameras, engine, 2, [&](size_t, const ViewHits& hits) { w.Append(hits); });
+      ForEachViewOrdered(views.cameras, engine, 2,
+                         [&](size_t, const ViewHits& hits) { w.Append(hits); });
       w.Finish();
       bytes_per_nz = double(w.row_bytes()) / double(w.nonzeros());
     }

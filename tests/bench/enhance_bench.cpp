@@ -18,10 +18,13 @@ std::vector<AtlasTriangle> MillionTriangles() {
   const int n = 708;
   std::vector<AtlasTriangle> tris;
   tris.reserve(static_cast<size_t>(n) * n * 2);
-  auto g = [](float u, float v) { return static_cast<float>(0.2 + 0.7 * std::pow(std::sin(9 * u) * std::cos(7 * v), 2)); };
+  auto g = [](float u, float v) {
+    return static_cast<float>(0.2 + 0.7 * std::pow(std::sin(9 * u) * std::cos(7 * v), 2));
+  };
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {
-      const float u0 = float(x) / n, u1 = float(x + 1) / n, v0 = float(y) / n, v1 = float(y + 1) / n;
+      const float u0 = float(x) / n, u1 = float(x + 1) / n, v0 = float(y) / n,
+                  v1 = float(y + 1) / n;
       const std::array<float, 2> a{u0, v0}, b{u1, v0}, c{u1, v1}, d{u0, v1};
       tris.push_back({{a, b, c}, {g(u0, v0), g(u1, v0), g(u1, v1)}});
       tris.push_back({{a, c, d}, {g(u0, v0), g(u1, v1), g(u0, v1)}});
@@ -33,7 +36,8 @@ std::vector<AtlasTriangle> MillionTriangles() {
 Image8 Texture(int side) {
   Image8 im{side, side, 3, {}};
   im.pixels.resize(im.NumPixels() * 3);
-  for (size_t k = 0; k < im.pixels.size(); ++k) im.pixels[k] = static_cast<uint8_t>((k * 2654435761u) >> 24);
+  for (size_t k = 0; k < im.pixels.size(); ++k)
+    im.pixels[k] = static_cast<uint8_t>((k * 2654435761u) >> 24);
   return im;
 }
 
@@ -50,7 +54,12 @@ void BM_Bake8kMillionTriangles(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(tris.size());
   state.counters["texels"] = 8192.0 * 8192.0;
 }
-BENCHMARK(BM_Bake8kMillionTriangles)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Bake8kMillionTriangles)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 void BM_WritePng8k(benchmark::State& state) {
   static const Image8 tex = Texture(8192);

@@ -2,8 +2,8 @@
 // 33N) for end-to-end timings and the convergence study (docs/performance.md, docs/convergence.md).
 //  smooth  the hills and valleys of test::SyntheticTerrain (a few long wavelengths)
 //  rough   fractal relief: 48 random-direction sine waves with amplitude ∝ wavelength^1.3 (a
-//          red spectrum, as real mountain DEMs have), wavelengths from the grid size down to 3 cells;
-//          fixed seed, so the file is the same on every run
+//          red spectrum, as real mountain DEMs have), wavelengths from the grid size down to 3
+//          cells; fixed seed, so the file is the same on every run
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -53,12 +53,14 @@ int main(int argc, char** argv) {
       if (rough) {
         const double x = (c + 0.5) * 10.0, y = (h - r - 0.5) * 10.0;
         value = 1500.0;
-        for (const Wave& wave : waves) value += wave.amplitude * std::sin(wave.kx * x + wave.ky * y + wave.phase);
+        for (const Wave& wave : waves)
+          value += wave.amplitude * std::sin(wave.kx * x + wave.ky * y + wave.phase);
       } else {
         const double u = (c + 0.5) / w, v = 1.0 - (r + 0.5) / h;
-        value = 500.0 + 0.3 * w * 10.0 *
-                            (0.25 * std::sin(6.0 * u) * std::cos(5.0 * v) +
-                             0.08 * std::sin(23.0 * u + 3.0 * v) + 0.05 * std::cos(31.0 * v - 7.0 * u));
+        value =
+            500.0 + 0.3 * w * 10.0 *
+                        (0.25 * std::sin(6.0 * u) * std::cos(5.0 * v) +
+                         0.08 * std::sin(23.0 * u + 3.0 * v) + 0.05 * std::cos(31.0 * v - 7.0 * u));
       }
       z[static_cast<size_t>(r) * w + c] = static_cast<float>(value);
     }

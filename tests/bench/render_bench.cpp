@@ -22,11 +22,13 @@ void BM_Render1MTextured(benchmark::State& state) {
   for (const auto& t : mesh.triangles) s.triangle_uvs.push_back(t);
   s.triangle_material.assign(mesh.NumTriangles(), 0);
   Image8 tex{4096, 4096, 3, std::vector<uint8_t>(size_t{4096} * 4096 * 3)};
-  for (size_t k = 0; k < tex.pixels.size(); ++k) tex.pixels[k] = static_cast<uint8_t>((k * 2654435761u) >> 24);
+  for (size_t k = 0; k < tex.pixels.size(); ++k)
+    tex.pixels[k] = static_cast<uint8_t>((k * 2654435761u) >> 24);
   s.material_colors = {{255, 255, 255}};
   s.material_textures = {&tex};
   const Vec3d c{side * 0.5, side * 0.5, 0};
-  const Camera cam = LookAtCamera("bench", c + Vec3d{side * 0.6, -side * 0.7, side * 0.6}, c, {0, 0, 1}, 45, 1024, 1024);
+  const Camera cam = LookAtCamera("bench", c + Vec3d{side * 0.6, -side * 0.7, side * 0.6}, c,
+                                  {0, 0, 1}, 45, 1024, 1024);
   for (auto _ : state) {
     const RenderResult r = RenderView(s, cam);
     benchmark::DoNotOptimize(r.image.pixels.data());

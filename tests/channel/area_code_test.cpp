@@ -72,9 +72,10 @@ TEST(AreaCode, QuantisationIsNearestWithinHalfASpacing) {
   EXPECT_EQ(QuantizeArea(0.0), 0.0);
   EXPECT_EQ(QuantizeArea(-1.0), 0.0);
   EXPECT_EQ(QuantizeArea(NAN), 0.0);
-  EXPECT_EQ(QuantizeArea(std::ldexp(1.0, -33)), 0.0);                    // below the smallest code
-  EXPECT_EQ(QuantizeArea(std::ldexp(1.0, 40)), CodeToArea(0xFFFF));       // clamped
-  EXPECT_EQ(QuantizeArea(std::ldexp(1.0 - 1e-9, -31)), std::ldexp(1.0, -31));  // rounds up into range
+  EXPECT_EQ(QuantizeArea(std::ldexp(1.0, -33)), 0.0);                // below the smallest code
+  EXPECT_EQ(QuantizeArea(std::ldexp(1.0, 40)), CodeToArea(0xFFFF));  // clamped
+  EXPECT_EQ(QuantizeArea(std::ldexp(1.0 - 1e-9, -31)),
+            std::ldexp(1.0, -31));  // rounds up into range
 }
 
 TEST(AreaCode, SparseStoreKeepsCodedRowsInTwoBytesPerArea) {

@@ -171,7 +171,8 @@ TEST(AreaModes, VectorSampleTestsGiveTheScalarRowsBitForBit) {
       LookAtCamera("oblique", {200, -240, 180}, {0, 0, 0}, {0, 0, 1}, 40.0, 96, 80),
       LookAtCamera("border", {0, 0, 200}, {60, 40, 0}, {0, 1, 0}, 50.0, 101, 77),
       LookAtCamera("grazing", {-260, 10, 25}, {0, 0, 0}, {0, 0, 1}, 70.0, 128, 64),
-      LookAtCamera("inside", {0, 0, ground + 1.0f}, {80, 20, ground - 5.0f}, {0, 0, 1}, 100.0, 90, 90),
+      LookAtCamera("inside", {0, 0, ground + 1.0f}, {80, 20, ground - 5.0f}, {0, 0, 1}, 100.0, 90,
+                   90),
   };
   // One view's analytic row by the scalar path (a) and by the vector kernels (b).
   const auto render_both = [](const Mesh& mesh, const Camera& cam, CullMode cull, ViewHits& a,
@@ -205,7 +206,8 @@ TEST(AreaModes, VectorSampleTestsGiveTheScalarRowsBitForBit) {
     Mesh trimmed = terrain;
     trimmed.triangles.resize(trimmed.triangles.size() - dropped);
     const uint32_t last = static_cast<uint32_t>(trimmed.triangles.size() - 1);
-    const Camera corner = LookAtCamera("corner", {90, 90, 70}, {140, 140, 0}, {0, 0, 1}, 40.0, 120, 100);
+    const Camera corner =
+        LookAtCamera("corner", {90, 90, 70}, {140, 140, 0}, {0, 0, 1}, 40.0, 120, 100);
     ViewHits a, b;
     render_both(trimmed, corner, CullMode::kBack, a, b);
     size_t tail = 0;  // entries of the last cluster's last block
@@ -224,10 +226,10 @@ TEST_P(IdentitiesInEveryMode, DecompositionsHold) {
   std::vector<Camera> cams;
   for (int k = 0; k < 9; ++k) {
     const double az = 0.7 * k, el = (20 + 7 * k) * kDeg;
-    cams.push_back(LookAtCamera("v" + std::to_string(k),
-                                {80 * std::cos(el) * std::sin(az), 80 * std::cos(el) * std::cos(az),
-                                 80 * std::sin(el)},
-                                {0, 0, 0}, {0, 0, 1}, 38.9, 64, 64));
+    cams.push_back(LookAtCamera(
+        "v" + std::to_string(k),
+        {80 * std::cos(el) * std::sin(az), 80 * std::cos(el) * std::cos(az), 80 * std::sin(el)},
+        {0, 0, 0}, {0, 0, 1}, 38.9, 64, 64));
   }
   RasterOptions ro;
   ro.area = ParseAreaSpec(GetParam());

@@ -22,8 +22,8 @@ std::vector<Camera> RingCameras(int per_ring, int px) {
   for (double el : {25.0, 60.0}) {
     for (int k = 0; k < per_ring; ++k) {
       const double az = (360.0 * k / per_ring + 7.0) * deg;
-      const Vec3d eye{90 * std::cos(el * deg) * std::sin(az), 90 * std::cos(el * deg) * std::cos(az),
-                      90 * std::sin(el * deg)};
+      const Vec3d eye{90 * std::cos(el * deg) * std::sin(az),
+                      90 * std::cos(el * deg) * std::cos(az), 90 * std::sin(el * deg)};
       cams.push_back(LookAtCamera("ring" + std::to_string(cams.size()), eye, {0, 0, 0}, {0, 0, 1},
                                   38.9, px, px));
     }
@@ -116,7 +116,8 @@ class FakeEngine : public VisibilityEngine {
     void Render(const Camera& cam, ViewHits& hits) override {
       hits.Clear();
       const uint32_t v = static_cast<uint32_t>(std::stoul(cam.name));
-      for (uint32_t k = 0; k < 1 + v % 5; ++k) hits.ids.push_back((v + k) % 17), hits.areas.push_back(k + 1);
+      for (uint32_t k = 0; k < 1 + v % 5; ++k)
+        hits.ids.push_back((v + k) % 17), hits.areas.push_back(k + 1);
       for (double x : hits.areas) hits.total += x;
       if (v == 13) throw_if_asked();
     }

@@ -25,8 +25,10 @@ inline DenseMeasures ComputeDense(const std::vector<std::vector<double>>& a, dou
   std::vector<double> pv(nv), pz(nz);
   for (size_t v = 0; v < nv; ++v) pv[v] = at[v] / total;
   for (size_t z = 0; z < nz; ++z) pz[z] = sz[z] / total;
-  for (double p : pv) if (p > 0) d.hv -= p * std::log2(p);
-  for (double p : pz) if (p > 0) d.hz -= p * std::log2(p);
+  for (double p : pv)
+    if (p > 0) d.hv -= p * std::log2(p);
+  for (double p : pz)
+    if (p > 0) d.hz -= p * std::log2(p);
   // H(Z|v) and I(V;Z) = Σ p(v,z) log p(v,z)/(p(v)p(z)).
   std::vector<double> hzv(nv, 0);
   for (size_t v = 0; v < nv; ++v)
@@ -41,9 +43,11 @@ inline DenseMeasures ComputeDense(const std::vector<std::vector<double>>& a, dou
   d.i1.assign(nz, nan), d.i2.assign(nz, nan), d.i3.assign(nz, nan);
   d.i1_tsallis.assign(nz, nan), d.i2_tsallis.assign(nz, nan);
   double hv_alpha = 0, sum_pz_alpha = 0;
-  for (double p : pv) if (p > 0) hv_alpha += std::pow(p, alpha);
+  for (double p : pv)
+    if (p > 0) hv_alpha += std::pow(p, alpha);
   hv_alpha = (1 - hv_alpha) / (alpha - 1);
-  for (double p : pz) if (p > 0) sum_pz_alpha += std::pow(p, alpha);
+  for (double p : pz)
+    if (p > 0) sum_pz_alpha += std::pow(p, alpha);
   for (size_t z = 0; z < nz; ++z) {
     if (sz[z] <= 0) continue;
     double i1 = 0, hvz = 0, i3 = 0, t1 = 0, t2 = 0;
@@ -57,8 +61,8 @@ inline DenseMeasures ComputeDense(const std::vector<std::vector<double>>& a, dou
       t2 += (pvz - std::pow(pvz, alpha)) / (alpha - 1);
     }
     d.i1[z] = i1, d.i2[z] = d.hv - hvz, d.i3[z] = i3;
-    d.i1_tsallis[z] = (1 - t1) / (1 - alpha);               // eq. 5.15
-    d.i2_tsallis[z] = hv_alpha / sum_pz_alpha - t2;         // eq. 5.17
+    d.i1_tsallis[z] = (1 - t1) / (1 - alpha);        // eq. 5.15
+    d.i2_tsallis[z] = hv_alpha / sum_pz_alpha - t2;  // eq. 5.17
   }
   // Eq. 5.4 and eq. 5.5 directly.
   double s54 = 0, cond = 0;
@@ -87,7 +91,9 @@ inline DenseMeasures ComputeDense(const std::vector<std::vector<double>>& a, dou
     const double f[3] = {d.i1[z], d.i2[z], d.i3[z]};
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], f[k]), hi[k] = std::max(hi[k], f[k]);
   }
-  auto scaled = [&](int k, double x) { return hi[k] > lo[k] ? (x - lo[k]) / (hi[k] - lo[k]) : 0.0; };
+  auto scaled = [&](int k, double x) {
+    return hi[k] > lo[k] ? (x - lo[k]) / (hi[k] - lo[k]) : 0.0;
+  };
   for (auto* f : {&d.pv, &d.vmi, &d.i2_v, &d.i3_v, &d.vq1, &d.vq2, &d.vq3}) f->assign(nv, nan);
   for (size_t v = 0; v < nv; ++v) {
     if (at[v] <= 0) continue;

@@ -80,8 +80,8 @@ Matrix RandomChannel(std::mt19937_64& rng, int views, int triangles, bool intege
   for (auto& row : a)
     for (double& x : row)
       if (u(rng) < 0.45) x = integer ? std::floor(1 + 40 * u(rng) * u(rng)) : 1e-3 + 9 * u(rng);
-  for (double& x : a[1]) x = 0;            // a view that sees nothing is dropped
-  for (auto& row : a) row[3] = 0;           // an unseen triangle
+  for (double& x : a[1]) x = 0;    // a view that sees nothing is dropped
+  for (auto& row : a) row[3] = 0;  // an unseen triangle
   return a;
 }
 

@@ -21,7 +21,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 Mesh TwoTriangleSquare() {
   Mesh m;
   m.vertices = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}, {1, 1, 0}};  // SW, SE, NW, NE
-  m.triangles = {{2, 0, 1}, {2, 1, 3}};                             // (NW,SW,SE), (NW,SE,NE)
+  m.triangles = {{2, 0, 1}, {2, 1, 3}};                           // (NW,SW,SE), (NW,SE,NE)
   return m;
 }
 
@@ -102,8 +102,8 @@ TEST_P(AgainstRayCasting, AtMostOnePixelInAThousandDiffers) {
   const RayCase c = GetParam();
   const Mesh terrain = test::SyntheticTerrain(20, 20, 1.0, 0.25);
   const double az = c.azimuth_deg * kDeg, el = c.elevation_deg * kDeg;
-  const Vec3d eye{c.distance * std::cos(el) * std::sin(az), c.distance * std::cos(el) * std::cos(az),
-                  c.distance * std::sin(el)};
+  const Vec3d eye{c.distance * std::cos(el) * std::sin(az),
+                  c.distance * std::cos(el) * std::cos(az), c.distance * std::sin(el)};
   const Vec3d up = std::fabs(std::sin(el)) > 0.9998 ? Vec3d{0, 1, 0} : Vec3d{0, 0, 1};
   const Camera cam = LookAtCamera(c.name, eye, {0, 0, 0}, up, 40.0, 120, 100);
   const auto raster = Render(terrain, cam, c.cull, 1e-3);

@@ -118,7 +118,7 @@ TEST(SparseStore, PassTwoFromStoreEqualsPassTwoByRerendering) {
   EXPECT_GT(a.store_bytes, 0u);
   EXPECT_FALSE(b.second_pass_from_store);
   for (auto f : {&ViewpointMeasures::vmi, &ViewpointMeasures::i3, &ViewpointMeasures::vq1,
-                        &ViewpointMeasures::vq2, &ViewpointMeasures::vq3}) {
+                 &ViewpointMeasures::vq2, &ViewpointMeasures::vq3}) {
     const auto& x = a.viewpoints.*f;
     const auto& y = b.viewpoints.*f;
     ASSERT_EQ(x.size(), y.size());
@@ -152,8 +152,8 @@ TEST(SparseStore, RowFlaggedAsAreaCodesWithOtherValuesIsStoredExactly) {
     if (indexed) store.IndexBlocks(kTriangles, kBlock);
     std::vector<ViewHits> rows;
     for (int v = 0; v < 4; ++v) rows.push_back(AscendingRow(rng, kTriangles, 0));
-    rows[1].areas[rows[1].areas.size() / 2] = 0.1;         // not an area code: a float-free double
-    rows[2].areas[0] = static_cast<float>(0.3);           // not an area code, but a float
+    rows[1].areas[rows[1].areas.size() / 2] = 0.1;  // not an area code: a float-free double
+    rows[2].areas[0] = static_cast<float>(0.3);     // not an area code, but a float
     for (const ViewHits& r : rows) ASSERT_TRUE(store.Append(r));
     EXPECT_EQ(store.indexed(), indexed);
     for (size_t v = 0; v < rows.size(); ++v) {
@@ -184,8 +184,8 @@ TEST(SparseStore, BlockIndexDecodesEachBlockOfARowAlone) {
   EXPECT_EQ(store.blocks(), 34u);  // ⌈10000 / 300⌉
   std::vector<ViewHits> rows;
   for (int v = 0; v < 9; ++v) rows.push_back(AscendingRow(rng, kTriangles, v % 3));
-  rows[4] = ViewHits{};                               // a view that saw nothing
-  rows[5].ids = {0, 299, 300, kTriangles - 1};        // block edges, and most blocks empty
+  rows[4] = ViewHits{};                         // a view that saw nothing
+  rows[5].ids = {0, 299, 300, kTriangles - 1};  // block edges, and most blocks empty
   rows[5].areas = {1.0, 2.0, 3.0, 4.0};
   rows[5].area_codes = true;
   // Runs of consecutive ids: every triangle, and runs across block starts (300, 600).

@@ -50,9 +50,11 @@ class BestviewsCli : public ::testing::Test {
     tmp_ = new test::TempDir();
     std::vector<float> z(30 * 25);
     for (int r = 0; r < 25; ++r) {
-      for (int c = 0; c < 30; ++c) z[r * 30 + c] = float(40 * std::sin(c * 0.4) * std::cos(r * 0.3) + 3 * c);
+      for (int c = 0; c < 30; ++c)
+        z[r * 30 + c] = float(40 * std::sin(c * 0.4) * std::cos(r * 0.3) + 3 * c);
     }
-    test::WriteRaster(tmp_->File("dem.tif"), 30, 25, z, {502340.0, 10.0, 0.0, 5203410.0, 0.0, -10.0}, 32633);
+    test::WriteRaster(tmp_->File("dem.tif"), 30, 25, z,
+                      {502340.0, 10.0, 0.0, 5203410.0, 0.0, -10.0}, 32633);
     for (const auto& [name, views] : {std::pair<std::string, std::string>{"hemi", "hemisphere:42"},
                                       {"cap", "cap:42:30:90:0:180"}}) {
       const auto r = test::RunCli({"channel", "--dem", tmp_->File("dem.tif"), "--views", views,
@@ -67,11 +69,14 @@ class BestviewsCli : public ::testing::Test {
 test::TempDir* BestviewsCli::tmp_ = nullptr;
 
 TEST_F(BestviewsCli, KeepChannelChangesNoMeasure) {
-  const auto r = test::RunCli({"channel", "--dem", tmp_->File("dem.tif"), "--views", "hemisphere:42",
-                               "--resolution", "64", "--area", "pixels", "--out", tmp_->File("plain"), "-q"});
+  const auto r =
+      test::RunCli({"channel", "--dem", tmp_->File("dem.tif"), "--views", "hemisphere:42",
+                    "--resolution", "64", "--area", "pixels", "--out", tmp_->File("plain"), "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  EXPECT_EQ(Read(tmp_->File("plain") + "/polygonal.csv"), Read(tmp_->File("hemi") + "/polygonal.csv"));
-  EXPECT_EQ(Read(tmp_->File("plain") + "/viewpoints.csv"), Read(tmp_->File("hemi") + "/viewpoints.csv"));
+  EXPECT_EQ(Read(tmp_->File("plain") + "/polygonal.csv"),
+            Read(tmp_->File("hemi") + "/polygonal.csv"));
+  EXPECT_EQ(Read(tmp_->File("plain") + "/viewpoints.csv"),
+            Read(tmp_->File("hemi") + "/viewpoints.csv"));
   const auto s = nlohmann::json::parse(Read(tmp_->File("hemi") + "/summary.json"));
   EXPECT_LE(s["channel_file"]["bytes_per_nonzero"].get<double>(), 4.0);  // pixel counts
   EXPECT_TRUE(fs::exists(tmp_->File("hemi") + "/channel.tfc"));
@@ -79,14 +84,15 @@ TEST_F(BestviewsCli, KeepChannelChangesNoMeasure) {
 
 TEST_F(BestviewsCli, OutputsAndAnIndependentReaderAgree) {
   const std::string out = tmp_->File("bv");
-  const auto r = test::RunCli({"bestviews", "--channel", tmp_->File("hemi"), "--score", "vq2", "--n", "8",
-                               "--criterion", "quality:0.5", "--coverage", "0.97", "--chapter5",
-                               "--candidates", "cap:162:40:90:0:360", "--out", out, "-q"});
+  const auto r =
+      test::RunCli({"bestviews", "--channel", tmp_->File("hemi"), "--score", "vq2", "--n", "8",
+                    "--criterion", "quality:0.5", "--coverage", "0.97", "--chapter5",
+                    "--candidates", "cap:162:40:90:0:360", "--out", out, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  for (const char* f : {"bestviews.csv", "bestviews.svg", "bestviews.png", "assignment.ply", "uncovered.ply",
-                        "coverage.tif", "summary.json", "selection_i1.csv", "selection_ei1_i2.csv",
-                        "selection_ei1_i3.csv", "tour_ei1_i2.csv", "tour_ei1_i3.csv", "candidates.csv",
-                        "candidates.geojson"}) {
+  for (const char* f : {"bestviews.csv", "bestviews.svg", "bestviews.png", "assignment.ply",
+                        "uncovered.ply", "coverage.tif", "summary.json", "selection_i1.csv",
+                        "selection_ei1_i2.csv", "selection_ei1_i3.csv", "tour_ei1_i2.csv",
+                        "tour_ei1_i3.csv", "candidates.csv", "candidates.geojson"}) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   }
   const std::vector<std::string> csv = Lines(Read(out + "/bestviews.csv"));
@@ -105,9 +111,10 @@ TEST_F(BestviewsCli, OutputsAndAnIndependentReaderAgree) {
   ASSERT_GE(csv.size(), 2u);
   EXPECT_EQ(csv[0], "rank,view,name,gain,cumulative_gain,coverage");
   // The documented format, read by Python, gives the same CSV.
-  const std::string py = Shell("python3 " + std::string(TERRAINFO_TESTS_DIR) +
-                               "/select/read_channel.py " + tmp_->File("hemi") +
-                               "/channel.tfc --score vq2 --n 8 --criterion quality:0.5 --coverage 0.97");
+  const std::string py =
+      Shell("python3 " + std::string(TERRAINFO_TESTS_DIR) + "/select/read_channel.py " +
+            tmp_->File("hemi") +
+            "/channel.tfc --score vq2 --n 8 --criterion quality:0.5 --coverage 0.97");
   const std::vector<std::string> pyl = Lines(py);
   ASSERT_EQ(pyl.size(), csv.size()) << py;
   for (size_t k = 0; k < csv.size(); ++k) {
@@ -120,7 +127,8 @@ TEST_F(BestviewsCli, OutputsAndAnIndependentReaderAgree) {
     EXPECT_EQ(a[1], b[1]) << "rank " << k;
     EXPECT_EQ(a[2], b[2]);
     if (k == 0) continue;
-    for (int c = 3; c < 6; ++c) EXPECT_NEAR(std::stod(a[c]), std::stod(b[c]), 1e-9 * (1 + std::abs(std::stod(b[c]))));
+    for (int c = 3; c < 6; ++c)
+      EXPECT_NEAR(std::stod(a[c]), std::stod(b[c]), 1e-9 * (1 + std::abs(std::stod(b[c]))));
   }
   // Coverage never decreases; the last row is the first at the target (or N / no view left).
   const auto s = nlohmann::json::parse(Read(out + "/summary.json"));
@@ -133,10 +141,12 @@ TEST_F(BestviewsCli, OutputsAndAnIndependentReaderAgree) {
   EXPECT_EQ(ply.rfind("ply\n", 0), 0u);
   EXPECT_NE(ply.find("property float best_view"), std::string::npos);
   EXPECT_NE(ply.find("property float quality"), std::string::npos);
-  EXPECT_NE(ply.find("element face " + std::to_string(s["triangles"].get<size_t>())), std::string::npos);
+  EXPECT_NE(ply.find("element face " + std::to_string(s["triangles"].get<size_t>())),
+            std::string::npos);
   // coverage.tif opens in GDAL on the DEM's grid.
   GDALAllRegister();
-  GDALDataset* ds = static_cast<GDALDataset*>(GDALOpen((out + "/coverage.tif").c_str(), GA_ReadOnly));
+  GDALDataset* ds =
+      static_cast<GDALDataset*>(GDALOpen((out + "/coverage.tif").c_str(), GA_ReadOnly));
   ASSERT_NE(ds, nullptr);
   EXPECT_EQ(ds->GetRasterXSize(), 30);
   EXPECT_EQ(ds->GetRasterYSize(), 25);
@@ -148,8 +158,8 @@ TEST_F(BestviewsCli, OutputsAndAnIndependentReaderAgree) {
 
 TEST_F(BestviewsCli, CompareWritesOneFigureWithBothSets) {
   const std::string out = tmp_->File("cmp");
-  const auto r = test::RunCli({"bestviews", "--compare", tmp_->File("hemi"), tmp_->File("cap"), "--n", "6",
-                               "--criterion", "any", "--out", out, "-q"});
+  const auto r = test::RunCli({"bestviews", "--compare", tmp_->File("hemi"), tmp_->File("cap"),
+                               "--n", "6", "--criterion", "any", "--out", out, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const std::string csv = Read(out + "/compare.csv");
   EXPECT_NE(csv.find("\nA,1,"), std::string::npos);
@@ -183,7 +193,8 @@ TEST_F(BestviewsCli, BadChannelFilesFailWithExit3AndNoOutput) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.stderr_text.find("written for a mesh of"), std::string::npos) << r.stderr_text;
   EXPECT_FALSE(fs::exists(tmp_->File("o3")));
-  r = test::RunCli({"bestviews", "--channel", tmp_->File("hemi"), "--score", "vq9", "--out", tmp_->File("o4")});
+  r = test::RunCli(
+      {"bestviews", "--channel", tmp_->File("hemi"), "--score", "vq9", "--out", tmp_->File("o4")});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.stderr_text.find("--score vq9"), std::string::npos);
   r = test::RunCli({"bestviews", "--out", tmp_->File("o5")});

@@ -29,7 +29,9 @@ struct FileStamp {
   std::string content;
   bool operator==(const FileStamp&) const = default;
 };
-FileStamp Stamp(const fs::path& p) { return {fs::file_size(p), fs::last_write_time(p), ReadFile(p)}; }
+FileStamp Stamp(const fs::path& p) {
+  return {fs::file_size(p), fs::last_write_time(p), ReadFile(p)};
+}
 
 constexpr float kNodata = -9999.0f;
 const std::array<double, 6> kUtmGrid = {502340.0, 10.0, 0.0, 5203410.0, 0.0, -10.0};
@@ -121,9 +123,9 @@ TEST(CliUsage, HelpMentionsEveryOption) {
   for (const char* s : {"channel", "demo", "--help", "--version"}) {
     EXPECT_NE(top.stdout_text.find(s), std::string::npos) << s;
   }
-  const std::vector<std::string> shared = {"--views",   "--resolution", "--cull",  "--alpha",
-                                           "--distance", "--near",      "--threads", "--store-mb",
-                                           "--quiet",    "--out",       "--help"};
+  const std::vector<std::string> shared = {"--views",    "--resolution", "--cull",    "--alpha",
+                                           "--distance", "--near",       "--threads", "--store-mb",
+                                           "--quiet",    "--out",        "--help"};
   const test::CliResult channel = test::RunCli({"channel", "--help"});
   EXPECT_EQ(channel.exit_code, 0);
   EXPECT_NE(channel.stdout_text.find("--dem"), std::string::npos);
@@ -141,8 +143,8 @@ TEST(CliUsage, HelpMentionsEveryOption) {
 TEST(CliUsage, VersionPrintsAVersionTheRevisionAndTheFeatures) {
   const test::CliResult r = test::RunCli({"--version"});
   EXPECT_EQ(r.exit_code, 0);
-  // "terrainfo MAJOR.MINOR.PATCH (git REV)\n" then one line per feature (docs/cli.md). No std::regex:
-  // GCC 12 warns inside it under the sanitizers.
+  // "terrainfo MAJOR.MINOR.PATCH (git REV)\n" then one line per feature (docs/cli.md). No
+  // std::regex: GCC 12 warns inside it under the sanitizers.
   const std::string& v = r.stdout_text;
   const std::string prefix = "terrainfo ";
   ASSERT_EQ(v.rfind(prefix, 0), 0u) << v;
@@ -171,7 +173,8 @@ TEST(CliUsage, VersionPrintsAVersionTheRevisionAndTheFeatures) {
     EXPECT_EQ(hex.find_first_not_of("0123456789abcdef"), std::string::npos) << rev;
     EXPECT_TRUE(rev.size() == hex.size() || rev.substr(hex.size()) == "-modified") << rev;
   }
-  for (const char* feature : {"\nengines: raster, Embree 3.", ", OSMesa ", "\nMPI: ", "\nAVX-512 kernels: "}) {
+  for (const char* feature :
+       {"\nengines: raster, Embree 3.", ", OSMesa ", "\nMPI: ", "\nAVX-512 kernels: "}) {
     EXPECT_NE(v.find(feature), std::string::npos) << "--version lacks '" << feature << "': " << v;
   }
 }
@@ -187,10 +190,14 @@ TEST(CliUsage, UsageErrorsExitTwo) {
   ExpectFailure(tmp, {"channel", "--out", out, "--views", "hemisphere:12"}, 2, {"--dem"});
   ExpectFailure(tmp, {"channel", "--dem", dem, "--views", "hemisphere:12"}, 2, {"--out"});
   ExpectFailure(tmp, {"channel", "--dem", dem, "--out", out}, 2, {"--views"});
-  ExpectFailure(tmp, {"channel", "--dem", dem, "--out", out, "--views", "hemisphere:12",
-                      "--resolution", "many"}, 2, {"--resolution"});
-  ExpectFailure(tmp, {"channel", "--dem", dem, "--out", out, "--views", "hemisphere:12",
-                      "--views", "sphere:12"}, 2, {"--views"});
+  ExpectFailure(
+      tmp,
+      {"channel", "--dem", dem, "--out", out, "--views", "hemisphere:12", "--resolution", "many"},
+      2, {"--resolution"});
+  ExpectFailure(
+      tmp,
+      {"channel", "--dem", dem, "--out", out, "--views", "hemisphere:12", "--views", "sphere:12"},
+      2, {"--views"});
 }
 
 // ---- Bad input files --------------------------------------------------------------------------
@@ -204,8 +211,7 @@ TEST(CliBadInput, MissingDemFile) {
 TEST(CliBadInput, TextFileAsDem) {
   test::TempDir tmp;
   WriteText(tmp.File("notes.tif"), "These are my field notes, not a raster.\n");
-  ExpectBadInput(tmp, Channel(tmp, tmp.File("notes.tif")), tmp.File("notes.tif"),
-                 {"not a raster"});
+  ExpectBadInput(tmp, Channel(tmp, tmp.File("notes.tif")), tmp.File("notes.tif"), {"not a raster"});
 }
 
 TEST(CliBadInput, TruncatedGeoTiff) {
@@ -256,10 +262,10 @@ TEST(CliBadInput, NoViewSeesAnyTriangle) {
   test::WriteRaster(tmp.File("flat.tif"), 20, 20, z, kUtmGrid, 32633, true, kNodata);
   // Views below the horizon see only back faces, which --cull back drops. This error comes after
   // the staging folder exists: it must be gone too.
-  ExpectBadInput(tmp,
-                 Channel(tmp, tmp.File("flat.tif"),
-                         {"--views", "cap:162:-90:-30:0:360", "--cull", "back"}),
-                 tmp.File("flat.tif"), {"no view", "sees any triangle", "cap:162:-90:-30:0:360"});
+  ExpectBadInput(
+      tmp,
+      Channel(tmp, tmp.File("flat.tif"), {"--views", "cap:162:-90:-30:0:360", "--cull", "back"}),
+      tmp.File("flat.tif"), {"no view", "sees any triangle", "cap:162:-90:-30:0:360"});
 }
 
 // ---- Bad options ------------------------------------------------------------------------------
@@ -350,8 +356,8 @@ TEST(CliBadInput, FailedRunCreatesNoParentFolders) {
   std::vector<float> flat(20 * 20, 100.0f);
   test::WriteRaster(tmp.File("flat.tif"), 20, 20, flat, kUtmGrid, 32633, true, kNodata);
   ExpectFailure(tmp,
-                {"channel", "--dem", tmp.File("flat.tif"), "--out", tmp.File("a/b/out"),
-                 "--views", "cap:162:-90:-30:0:360", "--resolution", "32", "--quiet"},
+                {"channel", "--dem", tmp.File("flat.tif"), "--out", tmp.File("a/b/out"), "--views",
+                 "cap:162:-90:-30:0:360", "--resolution", "32", "--quiet"},
                 3, {"no view"});
   EXPECT_FALSE(fs::exists(tmp.path() / "a"));
 }

@@ -37,10 +37,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr float kInputNodata = -9999.0f;
 constexpr double kOutputNodata = -9999.0;
 
-const std::vector<std::string> kOutputs = {"cameras.json",  "i1.tif",        "i2.tif",
-                                           "i2_grey.png",   "i3.tif",        "polygonal.csv",
-                                           "polygonal.ply", "polygonal.vtp", "summary.json",
-                                           "viewpoints.csv"};
+const std::vector<std::string> kOutputs = {
+    "cameras.json",  "i1.tif",        "i2.tif",        "i2_grey.png",  "i3.tif",
+    "polygonal.csv", "polygonal.ply", "polygonal.vtp", "summary.json", "viewpoints.csv"};
 
 // ---- Small readers ----------------------------------------------------------------------------
 
@@ -258,7 +257,9 @@ struct FileStamp {
   std::string content;
   bool operator==(const FileStamp&) const = default;
 };
-FileStamp Stamp(const fs::path& p) { return {fs::file_size(p), fs::last_write_time(p), ReadFile(p)}; }
+FileStamp Stamp(const fs::path& p) {
+  return {fs::file_size(p), fs::last_write_time(p), ReadFile(p)};
+}
 
 // ---- Test DEMs --------------------------------------------------------------------------------
 
@@ -290,9 +291,10 @@ Dem HillyDem(const std::array<double, 6>& gt, int epsg, double relief) {
   d.epsg = epsg;
   for (int r = 0; r < d.height; ++r) {
     for (int c = 0; c < d.width; ++c) {
-      const double z = 400 + relief * (std::sin(0.35 * c) * std::cos(0.3 * r) + 0.02 * c +
-                                       0.6 * std::exp(-((c - 18.0) * (c - 18.0) +
-                                                        (r - 8.0) * (r - 8.0)) / 10.0));
+      const double z =
+          400 +
+          relief * (std::sin(0.35 * c) * std::cos(0.3 * r) + 0.02 * c +
+                    0.6 * std::exp(-((c - 18.0) * (c - 18.0) + (r - 8.0) * (r - 8.0)) / 10.0));
       d.z.push_back(static_cast<float>(z));
     }
   }
@@ -338,7 +340,7 @@ class Sum {
   double s_ = 0, c_ = 0;
 };
 
-#define EXPECT_REL(a, b, tol)                                                          \
+#define EXPECT_REL(a, b, tol)                                                            \
   EXPECT_LE(Rel((a), (b)), (tol)) << #a " = " << static_cast<double>(a) << ", " #b " = " \
                                   << static_cast<double>(b)
 
@@ -453,7 +455,8 @@ void CheckSummaryKeys(const json& s, const fs::path& dem, size_t valid_cells, in
   EXPECT_EQ(s.at("input").at("valid_cells").get<size_t>(), valid_cells);
   EXPECT_EQ(s.at("input").at("dem").get<std::string>(), fs::absolute(dem).string());
   EXPECT_EQ(s.at("resolution").get<int>(), resolution);
-  EXPECT_EQ(s.at("area_mode").get<std::string>(), area_mode);  // default analytic (docs/convergence.md)
+  EXPECT_EQ(s.at("area_mode").get<std::string>(),
+            area_mode);  // default analytic (docs/convergence.md)
   EXPECT_GE(s.at("seconds").get<double>(), 0.0);
   EXPECT_GT(s.at("pixels_per_visible_triangle").get<double>(), 0.0);
   EXPECT_GT(s.at("views").get<size_t>(), 0u);
@@ -466,7 +469,8 @@ struct CellCounts {
 
 // i1/i2/i3.tif: the input's grid and georeferencing; per cell the mean of its two triangles
 // (unseen ones ignored); nodata where the input is nodata/NaN or both triangles are unseen.
-CellCounts CheckGeoTiffs(const fs::path& out, const fs::path& dem_path, const Dem& dem, const Csv& csv) {
+CellCounts CheckGeoTiffs(const fs::path& out, const fs::path& dem_path, const Dem& dem,
+                         const Csv& csv) {
   const Raster input = ReadRaster(dem_path);
   CellCounts counts;
   for (const char* name : {"i1", "i2", "i3"}) {
@@ -562,7 +566,7 @@ void CheckPly(const fs::path& out, const Dem& dem, const Csv& csv, const json& s
       const std::array<double, 3> u = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
       const std::array<double, 3> w = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
       const double area = 0.5 * std::hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-                                            u[0] * w[1] - u[1] * w[0]);
+                                           u[0] * w[1] - u[1] * w[0]);
       for (uint32_t v : ply.tris[t]) {
         sum[v] += area * value;
         weight[v] += area;
@@ -676,9 +680,7 @@ void CheckFolder(const fs::path& parent, const fs::path& out, const std::string&
   EXPECT_EQ(top, want) << "leftovers beside the output folder";
 }
 
-json ReadSummary(const fs::path& out) {
-  return json::parse(ReadFile(out / "summary.json"));
-}
+json ReadSummary(const fs::path& out) { return json::parse(ReadFile(out / "summary.json")); }
 
 std::vector<std::string> ChannelArgs(const std::string& dem, const std::string& out,
                                      const std::string& views = "hemisphere:42") {
@@ -811,7 +813,8 @@ TEST(CliChannel, SameOutputForAnyThreadCountAndSecondPass) {
     const std::string a = ReadFile(tmp.path() / "t1" / f);
     EXPECT_FALSE(a.empty()) << f;
     for (const char* other : {"t2", "t2-render"}) {
-      EXPECT_TRUE(a == ReadFile(tmp.path() / other / f)) << f << " differs between t1 and " << other;
+      EXPECT_TRUE(a == ReadFile(tmp.path() / other / f))
+          << f << " differs between t1 and " << other;
     }
   }
 }
@@ -824,8 +827,9 @@ TEST(CliChannel, PolygonalFromKeepsEarlierInformation) {
   Write(dem, dem_path);
   const auto run = [&](const std::string& name, const std::string& views,
                        const std::vector<std::string>& extra) {
-    std::vector<std::string> args = {"channel", "--dem", dem_path.string(), "--views", views,
-                                     "--resolution", "96", "--quiet", "--out", tmp.File(name)};
+    std::vector<std::string> args = {
+        "channel",      "--dem", dem_path.string(), "--views", views,
+        "--resolution", "96",    "--quiet",         "--out",   tmp.File(name)};
     args.insert(args.end(), extra.begin(), extra.end());
     return test::RunCli(args);
   };
@@ -835,7 +839,8 @@ TEST(CliChannel, PolygonalFromKeepsEarlierInformation) {
   const test::CliResult c = run("c", flight, {"--polygonal-from", tmp.File("a")});
   ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
   // Kept from A: the information columns. This run's own: p and seen.
-  const Csv pa = ReadCsv(tmp.path() / "a/polygonal.csv"), pb = ReadCsv(tmp.path() / "b/polygonal.csv"),
+  const Csv pa = ReadCsv(tmp.path() / "a/polygonal.csv"),
+            pb = ReadCsv(tmp.path() / "b/polygonal.csv"),
             pc = ReadCsv(tmp.path() / "c/polygonal.csv");
   ASSERT_EQ(pa.rows.size(), pc.rows.size());
   for (const char* col : {"i1", "i2", "i3", "i1_tsallis", "i2_tsallis"}) {
@@ -848,14 +853,17 @@ TEST(CliChannel, PolygonalFromKeepsEarlierInformation) {
   }
   // Measures of the flight channel alone (p, VMI, I2) are B's to the bit; those weighted by the
   // information (I3, VQ1-3) are not.
-  const Csv vb = ReadCsv(tmp.path() / "b/viewpoints.csv"), vc = ReadCsv(tmp.path() / "c/viewpoints.csv");
+  const Csv vb = ReadCsv(tmp.path() / "b/viewpoints.csv"),
+            vc = ReadCsv(tmp.path() / "c/viewpoints.csv");
   for (const char* col : {"p", "vmi", "i2"}) EXPECT_EQ(vb.Numbers(col), vc.Numbers(col)) << col;
-  for (const char* col : {"i3", "vq1", "vq2", "vq3"}) EXPECT_NE(vb.Numbers(col), vc.Numbers(col)) << col;
+  for (const char* col : {"i3", "vq1", "vq2", "vq3"})
+    EXPECT_NE(vb.Numbers(col), vc.Numbers(col)) << col;
   EXPECT_EQ(ReadSummary(tmp.path() / "c").at("polygonal_from").get<std::string>(),
             fs::absolute(tmp.path() / "a").string());
   // Keeping a run's own information changes nothing.
   ASSERT_EQ(run("d", flight, {"--polygonal-from", tmp.File("b")}).exit_code, 0);
-  EXPECT_TRUE(ReadFile(tmp.path() / "b/viewpoints.csv") == ReadFile(tmp.path() / "d/viewpoints.csv"));
+  EXPECT_TRUE(ReadFile(tmp.path() / "b/viewpoints.csv") ==
+              ReadFile(tmp.path() / "d/viewpoints.csv"));
 
   // Refusals: exit 3, one line naming the file and field, nothing written.
   const auto refused = [&](const std::vector<std::string>& extra, const std::string& needle) {
@@ -871,9 +879,9 @@ TEST(CliChannel, PolygonalFromKeepsEarlierInformation) {
   const fs::path other_path = tmp.File("other.tif");
   Write(other, other_path);
   {
-    const test::CliResult r = test::RunCli({"channel", "--dem", other_path.string(), "--views", flight,
-                                            "--resolution", "96", "--quiet", "--polygonal-from",
-                                            tmp.File("a"), "--out", tmp.File("bad")});
+    const test::CliResult r = test::RunCli(
+        {"channel", "--dem", other_path.string(), "--views", flight, "--resolution", "96",
+         "--quiet", "--polygonal-from", tmp.File("a"), "--out", tmp.File("bad")});
     EXPECT_EQ(r.exit_code, 3) << r.stderr_text;
     EXPECT_NE(r.stderr_text.find("field triangles"), std::string::npos) << r.stderr_text;
     EXPECT_FALSE(fs::exists(tmp.path() / "bad"));
@@ -906,13 +914,14 @@ TEST(CliChannel, ProgressOnStderrUnlessQuiet) {
 TEST(CliDemo, BundledSampleRunsAndPrintsItsOutputFolder) {
   test::TempDir tmp;
   const fs::path out = tmp.path() / "demo-out";
-  const test::CliResult r = test::RunCli(
-      {"demo", "--out", out.string(), "--views", "hemisphere:42", "--resolution", "160", "--quiet"});
+  const test::CliResult r = test::RunCli({"demo", "--out", out.string(), "--views", "hemisphere:42",
+                                          "--resolution", "160", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   // --quiet silences progress; what remains are warnings (here: the estimated agreement at this
   // low resolution), one "warning: " line each.
   std::istringstream lines(r.stderr_text);
-  for (std::string line; std::getline(lines, line);) EXPECT_EQ(line.rfind("warning: ", 0), 0u) << line;
+  for (std::string line; std::getline(lines, line);)
+    EXPECT_EQ(line.rfind("warning: ", 0), 0u) << line;
   const std::string first_line = r.stdout_text.substr(0, r.stdout_text.find('\n'));
   EXPECT_NE(first_line.find(out.string()), std::string::npos) << r.stdout_text;
   for (const auto& f : kOutputs) {
@@ -928,16 +937,21 @@ TEST(CliDemo, BundledSampleRunsAndPrintsItsOutputFolder) {
   for (const char* f : {"enhanced.obj", "enhanced.mtl", "enhanced.glb", "enhanced.ply",
                         "orthophoto_enhanced.tif", "texture_enhanced.png", "summary.json"}) {
     EXPECT_TRUE(fs::is_regular_file(out / "enhanced" / f)) << f;
-    EXPECT_NE(r.stdout_text.find("terrainfo demo: enhanced model written to " + (out / "enhanced").string()),
-              std::string::npos) << r.stdout_text;
+    EXPECT_NE(r.stdout_text.find("terrainfo demo: enhanced model written to " +
+                                 (out / "enhanced").string()),
+              std::string::npos)
+        << r.stdout_text;
   }
-  EXPECT_EQ(fs::path(ReadSummary(out).at("input").at("texture").at("path").get<std::string>()).filename(),
-            "jacksboro_orthophoto_utm.tif");
+  EXPECT_EQ(
+      fs::path(ReadSummary(out).at("input").at("texture").at("path").get<std::string>()).filename(),
+      "jacksboro_orthophoto_utm.tif");
   EXPECT_TRUE(fs::is_regular_file(out / "report" / "index.html"));
   EXPECT_TRUE(fs::is_regular_file(out / "report" / "data.js"));
-  EXPECT_NE(r.stdout_text.find("terrainfo report: " + (out / "report" / "index.html").string()), std::string::npos)
+  EXPECT_NE(r.stdout_text.find("terrainfo report: " + (out / "report" / "index.html").string()),
+            std::string::npos)
       << r.stdout_text;
-  EXPECT_EQ(test::ListFiles(tmp.path()).size(), test::ListFiles(out).size() + 1) << "leftovers beside it";
+  EXPECT_EQ(test::ListFiles(tmp.path()).size(), test::ListFiles(out).size() + 1)
+      << "leftovers beside it";
 
   const json s = ReadSummary(out);
   const std::string dem = s.at("input").at("dem").get<std::string>();

@@ -38,8 +38,10 @@ std::map<std::string, Cam> ReadCameras(const fs::path& file) {
   std::map<std::string, Cam> out;
   for (const json& j : json::parse(test::ReadFile(file))) {
     Cam c;
-    for (int k = 0; k < 9; ++k) c.R[static_cast<size_t>(k)] = j.at("R")[static_cast<size_t>(k)].get<double>();
-    for (int k = 0; k < 3; ++k) c.c[static_cast<size_t>(k)] = j.at("center")[static_cast<size_t>(k)].get<double>();
+    for (int k = 0; k < 9; ++k)
+      c.R[static_cast<size_t>(k)] = j.at("R")[static_cast<size_t>(k)].get<double>();
+    for (int k = 0; k < 3; ++k)
+      c.c[static_cast<size_t>(k)] = j.at("center")[static_cast<size_t>(k)].get<double>();
     c.fx = j.at("fx"), c.fy = j.at("fy"), c.cx = j.at("cx"), c.cy = j.at("cy");
     c.k1 = j.at("k1"), c.k2 = j.at("k2"), c.k3 = j.at("k3"), c.p1 = j.at("p1"), c.p2 = j.at("p2");
     c.width = j.at("width"), c.height = j.at("height");
@@ -52,7 +54,8 @@ std::map<std::string, Cam> ReadCameras(const fs::path& file) {
 std::array<double, 2> Project(const Cam& c, const std::array<double, 3>& X) {
   const double d[3] = {X[0] - c.c[0], X[1] - c.c[1], X[2] - c.c[2]};
   double q[3];
-  for (int r = 0; r < 3; ++r) q[r] = c.R[3 * r] * d[0] + c.R[3 * r + 1] * d[1] + c.R[3 * r + 2] * d[2];
+  for (int r = 0; r < 3; ++r)
+    q[r] = c.R[3 * r] * d[0] + c.R[3 * r + 1] * d[1] + c.R[3 * r + 2] * d[2];
   const double x = q[0] / q[2], y = q[1] / q[2], r2 = x * x + y * y;
   const double radial = 1 + c.k1 * r2 + c.k2 * r2 * r2 + c.k3 * r2 * r2 * r2;
   const double xd = x * radial + 2 * c.p1 * x * y + c.p2 * (r2 + 2 * x * x);
@@ -115,8 +118,9 @@ class ColmapReal : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = new test::TempDir();
-    const std::string cmd = std::string("cd '") + tmp_->File("") + "' && '" + TERRAINFO_CMAKE_COMMAND +
-                            "' -E tar xf '" + TERRAINFO_TESTS_DIR + "/viewsets/colmap_real/model.tar.xz'";
+    const std::string cmd = std::string("cd '") + tmp_->File("") + "' && '" +
+                            TERRAINFO_CMAKE_COMMAND + "' -E tar xf '" + TERRAINFO_TESTS_DIR +
+                            "/viewsets/colmap_real/model.tar.xz'";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
   static void TearDownTestSuite() {
@@ -124,7 +128,8 @@ class ColmapReal : public ::testing::Test {
     tmp_ = nullptr;
   }
   static fs::path Dir() { return fs::path(tmp_->File("")); }
-  static std::map<std::string, Cam> Views(const std::vector<std::string>& extra, const std::string& out) {
+  static std::map<std::string, Cam> Views(const std::vector<std::string>& extra,
+                                          const std::string& out) {
     std::vector<std::string> args = {"views"};
     args.insert(args.end(), extra.begin(), extra.end());
     args.insert(args.end(), {"--out", (Dir() / out).string(), "--quiet"});
@@ -139,8 +144,9 @@ test::TempDir* ColmapReal::tmp_ = nullptr;
 TEST_F(ColmapReal, TxtAndBundlerGiveTheSameCamerasAndReproduceColmapsReprojectionErrors) {
   const auto txt = Views({"--views", "colmap:" + (Dir() / "colmap_txt").string()}, "txt");
   // model_converter's Bundler export: PREFIX.bundle.out beside PREFIX.list.txt, no image sizes.
-  const auto bundler =
-      Views({"--views", (Dir() / "bundler" / "bundle.bundle.out").string(), "--image-size", "1024x683"}, "bundler_views");
+  const auto bundler = Views(
+      {"--views", (Dir() / "bundler" / "bundle.bundle.out").string(), "--image-size", "1024x683"},
+      "bundler_views");
   ASSERT_EQ(txt.size(), 33u);
   ASSERT_EQ(bundler.size(), txt.size());
   for (const auto& [name, a] : txt) {
@@ -191,14 +197,17 @@ TEST_F(ColmapReal, TxtAndBundlerGiveTheSameCamerasAndReproduceColmapsReprojectio
 // for every view, and the centres map with one s, Q, T.
 TEST_F(ColmapReal, CamerasMatchTheTrueSurveyPosesUpToASimilarity) {
   const auto rec = Views({"--views", "colmap:" + (Dir() / "colmap_txt").string()}, "rec");
-  const auto truth = Views({"--views", "colmap:" + std::string(TERRAINFO_SAMPLES_DIR) + "/helicopter_survey/colmap"},
-                           "truth");
+  const auto truth = Views(
+      {"--views", "colmap:" + std::string(TERRAINFO_SAMPLES_DIR) + "/helicopter_survey/colmap"},
+      "truth");
   ASSERT_EQ(rec.size(), 33u);
   auto mul_t = [](const std::array<double, 9>& a, const std::array<double, 9>& b) {  // aᵀ·b
     std::array<double, 9> m{};
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        for (int k = 0; k < 3; ++k) m[static_cast<size_t>(3 * i + j)] += a[static_cast<size_t>(3 * k + i)] * b[static_cast<size_t>(3 * k + j)];
+        for (int k = 0; k < 3; ++k)
+          m[static_cast<size_t>(3 * i + j)] +=
+              a[static_cast<size_t>(3 * k + i)] * b[static_cast<size_t>(3 * k + j)];
     return m;
   };
   const std::array<double, 9> Q = mul_t(rec.begin()->second.R, truth.at(rec.begin()->first).R);
@@ -206,7 +215,8 @@ TEST_F(ColmapReal, CamerasMatchTheTrueSurveyPosesUpToASimilarity) {
   for (const auto& [name, c] : rec) {
     const Cam& t = truth.at(name);
     const std::array<double, 9> d = mul_t(Q, mul_t(c.R, t.R));  // Qᵀ·(R_recᵀ·R_true): identity
-    const double angle = std::acos(std::clamp((d[0] + d[4] + d[8] - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+    const double angle =
+        std::acos(std::clamp((d[0] + d[4] + d[8] - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
     EXPECT_LT(angle, 1.0) << name;
     for (size_t k = 0; k < 3; ++k) mr[k] += c.c[k] / 33, mt[k] += t.c[k] / 33;
     // COLMAP's focal length against the true one scaled to 1024 px (5833.33 px at 6000 px): 1 %.

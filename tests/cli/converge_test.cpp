@@ -66,8 +66,19 @@ struct Row {
 };
 // Column indices of kHeader.
 enum Column : size_t {
-  kArea, kResolution, kMsPerView, kPixelsPerTriangle, kMutualInformation, kSeen,
-  kSpearman1, kSpearman2, kSpearman3, kMad1, kMad2, kMad3, kColumns
+  kArea,
+  kResolution,
+  kMsPerView,
+  kPixelsPerTriangle,
+  kMutualInformation,
+  kSeen,
+  kSpearman1,
+  kSpearman2,
+  kSpearman3,
+  kMad1,
+  kMad2,
+  kMad3,
+  kColumns
 };
 
 struct Csv {
@@ -111,8 +122,8 @@ size_t Count(const std::string& text, const std::string& what) {
 }
 
 std::vector<std::string> Converge(const test::TempDir& tmp, std::vector<std::string> extra) {
-  std::vector<std::string> args = {"converge", "--dem", tmp.File("dem.tif"), "--out", tmp.File("out"),
-                                   "--threads", "2"};
+  std::vector<std::string> args = {
+      "converge", "--dem", tmp.File("dem.tif"), "--out", tmp.File("out"), "--threads", "2"};
   if (std::find(extra.begin(), extra.end(), "--views") == extra.end()) {
     args.push_back("--views");
     args.push_back("hemisphere:42");
@@ -127,8 +138,8 @@ class ConvergeRun : public ::testing::Test {
   static void SetUpTestSuite() {
     tmp_ = new test::TempDir;
     WriteDem(tmp_->File("dem.tif"));
-    result_ = new test::CliResult(test::RunCli(Converge(
-        *tmp_, {"--resolutions", "128,64", "--area", "pixels,supersample:2", "--quiet"})));
+    result_ = new test::CliResult(test::RunCli(
+        Converge(*tmp_, {"--resolutions", "128,64", "--area", "pixels,supersample:2", "--quiet"})));
   }
   static void TearDownTestSuite() {
     delete result_;
@@ -199,7 +210,8 @@ TEST_F(ConvergeRun, ReferenceAgreesWithItselfAndSupersamplingConverges) {
   EXPECT_GE(ss64->Number(kSpearman2), px64->Number(kSpearman2) - 1e-12);
   EXPECT_LE(ss64->Number(kMad2), px64->Number(kMad2) + 1e-12);
   // A_z(v) is divided by K² = 4: a quarter of the reference's pixels per visible triangle.
-  EXPECT_NEAR(ss64->Number(kPixelsPerTriangle), ref->Number(kPixelsPerTriangle) / 4, 0.02 * ref->Number(kPixelsPerTriangle));
+  EXPECT_NEAR(ss64->Number(kPixelsPerTriangle), ref->Number(kPixelsPerTriangle) / 4,
+              0.02 * ref->Number(kPixelsPerTriangle));
 }
 
 TEST_F(ConvergeRun, PlotHasOnePolylinePerModeAndMeasure) {
@@ -268,10 +280,10 @@ TEST(ConvergeCli, ReferenceRunsEvenWithoutPixelsInTheList) {
 TEST(ConvergeCli, PoseFileViewsAtEachResolution) {
   test::TempDir tmp;
   const std::string samples = TERRAINFO_SAMPLES_DIR;
-  const test::CliResult r = test::RunCli(
-      {"converge", "--dem", samples + "/jacksboro_fault_dem.tif", "--views",
-       samples + "/helicopter_survey/poses.csv", "--resolutions", "64,128", "--area", "analytic",
-       "--quiet", "--out", tmp.File("out")});
+  const test::CliResult r =
+      test::RunCli({"converge", "--dem", samples + "/jacksboro_fault_dem.tif", "--views",
+                    samples + "/helicopter_survey/poses.csv", "--resolutions", "64,128", "--area",
+                    "analytic", "--quiet", "--out", tmp.File("out")});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const Csv csv = ReadCsv(tmp.path() / "out" / "converge.csv");
   ASSERT_EQ(csv.rows.size(), 3u);  // the pixel reference at 128, analytic at 64 and 128
@@ -288,9 +300,9 @@ TEST(ConvergeCli, HelpDocumentsEveryOption) {
   EXPECT_NE(top.stdout_text.find("converge"), std::string::npos);
   const test::CliResult r = test::RunCli({"converge", "--help"});
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* s : {"--dem", "--views", "--resolutions", "--area", "--out", "--cull", "--alpha",
-                        "--distance", "--near", "--threads", "--store-mb", "--quiet",
-                        "320,640,1280,2560", "pixels,analytic"}) {
+  for (const char* s :
+       {"--dem", "--views", "--resolutions", "--area", "--out", "--cull", "--alpha", "--distance",
+        "--near", "--threads", "--store-mb", "--quiet", "320,640,1280,2560", "pixels,analytic"}) {
     EXPECT_NE(r.stdout_text.find(s), std::string::npos) << s;
   }
 }
@@ -323,9 +335,9 @@ TEST(ConvergeCli, BadInputExitsThreeAndWritesNothing) {
   ExpectBadInput(tmp, {"--resolutions", "64", "--area", ""}, "--area ''");
   ExpectBadInput(tmp, {"--resolutions", "64", "--cull", "front"}, "--cull front");
   ExpectBadInput(tmp, {"--resolutions", "64", "--alpha", "1"}, "--alpha 1");
-  const test::CliResult missing = test::RunCli(
-      {"converge", "--dem", tmp.File("nope.tif"), "--out", tmp.File("out"), "--views",
-       "hemisphere:42", "--resolutions", "64", "--area", "pixels"});
+  const test::CliResult missing =
+      test::RunCli({"converge", "--dem", tmp.File("nope.tif"), "--out", tmp.File("out"), "--views",
+                    "hemisphere:42", "--resolutions", "64", "--area", "pixels"});
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_EQ(std::count(missing.stderr_text.begin(), missing.stderr_text.end(), '\n'), 1);
   EXPECT_NE(missing.stderr_text.find("nope.tif"), std::string::npos) << missing.stderr_text;

@@ -24,7 +24,8 @@ const std::string kDem = std::string(TERRAINFO_SAMPLES_DIR) + "/jacksboro_fault_
 const std::string kOrtho = std::string(TERRAINFO_SAMPLES_DIR) + "/jacksboro_orthophoto_utm.tif";
 
 // Runs with an environment variable set for the child only.
-test::CliResult RunWithEnv(const char* name, const char* value, const std::vector<std::string>& args) {
+test::CliResult RunWithEnv(const char* name, const char* value,
+                           const std::vector<std::string>& args) {
   ::setenv(name, value, 1);
   test::CliResult r = test::RunCli(args);
   ::unsetenv(name);
@@ -34,15 +35,16 @@ test::CliResult RunWithEnv(const char* name, const char* value, const std::vecto
 void ExpectOneLine(const test::CliResult& r, int code, const std::string& mention) {
   EXPECT_EQ(r.exit_code, code) << r.stderr_text;
   EXPECT_EQ(std::count(r.stderr_text.begin(), r.stderr_text.end(), '\n'), 1) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find(mention), std::string::npos) << "'" << mention << "' in: " << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find(mention), std::string::npos)
+      << "'" << mention << "' in: " << r.stderr_text;
 }
 
 TEST(HostileInput, ResolutionOutsideItsRangeIsAUsageError) {
   test::TempDir tmp;
   for (const char* v : {"-5", "-1", "0", "7", "99999", "abc", "64px"}) {
     SCOPED_TRACE(v);
-    const auto r = test::RunCli({"channel", "--dem", kDem, "--views", "hemisphere:12", "--resolution", v,
-                                 "--out", tmp.File("out"), "-q"});
+    const auto r = test::RunCli({"channel", "--dem", kDem, "--views", "hemisphere:12",
+                                 "--resolution", v, "--out", tmp.File("out"), "-q"});
     ExpectOneLine(r, 2, "--resolution: expected a side in pixels from 16 to 16384, or full");
     EXPECT_FALSE(fs::exists(tmp.path() / "out"));
   }
@@ -50,16 +52,18 @@ TEST(HostileInput, ResolutionOutsideItsRangeIsAUsageError) {
 
 TEST(HostileInput, MessagesNameTheFlagTheUserGave) {
   test::TempDir tmp;
-  const auto ref = test::RunCli({"converge", "--dem", kDem, "--views", "hemisphere:12", "--resolutions", "32,64",
-                                 "--reference", "bogus", "--out", tmp.File("c"), "-q"});
+  const auto ref =
+      test::RunCli({"converge", "--dem", kDem, "--views", "hemisphere:12", "--resolutions", "32,64",
+                    "--reference", "bogus", "--out", tmp.File("c"), "-q"});
   ExpectOneLine(ref, 3, "--reference bogus: expected pixels, analytic or supersample:K");
   EXPECT_EQ(ref.stderr_text.find("--area"), std::string::npos) << ref.stderr_text;
 
-  const auto ch = test::RunCli({"channel", "--dem", kDem, "--views", "hemisphere:12", "--resolution", "64",
-                                "--keep-channel", "--out", tmp.File("ch"), "-q"});
+  const auto ch =
+      test::RunCli({"channel", "--dem", kDem, "--views", "hemisphere:12", "--resolution", "64",
+                    "--keep-channel", "--out", tmp.File("ch"), "-q"});
   ASSERT_EQ(ch.exit_code, 0) << ch.stderr_text;
-  const auto cand = test::RunCli({"bestviews", "--channel", tmp.File("ch"), "--candidates", "sphere:7", "--n", "2",
-                                  "--out", tmp.File("bv"), "-q"});
+  const auto cand = test::RunCli({"bestviews", "--channel", tmp.File("ch"), "--candidates",
+                                  "sphere:7", "--n", "2", "--out", tmp.File("bv"), "-q"});
   ExpectOneLine(cand, 3, "--candidates sphere:7");
   EXPECT_EQ(cand.stderr_text.find("--views"), std::string::npos) << cand.stderr_text;
   EXPECT_FALSE(fs::exists(tmp.path() / "c"));
@@ -71,9 +75,11 @@ TEST(HostileInput, AnUndeclaredNodataSpikeInADemIsNamed) {
   std::vector<float> z(40 * 30, 250.0f);
   for (int k = 0; k < 40 * 30; ++k) z[k] += static_cast<float>(k % 40);
   z[17 * 40 + 23] = 3.0e38f;
-  test::WriteRaster(tmp.File("spike.tif"), 40, 30, z, {500000.0, 10.0, 0.0, 5200000.0, 0.0, -10.0}, 32633);
-  const auto r = test::RunCli({"channel", "--dem", tmp.File("spike.tif"), "--views", "hemisphere:12", "--resolution",
-                               "64", "--out", tmp.File("out"), "-q"});
+  test::WriteRaster(tmp.File("spike.tif"), 40, 30, z, {500000.0, 10.0, 0.0, 5200000.0, 0.0, -10.0},
+                    32633);
+  const auto r =
+      test::RunCli({"channel", "--dem", tmp.File("spike.tif"), "--views", "hemisphere:12",
+                    "--resolution", "64", "--out", tmp.File("out"), "-q"});
   ExpectOneLine(r, 3, tmp.File("spike.tif") + ": cell (column 23, row 17) holds 3");
   EXPECT_NE(r.stderr_text.find("undeclared nodata"), std::string::npos) << r.stderr_text;
   EXPECT_FALSE(fs::exists(tmp.path() / "out"));
@@ -81,7 +87,8 @@ TEST(HostileInput, AnUndeclaredNodataSpikeInADemIsNamed) {
 
 TEST(HostileInput, RenderBuffersAreSizedAgainstTheMemoryBudget) {
   test::TempDir tmp;
-  const std::vector<std::string> base = {"channel", "--dem", kDem, "--views", "hemisphere:12", "--resolution", "2000"};
+  const std::vector<std::string> base = {"channel",       "--dem",        kDem,  "--views",
+                                         "hemisphere:12", "--resolution", "2000"};
   auto with = [&](std::vector<std::string> extra, const std::string& out) {
     std::vector<std::string> a = base;
     a.insert(a.end(), extra.begin(), extra.end());
@@ -90,16 +97,20 @@ TEST(HostileInput, RenderBuffersAreSizedAgainstTheMemoryBudget) {
   };
   // 2000² analytic: 80 MB per worker. One worker over the budget: refused, naming --resolution.
   const auto one = RunWithEnv("TERRAINFO_MAX_MEMORY_MB", "50", with({"--threads", "1"}, "a"));
-  ExpectOneLine(one, 3, "--resolution 2000: one view's render buffers need 80 MB, above the memory budget of 52 MB");
+  ExpectOneLine(
+      one, 3,
+      "--resolution 2000: one view's render buffers need 80 MB, above the memory budget of 52 MB");
   // Two explicit workers over it: refused, naming --threads and how many fit.
   const auto two = RunWithEnv("TERRAINFO_MAX_MEMORY_MB", "120", with({"--threads", "2"}, "b"));
   ExpectOneLine(two, 3, "--threads 2 at --resolution 2000");
   EXPECT_NE(two.stderr_text.find("use --threads 1 or fewer"), std::string::npos) << two.stderr_text;
   // Automatic workers: as many as fit, with a warning (not hidden by -q), and the run succeeds.
-  const auto fit = RunWithEnv("TERRAINFO_MAX_MEMORY_MB", "120", with({"--threads", "0", "--area", "pixels"}, "c"));
+  const auto fit = RunWithEnv("TERRAINFO_MAX_MEMORY_MB", "120",
+                              with({"--threads", "0", "--area", "pixels"}, "c"));
   EXPECT_EQ(fit.exit_code, 0) << fit.stderr_text;
   if (std::thread::hardware_concurrency() > 7) {
-    EXPECT_NE(fit.stderr_text.find("worker threads instead of"), std::string::npos) << fit.stderr_text;
+    EXPECT_NE(fit.stderr_text.find("worker threads instead of"), std::string::npos)
+        << fit.stderr_text;
   }
   EXPECT_FALSE(fs::exists(tmp.path() / "a"));
   EXPECT_FALSE(fs::exists(tmp.path() / "b"));
@@ -107,11 +118,13 @@ TEST(HostileInput, RenderBuffersAreSizedAgainstTheMemoryBudget) {
 
 TEST(HostileInput, AnOrthophotoTooLargeToEnhanceIsRefusedFromItsHeader) {
   test::TempDir tmp;
-  const auto r = RunWithEnv("TERRAINFO_MAX_MEMORY_MB", "1",
-                            {"enhance", "--dem", kDem, "--texture", kOrtho, "--views", "hemisphere:12", "--resolution",
-                             "64", "--out", tmp.File("out"), "-q"});
+  const auto r =
+      RunWithEnv("TERRAINFO_MAX_MEMORY_MB", "1",
+                 {"enhance", "--dem", kDem, "--texture", kOrtho, "--views", "hemisphere:12",
+                  "--resolution", "64", "--out", tmp.File("out"), "-q"});
   ExpectOneLine(r, 3, kOrtho + ": the orthophoto is ");
-  EXPECT_NE(r.stderr_text.find("above the memory budget of 1 MB"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("above the memory budget of 1 MB"), std::string::npos)
+      << r.stderr_text;
   EXPECT_FALSE(fs::exists(tmp.path() / "out"));
 }
 
@@ -139,9 +152,13 @@ TEST(HostileInput, ASparse100000SquaredOrthophotoIsRefusedFromItsHeaderAtOnce) {
   const auto t0 = std::chrono::steady_clock::now();
   for (const char* cmd : {"enhance", "channel"}) {
     SCOPED_TRACE(cmd);
-    const auto r = test::RunCli({cmd, "--dem", kDem, "--texture", sparse, "--views", "hemisphere:12", "--resolution",
-                                 "64", "--out", tmp.File("out"), "-q"});
-    ExpectOneLine(r, 3, sparse + ": the orthophoto is 100000 x 100000 pixels; enhancing it at that resolution needs 100.0 GB");
+    const auto r =
+        test::RunCli({cmd, "--dem", kDem, "--texture", sparse, "--views", "hemisphere:12",
+                      "--resolution", "64", "--out", tmp.File("out"), "-q"});
+    ExpectOneLine(r, 3,
+                  sparse +
+                      ": the orthophoto is 100000 x 100000 pixels; enhancing it at that resolution "
+                      "needs 100.0 GB");
     EXPECT_FALSE(fs::exists(tmp.path() / "out"));
   }
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
@@ -150,7 +167,8 @@ TEST(HostileInput, ASparse100000SquaredOrthophotoIsRefusedFromItsHeaderAtOnce) {
 TEST(HostileInput, ALongOutputNameWorks) {
   test::TempDir tmp;
   const std::string out = tmp.File(std::string(250, 'o'));
-  const auto r = test::RunCli({"channel", "--dem", kDem, "--views", "hemisphere:12", "--resolution", "64", "--out", out, "-q"});
+  const auto r = test::RunCli({"channel", "--dem", kDem, "--views", "hemisphere:12", "--resolution",
+                               "64", "--out", out, "-q"});
   EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
   EXPECT_EQ(test::ListFiles(tmp.path()).front(), std::string(250, 'o'));  // nothing else beside it
@@ -164,9 +182,11 @@ TEST(HostileInput, ViewsWhoseNamesMapToOneFileRenderIntoTwo) {
   std::getline(in, header);
   std::getline(in, row);
   const std::string rest = row.substr(row.find(','));
-  test::WriteText(tmp.path() / "poses.csv", header + "\nsub/a.JPG" + rest + "\nsub_a.JPG" + rest + "\n");
-  const auto r = test::RunCli({"render", "--dem", kDem, "--views", tmp.File("poses.csv"), "--view", "sub/a.JPG",
-                               "--view", "sub_a.JPG", "--size", "64x48", "--out", tmp.File("png"), "-q"});
+  test::WriteText(tmp.path() / "poses.csv",
+                  header + "\nsub/a.JPG" + rest + "\nsub_a.JPG" + rest + "\n");
+  const auto r = test::RunCli({"render", "--dem", kDem, "--views", tmp.File("poses.csv"), "--view",
+                               "sub/a.JPG", "--view", "sub_a.JPG", "--size", "64x48", "--out",
+                               tmp.File("png"), "-q"});
   if (r.exit_code == 1 && r.stderr_text.find("OSMesa") != std::string::npos) {
     TERRAINFO_SKIP_MISSING_DEP(r.stderr_text);
   }

@@ -27,7 +27,8 @@ using json = nlohmann::json;
 void WriteHillObj(const fs::path& dir, bool flip_first = false) {
   WriteText(dir / "tex" / "a.png", "png");
   WriteText(dir / "tex" / "b.png", "png");
-  WriteText(dir / "hill.mtl", "newmtl a\nKd 0.5 0.5 0.5\nmap_Kd tex\\a.png\nnewmtl b\nmap_Kd tex/b.png\n");
+  WriteText(dir / "hill.mtl",
+            "newmtl a\nKd 0.5 0.5 0.5\nmap_Kd tex\\a.png\nnewmtl b\nmap_Kd tex/b.png\n");
   std::string s = "mtllib hill.mtl\n";
   char line[128];
   const int w = 6, h = 5;
@@ -59,8 +60,8 @@ void WriteHillObj(const fs::path& dir, bool flip_first = false) {
 
 std::vector<std::string> ChannelMesh(const fs::path& mesh, const fs::path& out,
                                      std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {"channel", "--mesh", mesh.string(), "--out", out.string(),
-                                "--views", "hemisphere:42", "--resolution", "96", "--quiet"};
+  std::vector<std::string> a = {"channel", "--mesh",        mesh.string(),  "--out", out.string(),
+                                "--views", "hemisphere:42", "--resolution", "96",    "--quiet"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -73,9 +74,9 @@ TEST(CliMesh, ChannelOnATexturedObjWritesTheMeshOutputs) {
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_EQ(r.stdout_text, "");
   // No rasters for a mesh: they live on a DEM's grid.
-  EXPECT_EQ(test::ListFiles(out), (std::vector<std::string>{"cameras.json", "polygonal.csv", "polygonal.ply",
-                                                            "polygonal.vtp", "summary.json",
-                                                            "viewpoints.csv"}));
+  EXPECT_EQ(test::ListFiles(out),
+            (std::vector<std::string>{"cameras.json", "polygonal.csv", "polygonal.ply",
+                                      "polygonal.vtp", "summary.json", "viewpoints.csv"}));
   const json s = json::parse(ReadFile(out / "summary.json"));
   const json& in = s.at("input");
   EXPECT_EQ(in.at("mesh").get<std::string>(), fs::absolute(tmp.path() / "hill.obj").string());
@@ -118,7 +119,8 @@ TEST(CliMesh, ChannelOnATexturedObjWritesTheMeshOutputs) {
 TEST(CliMesh, RepairIsRecordedInTheSummary) {
   test::TempDir tmp;
   WriteHillObj(tmp.path(), true);
-  const test::CliResult plain = test::RunCli(ChannelMesh(tmp.path() / "hill.obj", tmp.path() / "a"));
+  const test::CliResult plain =
+      test::RunCli(ChannelMesh(tmp.path() / "hill.obj", tmp.path() / "a"));
   ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
   EXPECT_NE(plain.stderr_text.find("--cull none"), std::string::npos) << plain.stderr_text;
   const json a = json::parse(ReadFile(tmp.path() / "a" / "summary.json"));
@@ -185,10 +187,12 @@ TEST(CliMesh, UsageErrorsOfTheInputOptions) {
   const std::string mesh = (tmp.path() / "hill.obj").string(), out = (tmp.path() / "out").string();
   ExpectFailure(tmp, {"channel", "--out", out, "--views", "hemisphere:12"}, 2,
                 {"--dem or --mesh", "required"});
-  ExpectFailure(tmp, {"channel", "--dem", mesh, "--mesh", mesh, "--out", out, "--views",
-                      "hemisphere:12"}, 2, {"excludes"});
-  ExpectFailure(tmp, {"channel", "--dem", mesh, "--repair", "--out", out, "--views",
-                      "hemisphere:12"}, 2, {"--repair", "--mesh"});
+  ExpectFailure(
+      tmp, {"channel", "--dem", mesh, "--mesh", mesh, "--out", out, "--views", "hemisphere:12"}, 2,
+      {"excludes"});
+  ExpectFailure(tmp,
+                {"channel", "--dem", mesh, "--repair", "--out", out, "--views", "hemisphere:12"}, 2,
+                {"--repair", "--mesh"});
   ExpectFailure(tmp, {"converge", "--views", "hemisphere:12", "--out", out}, 2,
                 {"--dem or --mesh"});
 }
@@ -209,9 +213,10 @@ TEST(CliMesh, BadMeshInputExitsThreeAndWritesNothing) {
   ExpectFailure(tmp, ChannelMesh(obj("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"), out), 3,
                 {"range.obj:4", "vertex index '7'", "out of range"});
   // A missing MTL; a missing texture (and the flag that lets it go on).
-  ExpectFailure(tmp, ChannelMesh(obj("nomtl.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
-                                 out),
-                3, {"nomtl.obj:1", "gone.mtl", "not found", "--allow-missing-textures"});
+  ExpectFailure(
+      tmp,
+      ChannelMesh(obj("nomtl.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), out),
+      3, {"nomtl.obj:1", "gone.mtl", "not found", "--allow-missing-textures"});
   WriteText(dir / "notex.mtl", "newmtl m\nmap_Kd missing.png\n");
   const fs::path notex =
       obj("notex.obj", "mtllib notex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");

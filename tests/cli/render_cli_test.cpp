@@ -20,17 +20,20 @@ class RenderCli : public ::testing::Test {
   void SetUp() override {
     std::vector<float> z(20 * 20);
     for (int r = 0; r < 20; ++r) {
-      for (int c = 0; c < 20; ++c) z[static_cast<size_t>(r * 20 + c)] = float(10 * std::sin(c * 0.4) * std::cos(r * 0.3));
+      for (int c = 0; c < 20; ++c)
+        z[static_cast<size_t>(r * 20 + c)] = float(10 * std::sin(c * 0.4) * std::cos(r * 0.3));
     }
-    test::WriteRaster(tmp_.File("dem.tif"), 20, 20, z, {500000.0, 10.0, 0.0, 5200000.0, 0.0, -10.0}, 32633);
+    test::WriteRaster(tmp_.File("dem.tif"), 20, 20, z, {500000.0, 10.0, 0.0, 5200000.0, 0.0, -10.0},
+                      32633);
   }
   test::TempDir tmp_;
 };
 
 TEST_F(RenderCli, FreeCameraWritesAPngOfTheRequestedSize) {
-  const auto r = test::RunCli({"render", "--dem", tmp_.File("dem.tif"), "--eye", "500100,5199900,300", "--target",
-                               "500100,5199900,0", "--up", "0,1,0", "--fov", "60", "--size", "160x120", "--legend",
-                               "--headlight", "--out", tmp_.File("out"), "-q"});
+  const auto r =
+      test::RunCli({"render", "--dem", tmp_.File("dem.tif"), "--eye", "500100,5199900,300",
+                    "--target", "500100,5199900,0", "--up", "0,1,0", "--fov", "60", "--size",
+                    "160x120", "--legend", "--headlight", "--out", tmp_.File("out"), "-q"});
   if (r.exit_code == 1 && r.stderr_text.find("OSMesa") != std::string::npos) {
     TERRAINFO_SKIP_MISSING_DEP(r.stderr_text);
   }
@@ -60,12 +63,13 @@ size_t DistinctColours(const std::string& png) {
 
 // A measure shading from a channel folder, from a named view of the set, and the view sphere.
 TEST_F(RenderCli, MeasureOfAChannelFromANamedViewAndTheViewSphere) {
-  const auto ch = test::RunCli({"channel", "--dem", tmp_.File("dem.tif"), "--views", "hemisphere:42",
-                                "--resolution", "64", "--out", tmp_.File("ch"), "-q"});
+  const auto ch =
+      test::RunCli({"channel", "--dem", tmp_.File("dem.tif"), "--views", "hemisphere:42",
+                    "--resolution", "64", "--out", tmp_.File("ch"), "-q"});
   ASSERT_EQ(ch.exit_code, 0) << ch.stderr_text;
-  const auto r = test::RunCli({"render", "--channel", tmp_.File("ch"), "--measure", "i2", "--power", "2",
-                               "--views", "hemisphere:42", "--view", "hemisphere42_0000", "--size", "96x96",
-                               "--out", tmp_.File("m"), "-q"});
+  const auto r = test::RunCli({"render", "--channel", tmp_.File("ch"), "--measure", "i2", "--power",
+                               "2", "--views", "hemisphere:42", "--view", "hemisphere42_0000",
+                               "--size", "96x96", "--out", tmp_.File("m"), "-q"});
   if (r.exit_code == 1 && r.stderr_text.find("OSMesa") != std::string::npos) {
     TERRAINFO_SKIP_MISSING_DEP(r.stderr_text);
   }
@@ -74,8 +78,8 @@ TEST_F(RenderCli, MeasureOfAChannelFromANamedViewAndTheViewSphere) {
   ASSERT_TRUE(fs::exists(measure_png)) << test::ListFiles(tmp_.File("m")).size();
   // A grey shading of a varied I2 field: many grey levels, not a flat fill.
   EXPECT_GT(DistinctColours(measure_png), 10u);
-  const auto vs = test::RunCli({"render", "--channel", tmp_.File("ch"), "--view-sphere", "vmi", "--size",
-                                "200x150", "--out", tmp_.File("vs"), "-q"});
+  const auto vs = test::RunCli({"render", "--channel", tmp_.File("ch"), "--view-sphere", "vmi",
+                                "--size", "200x150", "--out", tmp_.File("vs"), "-q"});
   ASSERT_EQ(vs.exit_code, 0) << vs.stderr_text;
   const std::vector<std::string> files = test::ListFiles(tmp_.File("vs"));
   size_t pngs = 0;
@@ -90,16 +94,16 @@ TEST_F(RenderCli, MeasureOfAChannelFromANamedViewAndTheViewSphere) {
 }
 
 TEST_F(RenderCli, UnknownViewNameExits3WithNoOutput) {
-  const auto r = test::RunCli({"render", "--dem", tmp_.File("dem.tif"), "--views", "hemisphere:42", "--view",
-                               "no_such_view", "--out", tmp_.File("out"), "-q"});
+  const auto r = test::RunCli({"render", "--dem", tmp_.File("dem.tif"), "--views", "hemisphere:42",
+                               "--view", "no_such_view", "--out", tmp_.File("out"), "-q"});
   EXPECT_EQ(r.exit_code, 3) << r.stderr_text;
   EXPECT_NE(r.stderr_text.find("no_such_view"), std::string::npos) << r.stderr_text;
   EXPECT_FALSE(fs::exists(tmp_.File("out")));
 }
 
 TEST_F(RenderCli, BadEyeExits3WithNoOutput) {
-  const auto r = test::RunCli({"render", "--dem", tmp_.File("dem.tif"), "--eye", "1,2", "--target", "0,0,0",
-                               "--out", tmp_.File("out"), "-q"});
+  const auto r = test::RunCli({"render", "--dem", tmp_.File("dem.tif"), "--eye", "1,2", "--target",
+                               "0,0,0", "--out", tmp_.File("out"), "-q"});
   EXPECT_EQ(r.exit_code, 3) << r.stderr_text;
   EXPECT_NE(r.stderr_text.find("--eye"), std::string::npos) << r.stderr_text;
   EXPECT_FALSE(fs::exists(tmp_.File("out")));

@@ -26,13 +26,16 @@ std::string Read(const fs::path& p) {
   return ss.str();
 }
 
-void Write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void Write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 // 30×25 cells of 10 m in UTM 33N around (502490, 5203285), heights 300 ± 20 m.
 void WriteDem(const std::string& path) {
   std::vector<float> z;
   for (int r = 0; r < 25; ++r) {
-    for (int c = 0; c < 30; ++c) z.push_back(static_cast<float>(300 + 20 * std::sin(0.4 * c) * std::cos(0.3 * r)));
+    for (int c = 0; c < 30; ++c)
+      z.push_back(static_cast<float>(300 + 20 * std::sin(0.4 * c) * std::cos(0.3 * r)));
   }
   test::WriteRaster(path, 30, 25, z, {502340.0, 10.0, 0.0, 5203410.0, 0.0, -10.0}, 32633);
 }
@@ -58,11 +61,14 @@ struct Fixture {
 
 TEST(ViewsCli, ExportsCamerasFrustaAndFootprintsAndDropsBadCamerasByName) {
   Fixture f;
-  const auto r = test::RunCli({"views", "--dem", f.dem, "--views", f.poses, "--out", f.out, "--quiet"});
+  const auto r =
+      test::RunCli({"views", "--dem", f.dem, "--views", f.poses, "--out", f.out, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("'under.jpg' dropped: inside or below the terrain"), std::string::npos)
+  EXPECT_NE(r.stderr_text.find("'under.jpg' dropped: inside or below the terrain"),
+            std::string::npos)
       << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("'sky.jpg' dropped: looks away"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("'sky.jpg' dropped: looks away"), std::string::npos)
+      << r.stderr_text;
   const json cams = json::parse(Read(fs::path(f.out) / "cameras.json"));
   ASSERT_EQ(cams.size(), 1u);
   const json& c = cams[0];
@@ -101,7 +107,8 @@ TEST(ViewsCli, ExportsCamerasFrustaAndFootprintsAndDropsBadCamerasByName) {
 
 TEST(ViewsCli, GeneratedSetsAndPosesWithoutTerrain) {
   Fixture f;
-  const auto gen = test::RunCli({"views", "--dem", f.dem, "--views", "hemisphere:12", "--out", f.out, "-q"});
+  const auto gen =
+      test::RunCli({"views", "--dem", f.dem, "--views", "hemisphere:12", "--out", f.out, "-q"});
   ASSERT_EQ(gen.exit_code, 0) << gen.stderr_text;
   EXPECT_EQ(json::parse(Read(fs::path(f.out) / "cameras.json")).size(), 6u);
   const auto bare = test::RunCli({"views", "--views", f.poses, "--out", f.tmp.File("bare"), "-q"});
@@ -120,7 +127,8 @@ void ExpectBadPoses(const std::string& text, const std::vector<std::string>& men
     const auto r = test::RunCli({cmd, "--dem", f.dem, "--views", f.poses, "--out", f.out, "-q"});
     EXPECT_EQ(r.exit_code, 3) << r.stderr_text;
     EXPECT_EQ(std::count(r.stderr_text.begin(), r.stderr_text.end(), '\n'), 1) << r.stderr_text;
-    for (const std::string& m : mentions) EXPECT_NE(r.stderr_text.find(m), std::string::npos) << r.stderr_text;
+    for (const std::string& m : mentions)
+      EXPECT_NE(r.stderr_text.find(m), std::string::npos) << r.stderr_text;
     EXPECT_EQ(test::ListFiles(f.tmp.path()), (std::vector<std::string>{"dem.tif", "poses.csv"}));
   }
 }
@@ -146,9 +154,11 @@ TEST(ViewsCli, ChannelRendersPhotosAtTheirAspectRatio) {
   EXPECT_EQ(s.at("resolution"), 640);
   EXPECT_GT(s.at("seen_triangles").get<int>(), 100);
   // The channel's cameras.json: the cameras it used, as terrainfo views writes them.
-  const auto v = test::RunCli({"views", "--dem", f.dem, "--views", f.poses, "--out", f.tmp.File("v"), "--quiet"});
+  const auto v = test::RunCli(
+      {"views", "--dem", f.dem, "--views", f.poses, "--out", f.tmp.File("v"), "--quiet"});
   ASSERT_EQ(v.exit_code, 0) << v.stderr_text;
-  EXPECT_EQ(Read(fs::path(f.out) / "cameras.json"), Read(fs::path(f.tmp.File("v")) / "cameras.json"));
+  EXPECT_EQ(Read(fs::path(f.out) / "cameras.json"),
+            Read(fs::path(f.tmp.File("v")) / "cameras.json"));
   const auto d = test::RunCli({"channel", "--dem", f.dem, "--views", "csv:" + f.poses, "--out",
                                f.tmp.File("o2"), "--quiet"});
   ASSERT_EQ(d.exit_code, 0) << d.stderr_text;

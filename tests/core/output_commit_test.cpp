@@ -53,7 +53,8 @@ void MakeOld(const fs::path& dest) {
 void StageNew(OutputDir& out) {
   Write(out.File("summary.json"), "new");
   Write(out.File("a.txt"), "new a");
-  for (int k = 0; k < kNewFiles; ++k) Write(out.File("sub/f" + std::to_string(k) + ".txt"), std::string(2000, 'n'));
+  for (int k = 0; k < kNewFiles; ++k)
+    Write(out.File("sub/f" + std::to_string(k) + ".txt"), std::string(2000, 'n'));
 }
 Files NewListing() {
   Files f = {"a.txt", "sub"};
@@ -70,13 +71,15 @@ std::string State(const fs::path& dest) {
   files.erase(std::remove_if(files.begin(), files.end(),
                              [](const std::string& f) { return f.rfind(".terrainfo", 0) == 0; }),
               files.end());
-  if (files == Files{"a.txt", "only_old.txt", "summary.json"} && Read(dest / "summary.json") == "old" &&
-      Read(dest / "a.txt") == "old a") {
+  if (files == Files{"a.txt", "only_old.txt", "summary.json"} &&
+      Read(dest / "summary.json") == "old" && Read(dest / "a.txt") == "old a") {
     return "old";
   }
-  if (files == NewListing() && Read(dest / "summary.json") == "new" && Read(dest / "a.txt") == "new a") {
+  if (files == NewListing() && Read(dest / "summary.json") == "new" &&
+      Read(dest / "a.txt") == "new a") {
     bool complete = true;
-    for (int k = 0; k < kNewFiles; ++k) complete &= Read(dest / ("sub/f" + std::to_string(k) + ".txt")).size() == 2000;
+    for (int k = 0; k < kNewFiles; ++k)
+      complete &= Read(dest / ("sub/f" + std::to_string(k) + ".txt")).size() == 2000;
     if (complete) return "new";
   }
   std::string s = "mixed:";
@@ -134,12 +137,13 @@ TEST(OutputCommit, AKillAtEachStepLeavesTheOldOrTheNewFolder) {
   struct Case {
     const char* step;
     bool exchange;
-    const char* seen;       // what a reader sees right after the kill
-    const char* after;      // and after the next run's clean-up
+    const char* seen;   // what a reader sees right after the kill
+    const char* after;  // and after the next run's clean-up
   };
-  for (const Case& c : {Case{"synced", true, "old", "old"}, Case{"swapped", true, "new", "new"},
-                        Case{"done", true, "new", "new"}, Case{"synced", false, "old", "old"},
-                        Case{"old-aside", false, "missing", "old"}, Case{"new-in", false, "new", "new"}}) {
+  for (const Case& c :
+       {Case{"synced", true, "old", "old"}, Case{"swapped", true, "new", "new"},
+        Case{"done", true, "new", "new"}, Case{"synced", false, "old", "old"},
+        Case{"old-aside", false, "missing", "old"}, Case{"new-in", false, "new", "new"}}) {
     SCOPED_TRACE(std::string(c.step) + (c.exchange ? " (exchange)" : " (old folder aside)"));
     test::TempDir tmp;
     const fs::path dest = tmp.path() / "result";
@@ -163,7 +167,8 @@ TEST(OutputCommit, KillsAtRandomInstantsNeverLeaveAMix) {
   MakeOld(dest);
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(InChild(run), 0);
-  const double run_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const double run_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(State(dest), "new");
   std::mt19937 rng(20261220);
   std::uniform_real_distribution<double> delay(0.0, 1.3 * run_us);
@@ -181,7 +186,8 @@ TEST(OutputCommit, KillsAtRandomInstantsNeverLeaveAMix) {
     (seen == "old" ? olds : news)++;
     NextRunCleansUp(tmp.path(), dest, seen);
   }
-  std::printf("80 kills over %.0f us runs: %d left the earlier folder, %d the new one\n", run_us, olds, news);
+  std::printf("80 kills over %.0f us runs: %d left the earlier folder, %d the new one\n", run_us,
+              olds, news);
 }
 
 TEST(OutputCommit, SigtermRemovesTheStagingFolderAndTheLock) {
@@ -203,7 +209,8 @@ TEST(OutputCommit, SigtermRemovesTheStagingFolderAndTheLock) {
 
 // Runs f in a child with a private mount namespace and a tmpfs mounted at `mnt`; f returns "" on
 // success or what failed. Returns "skip: why" where no namespace or mount is allowed.
-std::string WithTmpfs(const fs::path& mnt, const std::function<std::string()>& f, const char* size = "size=512m") {
+std::string WithTmpfs(const fs::path& mnt, const std::function<std::string()>& f,
+                      const char* size = "size=512m") {
   fs::create_directories(mnt);
   const fs::path result = mnt.parent_path() / "result.txt";
   const int status = InChild([&] {
@@ -222,15 +229,16 @@ std::string WithTmpfs(const fs::path& mnt, const std::function<std::string()>& f
     }
     std::ofstream(result) << r;
   });
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "child failed: status " + std::to_string(status);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return "child failed: status " + std::to_string(status);
   return Read(result);
 }
 
 #define RUN_ON_TMPFS(mnt, body, ...)                           \
   do {                                                         \
     const std::string r = WithTmpfs(mnt, body, ##__VA_ARGS__); \
-    if (r.rfind("skip: ", 0) == 0) GTEST_SKIP() << r; \
-    EXPECT_EQ(r, "");                                 \
+    if (r.rfind("skip: ", 0) == 0) GTEST_SKIP() << r;          \
+    EXPECT_EQ(r, "");                                          \
   } while (0)
 
 TEST(OutputCommit, AMountPointIsReplacedEntryByEntry) {
@@ -240,7 +248,8 @@ TEST(OutputCommit, AMountPointIsReplacedEntryByEntry) {
     MakeOld(mnt);
     {
       OutputDir out(mnt);
-      if (out.staging().parent_path() != mnt) return "staging not inside the mount point: " + out.staging().string();
+      if (out.staging().parent_path() != mnt)
+        return "staging not inside the mount point: " + out.staging().string();
       StageNew(out);
       out.Commit();
     }
@@ -259,7 +268,8 @@ TEST(OutputCommit, AKillDuringAnInPlaceCommitIsRolledBackOrCompleted) {
       for (const auto& e : fs::directory_iterator(mnt)) fs::remove_all(e.path());
       MakeOld(mnt);
       const int status = CommitKilledAt(mnt, step, true);
-      if (!WIFEXITED(status) || WEXITSTATUS(status) != 42) return step + ": child status " + std::to_string(status);
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 42)
+        return step + ": child status " + std::to_string(status);
       { OutputDir next(mnt); }  // the next run rolls back from the journal
       if (State(mnt) != after) return step + ": after the next run: " + State(mnt);
       const Files left = test::ListFiles(mnt);
@@ -272,7 +282,8 @@ TEST(OutputCommit, AKillDuringAnInPlaceCommitIsRolledBackOrCompleted) {
 }
 
 TEST(OutputCommit, ASymlinkOntoAnotherFilesystemIsCommittedThere) {
-  if (!std::getenv("TERRAINFO_CLI")) GTEST_SKIP() << "needs the CLI: run through ctest (TERRAINFO_CLI)";
+  if (!std::getenv("TERRAINFO_CLI"))
+    GTEST_SKIP() << "needs the CLI: run through ctest (TERRAINFO_CLI)";
   test::TempDir tmp;
   const fs::path mnt = tmp.path() / "mnt";
   RUN_ON_TMPFS(mnt, [&]() -> std::string {
@@ -288,37 +299,49 @@ TEST(OutputCommit, ASymlinkOntoAnotherFilesystemIsCommittedThere) {
     if (!fs::is_symlink(tmp.path() / "out")) return "the symlink was replaced";
     // The whole CLI into the mount point and through the symlink (the case of `-v host:/out`).
     for (const fs::path& out : {mnt / "channel", tmp.path() / "out"}) {
-      const test::CliResult run = test::RunCli({"channel", "--dem", std::string(TERRAINFO_SAMPLES_DIR) +
-                                                "/jacksboro_fault_dem.tif", "--views", "hemisphere:12",
-                                                "--resolution", "64", "--out", out.string(), "-q"});
+      const test::CliResult run = test::RunCli(
+          {"channel", "--dem", std::string(TERRAINFO_SAMPLES_DIR) + "/jacksboro_fault_dem.tif",
+           "--views", "hemisphere:12", "--resolution", "64", "--out", out.string(), "-q"});
       if (run.exit_code != 0) {
-        return "channel --out " + out.string() + ": exit " + std::to_string(run.exit_code) + ": " + run.stderr_text;
+        return "channel --out " + out.string() + ": exit " + std::to_string(run.exit_code) + ": " +
+               run.stderr_text;
       }
-      if (!fs::exists(out / "summary.json") || !fs::exists(out / "i2.tif")) return "channel --out " + out.string() + ": no outputs";
+      if (!fs::exists(out / "summary.json") || !fs::exists(out / "i2.tif"))
+        return "channel --out " + out.string() + ": no outputs";
     }
     return "";
   });
 }
 
 TEST(OutputCommit, AFullDiskFailsTheRunAndLeavesNothing) {
-  if (!std::getenv("TERRAINFO_CLI")) GTEST_SKIP() << "needs the CLI: run through ctest (TERRAINFO_CLI)";
+  if (!std::getenv("TERRAINFO_CLI"))
+    GTEST_SKIP() << "needs the CLI: run through ctest (TERRAINFO_CLI)";
   test::TempDir tmp;
   const fs::path mnt = tmp.path() / "mnt";
-  RUN_ON_TMPFS(mnt, [&]() -> std::string {
-    for (const char* cmd : {"channel", "demo"}) {
-      std::vector<std::string> args = {cmd, "--views", "hemisphere:12", "--resolution", "64", "--out",
-                                       (mnt / "out").string(), "-q"};
-      if (std::string(cmd) == "channel") args.insert(args.begin() + 1, {"--dem", std::string(TERRAINFO_SAMPLES_DIR) + "/jacksboro_fault_dem.tif"});
-      const test::CliResult run = test::RunCli(args);
-      if (run.exit_code != 1) return std::string(cmd) + ": exit " + std::to_string(run.exit_code) + ": " + run.stderr_text;
-      if (run.stderr_text.find("disk full") == std::string::npos && run.stderr_text.find("No space") == std::string::npos) {
-        return std::string(cmd) + ": no word of the full disk: " + run.stderr_text;
-      }
-      if (!run.stdout_text.empty()) return std::string(cmd) + ": printed " + run.stdout_text;
-      if (!test::ListFiles(mnt).empty()) return std::string(cmd) + ": left " + test::ListFiles(mnt).front();
-    }
-    return "";
-  }, "size=1m");
+  RUN_ON_TMPFS(
+      mnt,
+      [&]() -> std::string {
+        for (const char* cmd : {"channel", "demo"}) {
+          std::vector<std::string> args = {cmd,  "--views", "hemisphere:12",        "--resolution",
+                                           "64", "--out",   (mnt / "out").string(), "-q"};
+          if (std::string(cmd) == "channel")
+            args.insert(args.begin() + 1,
+                        {"--dem", std::string(TERRAINFO_SAMPLES_DIR) + "/jacksboro_fault_dem.tif"});
+          const test::CliResult run = test::RunCli(args);
+          if (run.exit_code != 1)
+            return std::string(cmd) + ": exit " + std::to_string(run.exit_code) + ": " +
+                   run.stderr_text;
+          if (run.stderr_text.find("disk full") == std::string::npos &&
+              run.stderr_text.find("No space") == std::string::npos) {
+            return std::string(cmd) + ": no word of the full disk: " + run.stderr_text;
+          }
+          if (!run.stdout_text.empty()) return std::string(cmd) + ": printed " + run.stdout_text;
+          if (!test::ListFiles(mnt).empty())
+            return std::string(cmd) + ": left " + test::ListFiles(mnt).front();
+        }
+        return "";
+      },
+      "size=1m");
 }
 
 }  // namespace

@@ -106,7 +106,8 @@ TEST(OutputDir, AFolderOfOtherFilesIsRefusedNotReplaced) {
     OutputDir out(dest);
     FAIL() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("not an earlier terrainfo output"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not an earlier terrainfo output"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(Read(dest / "thesis.tex"), "years of work");
   EXPECT_EQ(test::ListFiles(tmp.path()), (Files{"documents", "documents/thesis.tex"}));
@@ -133,7 +134,8 @@ TEST(OutputDir, ASecondRunIntoTheSameFolderFailsAtOnce) {
       OutputDir second(dest);
       FAIL() << "no exception";
     } catch (const IoError& e) {
-      EXPECT_NE(std::string(e.what()).find("another terrainfo run is writing this output folder"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("another terrainfo run is writing this output folder"),
+                std::string::npos)
           << e.what();
     }
     Write(first.File("summary.json"), "first");
@@ -144,7 +146,8 @@ TEST(OutputDir, ASecondRunIntoTheSameFolderFailsAtOnce) {
     Write(third.File("summary.json"), "{}");
     third.Commit();
   }
-  EXPECT_EQ(test::ListFiles(tmp.path()), (Files{"result", "result/summary.json"}));  // no lock file left
+  EXPECT_EQ(test::ListFiles(tmp.path()),
+            (Files{"result", "result/summary.json"}));  // no lock file left
 }
 
 TEST(OutputDir, StagingFoldersOfInterruptedRunsAreRemoved) {
@@ -158,7 +161,8 @@ TEST(OutputDir, StagingFoldersOfInterruptedRunsAreRemoved) {
     Write(out.File("a.txt"), "alpha");
     out.Commit();
   }
-  EXPECT_EQ(test::ListFiles(tmp.path()), (Files{".other.partial-999999", "result", "result/a.txt"}));
+  EXPECT_EQ(test::ListFiles(tmp.path()),
+            (Files{".other.partial-999999", "result", "result/a.txt"}));
 }
 
 TEST(OutputDir, AFolderSetAsideByAnInterruptedCommitIsRestored) {
@@ -179,7 +183,8 @@ TEST(OutputDir, ASymlinkedDestinationIsWrittenWhereItPoints) {
   fs::create_directory_symlink(tmp.path() / "disk/real", tmp.path() / "work/out");
   {
     OutputDir out(tmp.path() / "work/out");
-    EXPECT_EQ(out.staging().parent_path(), fs::canonical(tmp.path() / "disk"));  // beside the real folder
+    EXPECT_EQ(out.staging().parent_path(),
+              fs::canonical(tmp.path() / "disk"));  // beside the real folder
     Write(out.File("summary.json"), "new");
     out.Commit();
   }
@@ -250,12 +255,17 @@ TEST(CheckOutputAgainstInputs, RefusesAnOutputThatIsOrHoldsAnInput) {
       return std::string(e.what());
     }
   };
-  EXPECT_NE(refused(tmp.path() / "r", tmp.path() / "r/i1.tif").find("--out holds the input --dem"), std::string::npos);
-  EXPECT_NE(refused(tmp.path() / "r", tmp.path() / "r").find("--out is the folder of the input --dem"), std::string::npos);
-  EXPECT_NE(refused(tmp.path() / "link", tmp.path() / "r/sub/../i1.tif"), "");  // through a symlink and ".."
+  EXPECT_NE(refused(tmp.path() / "r", tmp.path() / "r/i1.tif").find("--out holds the input --dem"),
+            std::string::npos);
+  EXPECT_NE(
+      refused(tmp.path() / "r", tmp.path() / "r").find("--out is the folder of the input --dem"),
+      std::string::npos);
+  EXPECT_NE(refused(tmp.path() / "link", tmp.path() / "r/sub/../i1.tif"),
+            "");  // through a symlink and ".."
   EXPECT_NE(refused(tmp.path() / "r/sub/..", tmp.path() / "link/i1.tif"), "");
-  EXPECT_EQ(refused(tmp.path() / "r/sub", tmp.path() / "r/i1.tif"), "");  // an output beside the input
-  EXPECT_EQ(refused(tmp.path() / "r/out", tmp.path() / "r"), "");        // inside an input folder
+  EXPECT_EQ(refused(tmp.path() / "r/sub", tmp.path() / "r/i1.tif"),
+            "");                                                   // an output beside the input
+  EXPECT_EQ(refused(tmp.path() / "r/out", tmp.path() / "r"), "");  // inside an input folder
 }
 
 TEST(OutputDir, RegularFileDestinationIsInputError) {

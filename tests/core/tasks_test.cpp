@@ -29,7 +29,8 @@ TEST(TaskGroup, RunsEveryJobAndTheJobsTheyAdd) {
       });
     }
     group.Run(threads);
-    for (int k = 0; k < 20; ++k) EXPECT_EQ(runs[k].load(), 1) << "job " << k << ", threads " << threads;
+    for (int k = 0; k < 20; ++k)
+      EXPECT_EQ(runs[k].load(), 1) << "job " << k << ", threads " << threads;
   }
 }
 

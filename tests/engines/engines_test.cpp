@@ -29,8 +29,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 bool HaveOsmesa() { return !OsmesaEngineUnavailable().has_value(); }
 
-#define SKIP_WITHOUT_OSMESA(kind)                                                        \
-  if ((kind) == EngineKind::kOsmesa && !HaveOsmesa()) {                                  \
+#define SKIP_WITHOUT_OSMESA(kind)                                                                  \
+  if ((kind) == EngineKind::kOsmesa && !HaveOsmesa()) {                                            \
     TERRAINFO_SKIP_MISSING_DEP("no OSMesa core 4.5 context here: " << *OsmesaEngineUnavailable()); \
   }
 
@@ -49,7 +49,7 @@ double AreaOf(const ViewHits& hits, uint32_t id) {
 }
 
 ChannelResult RunChannelWith(EngineKind kind, const Mesh& mesh, const std::vector<Camera>& cams,
-                  const std::string& area) {
+                             const std::string& area) {
   RasterOptions o;
   o.area = ParseAreaSpec(area);
   const auto engine = MakeEngine(kind, mesh, o);
@@ -60,19 +60,24 @@ ChannelResult RunChannelWith(EngineKind kind, const Mesh& mesh, const std::vecto
 }
 
 TEST(Engines, ParsesNamesAndChooses) {
-  for (EngineKind k : {EngineKind::kAuto, EngineKind::kRaster, EngineKind::kEmbree, EngineKind::kOsmesa}) {
+  for (EngineKind k :
+       {EngineKind::kAuto, EngineKind::kRaster, EngineKind::kEmbree, EngineKind::kOsmesa}) {
     EXPECT_EQ(ParseEngineKind(EngineKindName(k)), k);
   }
   EXPECT_THROW(ParseEngineKind("gpu"), InputError);
   EXPECT_THROW(ParseEngineKind(""), InputError);
   const Mesh small = test::SyntheticTerrain(20, 20);
-  EXPECT_EQ(ChooseEngine(EngineKind::kOsmesa, small, ParseAreaSpec("pixels"), {}).kind, EngineKind::kOsmesa);
-  EXPECT_EQ(ChooseEngine(EngineKind::kAuto, small, ParseAreaSpec("pixels"), {}).kind, EngineKind::kRaster);
-  EXPECT_EQ(ChooseEngine(EngineKind::kAuto, small, ParseAreaSpec("analytic"), {}).kind, EngineKind::kRaster);
+  EXPECT_EQ(ChooseEngine(EngineKind::kOsmesa, small, ParseAreaSpec("pixels"), {}).kind,
+            EngineKind::kOsmesa);
+  EXPECT_EQ(ChooseEngine(EngineKind::kAuto, small, ParseAreaSpec("pixels"), {}).kind,
+            EngineKind::kRaster);
+  EXPECT_EQ(ChooseEngine(EngineKind::kAuto, small, ParseAreaSpec("analytic"), {}).kind,
+            EngineKind::kRaster);
   // Framing: the top camera of a 2 m wide view over a 20 m terrain sees 1 % of it; a sphere view
   // frames all of it.
   const Mesh wide = test::SyntheticTerrain(21, 21, 1.0, 0.1);
-  const std::vector<Camera> close = {LookAtCamera("c", {10, 10, 10}, {10, 10, 0}, {0, 1, 0}, 2 * std::atan(0.1) / kDeg, 64, 64)};
+  const std::vector<Camera> close = {
+      LookAtCamera("c", {10, 10, 10}, {10, 10, 0}, {0, 1, 0}, 2 * std::atan(0.1) / kDeg, 64, 64)};
   EXPECT_NEAR(MeanFraming(wide, close), 0.01, 0.006);
   const ViewSet far = MakeViewSet("hemisphere:12", wide, {});
   EXPECT_GT(MeanFraming(wide, far.cameras), 0.9);
@@ -99,7 +104,8 @@ TEST_P(EachEngine, SquareOfTwoTrianglesCountsItsPixelsAndCullsItsBack) {
   // The diagonal passes through pixel centres' corners only: each half is 64·63/2 + 64/2 ± 32.
   EXPECT_NEAR(AreaOf(from_top, 0), 2048, 33);
   EXPECT_NEAR(AreaOf(from_top, 1), 2048, 33);
-  const Camera below = LookAtCamera("below", {0, 0, -10}, {0, 0, 0}, {0, 1, 0}, 2 * std::atan(0.1) / kDeg, 128, 128);
+  const Camera below =
+      LookAtCamera("below", {0, 0, -10}, {0, 0, 0}, {0, 1, 0}, 2 * std::atan(0.1) / kDeg, 128, 128);
   EXPECT_EQ(RenderWith(GetParam(), m, below, o).total, 0.0) << "back faces are culled";
   o.cull = CullMode::kNone;
   EXPECT_EQ(RenderWith(GetParam(), m, below, o).total, 64.0 * 64.0) << "--cull none";
@@ -109,8 +115,8 @@ TEST_P(EachEngine, NearerTriangleHidesHalfOfTheOtherAndNearPlaneClips) {
   SKIP_WITHOUT_OSMESA(GetParam());
   // Triangle 0 at z = 0; triangle 1, 1 m higher, covers the left half of the image.
   Mesh m;
-  m.vertices = {{-0.9f, -0.9f, 0}, {0.9f, -0.9f, 0}, {0.0f, 0.9f, 0},
-                {-3.0f, -3.0f, 1}, {0.0f, -3.0f, 1}, {0.0f, 3.0f, 1}, {-3.0f, 3.0f, 1}};
+  m.vertices = {{-0.9f, -0.9f, 0}, {0.9f, -0.9f, 0}, {0.0f, 0.9f, 0}, {-3.0f, -3.0f, 1},
+                {0.0f, -3.0f, 1},  {0.0f, 3.0f, 1},  {-3.0f, 3.0f, 1}};
   m.triangles = {{0, 1, 2}, {3, 4, 5}, {3, 5, 6}};
   RasterOptions o;
   o.area = ParseAreaSpec("pixels");
@@ -164,7 +170,9 @@ TEST_P(EachEngine, AgreesWithTheRasterizerOnATerrainInEveryAreaMode) {
     // rasterizer's 1/256-pixel vertex grid for that (0.997 without, docs/engines.md).
     const double least = 0.999;
     for (int k = 0; k < 3; ++k) {
-      EXPECT_GE(SpearmanRank(x[k], y[k]), least) << area << " I" << k + 1 << ", " << a.pixels_per_visible_triangle << " px per visible triangle";
+      EXPECT_GE(SpearmanRank(x[k], y[k]), least)
+          << area << " I" << k + 1 << ", " << a.pixels_per_visible_triangle
+          << " px per visible triangle";
     }
     // The identities hold on every engine: Σ p(z) I_k(z) = I(V;Z).
     double s = 0;
@@ -199,7 +207,8 @@ TEST(EmbreeEngine, SnapsItsHitsToTheRasterizersVertexGrid) {
         const uint32_t id = buf.items[static_cast<size_t>(j) * cam.width + i];
         if (id == ItemBuffer::kEmpty) continue;
         ++tested;
-        ASSERT_EQ(snapper.Test(id, i, j).result, SnappedTest::kInside) << "view " << v << " pixel " << i << "," << j;
+        ASSERT_EQ(snapper.Test(id, i, j).result, SnappedTest::kInside)
+            << "view " << v << " pixel " << i << "," << j;
       }
     }
     const ViewHits a = RenderWith(EngineKind::kRaster, mesh, cam, o);
@@ -233,7 +242,8 @@ TEST_P(EachEngine, SameResultForAnyThreadCountInEveryAreaMode) {
     const ChannelResult three = ComputeChannel(views.cameras, mesh.NumTriangles(), *engine, c);
     // Bit for bit (unseen triangles are NaN, so compare the bytes).
     const auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
-      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+      return a.size() == b.size() &&
+             std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
     };
     EXPECT_TRUE(same(one.polygonal.i2, three.polygonal.i2)) << area;
     EXPECT_TRUE(same(one.viewpoints.vmi, three.viewpoints.vmi)) << area;
@@ -254,7 +264,8 @@ TEST_P(EachEngine, AnalyticRowsDoNotDependOnTheWorkersHistory) {
   const std::vector<Camera> views = {
       LookAtCamera("whole", {0, 0, 150}, {0, 0, 0}, {0, 1, 0}, 40.0, 160, 120),
       LookAtCamera("corner", {-30, -30, 25}, {-32, -32, 0}, {0, 1, 0}, 30.0, 160, 120),
-      LookAtCamera("inside", {0, 0, ground + 1.0}, {30, 5, ground - 2.0}, {0, 0, 1}, 100.0, 160, 120),
+      LookAtCamera("inside", {0, 0, ground + 1.0}, {30, 5, ground - 2.0}, {0, 0, 1}, 100.0, 160,
+                   120),
       LookAtCamera("oblique", {-70, 0, 40}, {0, 0, 0}, {0, 0, 1}, 60.0, 160, 120),
   };
   const std::vector<size_t> order = {0, 1, 2, 0, 3, 1, 3, 2, 0};
@@ -280,7 +291,8 @@ TEST_P(EachEngine, AnalyticRowsDoNotDependOnTheWorkersHistory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, EachEngine,
-                         ::testing::Values(EngineKind::kRaster, EngineKind::kEmbree, EngineKind::kOsmesa),
+                         ::testing::Values(EngineKind::kRaster, EngineKind::kEmbree,
+                                           EngineKind::kOsmesa),
                          [](const auto& p) { return std::string(EngineKindName(p.param)); });
 
 TEST(OsmesaEngine, EqualDepthGoesToTheLowerIdAsInTheRasterizer) {
@@ -327,7 +339,9 @@ TEST(EngineCli, ChannelRecordsTheEngineAndRefusesAnUnknownOne) {
   const std::string dem = (dir.path() / "dem.tif").string();
   std::vector<float> z(60 * 60);
   for (int j = 0; j < 60; ++j) {
-    for (int i = 0; i < 60; ++i) z[static_cast<size_t>(j * 60 + i)] = static_cast<float>(20 * std::sin(i * 0.2) * std::cos(j * 0.15));
+    for (int i = 0; i < 60; ++i)
+      z[static_cast<size_t>(j * 60 + i)] =
+          static_cast<float>(20 * std::sin(i * 0.2) * std::cos(j * 0.15));
   }
   test::WriteRaster(dem, 60, 60, z, {500000, 10, 0, 5000000, 0, -10}, 32633);
   std::vector<std::string> kinds = {"raster", "embree"};
@@ -335,8 +349,9 @@ TEST(EngineCli, ChannelRecordsTheEngineAndRefusesAnUnknownOne) {
   double info = -1;
   for (const std::string& kind : kinds) {
     const auto out = dir.path() / ("out_" + kind);
-    const test::CliResult r = test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:42", "--resolution", "128",
-                                            "--engine", kind, "--out", out.string(), "--quiet"});
+    const test::CliResult r =
+        test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:42", "--resolution", "128",
+                      "--engine", kind, "--out", out.string(), "--quiet"});
     ASSERT_EQ(r.exit_code, 0) << kind << ": " << r.stderr_text;
     const auto j = nlohmann::json::parse(test::ReadFile(out / "summary.json"));
     EXPECT_EQ(j["engine"], kind);
@@ -347,17 +362,20 @@ TEST(EngineCli, ChannelRecordsTheEngineAndRefusesAnUnknownOne) {
     if (info < 0) info = i;
     EXPECT_NEAR(i, info, 1e-3 * info) << kind << ": analytic I(V;Z) agrees across engines";
   }
-  const test::CliResult automatic = test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:12", "--resolution", "64",
-                                                  "--area", "pixels", "--out", (dir.path() / "auto").string(), "--quiet"});
+  const test::CliResult automatic =
+      test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:12", "--resolution", "64",
+                    "--area", "pixels", "--out", (dir.path() / "auto").string(), "--quiet"});
   ASSERT_EQ(automatic.exit_code, 0) << automatic.stderr_text;
   const auto j = nlohmann::json::parse(test::ReadFile(dir.path() / "auto" / "summary.json"));
   EXPECT_EQ(j["engine"], "raster");
   EXPECT_EQ(j["engine_requested"], "auto");
   EXPECT_EQ(j["engine_reason"], "pixel counts on < 40M triangles");
-  const test::CliResult bad = test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:12", "--engine", "gpu",
-                                            "--out", (dir.path() / "bad").string()});
+  const test::CliResult bad =
+      test::RunCli({"channel", "--dem", dem, "--views", "hemisphere:12", "--engine", "gpu", "--out",
+                    (dir.path() / "bad").string()});
   EXPECT_EQ(bad.exit_code, 3);
-  EXPECT_NE(bad.stderr_text.find("--engine: expected auto, raster, embree or osmesa, got 'gpu'"), std::string::npos)
+  EXPECT_NE(bad.stderr_text.find("--engine: expected auto, raster, embree or osmesa, got 'gpu'"),
+            std::string::npos)
       << bad.stderr_text;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
 }

@@ -15,7 +15,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string path = [] {
     const char* tmp = std::getenv("TMPDIR");
-    std::string p = std::string(tmp && *tmp ? tmp : "/tmp") + "/terrainfo-fuzz-image-" + std::to_string(::getpid());
+    std::string p = std::string(tmp && *tmp ? tmp : "/tmp") + "/terrainfo-fuzz-image-" +
+                    std::to_string(::getpid());
     ::setenv("TERRAINFO_MAX_MEMORY_MB", "256", 1);  // the budget the reader must keep to
     return p;
   }();
@@ -26,7 +27,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::fclose(f);
   try {
     terrainfo::ReadImage(path + ".png");
-  } catch (const terrainfo::InputError&) {
-  }
+  } catch (const terrainfo::InputError&) {}
   return 0;
 }

@@ -26,7 +26,9 @@ void Run(std::string_view text) {
   const size_t cut = text.find('\0');
   ParseBundlerPoses(text.substr(0, cut), "bundle.out",
                     cut == std::string_view::npos ? "" : text.substr(cut + 1), "list.txt",
-                    [](const std::string&) { return std::optional<std::array<int, 2>>({640, 480}); });
+                    [](const std::string&) {
+                      return std::optional<std::array<int, 2> >({640, 480});
+                    });
 #else
   ParseAnchorPoses(text, "anchor.txt", 1024);
 #endif
@@ -37,7 +39,6 @@ void Run(std::string_view text) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     Run(std::string_view(reinterpret_cast<const char*>(data), size));
-  } catch (const terrainfo::InputError&) {
-  }
+  } catch (const terrainfo::InputError&) {}
   return 0;
 }

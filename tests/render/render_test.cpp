@@ -15,10 +15,10 @@
 namespace terrainfo {
 namespace {
 
-#define SKIP_WITHOUT_OSMESA()                                                          \
-  if (const auto why = OffscreenUnavailable()) {                                       \
-    TERRAINFO_SKIP_MISSING_DEP("no offscreen GL here: " << *why);                      \
-  }                                                                                    \
+#define SKIP_WITHOUT_OSMESA()                                     \
+  if (const auto why = OffscreenUnavailable()) {                  \
+    TERRAINFO_SKIP_MISSING_DEP("no offscreen GL here: " << *why); \
+  }                                                               \
   static_assert(true)
 
 // Camera at (0.5, 0.5, h) looking down: x_c = X, y_c = −Y, z_c = −Z (image top = +Y).
@@ -77,7 +77,8 @@ TEST(Render, FlatTriangleMatchesRasterizerCoverageAndColour) {
     for (int x = 0; x < cam.width; ++x) {
       const uint8_t* px = r.image.At(x, y);
       const bool drawn = px[0] != 0;
-      const bool covered = buf.items[static_cast<size_t>(y) * static_cast<size_t>(cam.width) + static_cast<size_t>(x)] != ItemBuffer::kEmpty;
+      const bool covered = buf.items[static_cast<size_t>(y) * static_cast<size_t>(cam.width) +
+                                     static_cast<size_t>(x)] != ItemBuffer::kEmpty;
       agree += drawn == covered;
       if (drawn && covered) {
         ++inside;
@@ -112,7 +113,8 @@ TEST(Render, GreyPerTriangleIsExactAndNaNIsUnseen) {
 }
 
 Image8 Checker(int side, int cells) {
-  Image8 img{side, side, 3, std::vector<uint8_t>(static_cast<size_t>(side) * static_cast<size_t>(side) * 3)};
+  Image8 img{side, side, 3,
+             std::vector<uint8_t>(static_cast<size_t>(side) * static_cast<size_t>(side) * 3)};
   const int cell = side / cells;
   for (int y = 0; y < side; ++y) {
     for (int x = 0; x < side; ++x) {
@@ -160,7 +162,8 @@ TEST(Render, LargeTextureRendersWithoutError) {
   SKIP_WITHOUT_OSMESA();
   const Mesh m = Quad();
   Image8 tex{8192, 8192, 3, std::vector<uint8_t>(size_t{8192} * 8192 * 3)};
-  for (size_t k = 0; k < tex.pixels.size(); k += 3) tex.pixels[k] = 10, tex.pixels[k + 1] = 120, tex.pixels[k + 2] = 240;
+  for (size_t k = 0; k < tex.pixels.size(); k += 3)
+    tex.pixels[k] = 10, tex.pixels[k + 1] = 120, tex.pixels[k + 2] = 240;
   const RenderResult r = RenderView(TexturedQuad(m, &tex), DownCamera(2, 512, 256, 256, 128, 128));
   EXPECT_GE(r.max_texture_size, 8192) << r.gl_renderer;
   const uint8_t* p = r.image.At(128, 128);
@@ -175,12 +178,13 @@ TEST(Render, TextureAboveTheLimitIsDownsampledWithANote) {
   const Image8 tex = Checker(2048, 8);
   RenderOptions o;
   o.max_texture_side = 512;
-  const RenderResult r = RenderView(TexturedQuad(m, &tex), DownCamera(2, 512, 256, 256, 128, 128), o);
+  const RenderResult r =
+      RenderView(TexturedQuad(m, &tex), DownCamera(2, 512, 256, 256, 128, 128), o);
   ASSERT_EQ(r.notes.size(), 1u);
   EXPECT_NE(r.notes[0].find("512x512"), std::string::npos) << r.notes[0];
   EXPECT_EQ(r.image.At(5, 5)[0], 255);
   EXPECT_LE(r.image.At(5, 5)[1], 2);
-  EXPECT_LE(r.image.At(48, 16)[1], 2);  // cell (1, 0) is black
+  EXPECT_LE(r.image.At(48, 16)[1], 2);    // cell (1, 0) is black
   EXPECT_GE(r.image.At(80, 16)[1], 253);  // cell (2, 0) is white
 }
 

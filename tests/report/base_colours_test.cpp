@@ -10,7 +10,9 @@
 namespace terrainfo {
 namespace {
 
-Image8 Rgb(int w, int h, std::vector<uint8_t> px, int channels = 3) { return {w, h, channels, std::move(px)}; }
+Image8 Rgb(int w, int h, std::vector<uint8_t> px, int channels = 3) {
+  return {w, h, channels, std::move(px)};
+}
 
 Mesh Triangle(int n = 1) {
   Mesh m;
@@ -24,8 +26,8 @@ TEST(BaseColours, BilinearClampsInsideAndRepeatsOutside) {
   const Image8 im = Rgb(2, 1, {0, 0, 0, 255, 255, 255});
   EXPECT_DOUBLE_EQ(SampleBilinear(im, 0.25, 0.5)[0], 0.0);  // the left texel's centre
   EXPECT_DOUBLE_EQ(SampleBilinear(im, 0.75, 0.5)[0], 1.0);
-  EXPECT_DOUBLE_EQ(SampleBilinear(im, 0.5, 0.5)[1], 0.5);   // half way
-  EXPECT_DOUBLE_EQ(SampleBilinear(im, 0.0, 0.5)[2], 0.0);   // u = 0 and 1: clamped, not wrapped
+  EXPECT_DOUBLE_EQ(SampleBilinear(im, 0.5, 0.5)[1], 0.5);  // half way
+  EXPECT_DOUBLE_EQ(SampleBilinear(im, 0.0, 0.5)[2], 0.0);  // u = 0 and 1: clamped, not wrapped
   EXPECT_DOUBLE_EQ(SampleBilinear(im, 1.0, 0.5)[2], 1.0);
   EXPECT_DOUBLE_EQ(SampleBilinear(im, 1.25, 0.5)[0], 0.0);  // outside: repeats
   EXPECT_DOUBLE_EQ(SampleBilinear(im, -0.25, 0.5)[0], 1.0);

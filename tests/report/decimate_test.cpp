@@ -15,8 +15,10 @@ namespace {
 
 double Area(const Mesh& m, size_t z) {
   const auto& t = m.triangles[z];
-  const Vec3d a = m.vertices[t[0]].ToDouble(), b = m.vertices[t[1]].ToDouble(), c = m.vertices[t[2]].ToDouble();
-  const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z, vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+  const Vec3d a = m.vertices[t[0]].ToDouble(), b = m.vertices[t[1]].ToDouble(),
+              c = m.vertices[t[2]].ToDouble();
+  const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z, vx = c.x - a.x, vy = c.y - a.y,
+               vz = c.z - a.z;
   return 0.5 * std::hypot(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx);
 }
 

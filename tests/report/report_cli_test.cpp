@@ -45,17 +45,21 @@ class ReportCli : public ::testing::Test {
     tmp_ = new test::TempDir();
     std::vector<float> z(30 * 25);
     for (int r = 0; r < 25; ++r) {
-      for (int c = 0; c < 30; ++c) z[r * 30 + c] = float(40 * std::sin(c * 0.4) * std::cos(r * 0.3) + 3 * c);
+      for (int c = 0; c < 30; ++c)
+        z[r * 30 + c] = float(40 * std::sin(c * 0.4) * std::cos(r * 0.3) + 3 * c);
     }
-    test::WriteRaster(tmp_->File("dem.tif"), 30, 25, z, {502340.0, 10.0, 0.0, 5203410.0, 0.0, -10.0}, 32633);
+    test::WriteRaster(tmp_->File("dem.tif"), 30, 25, z,
+                      {502340.0, 10.0, 0.0, 5203410.0, 0.0, -10.0}, 32633);
     for (const std::vector<std::string>& args :
-         {std::vector<std::string>{"channel", "--dem", tmp_->File("dem.tif"), "--views", "hemisphere:42",
-                                   "--resolution", "64", "--area", "pixels", "--keep-channel", "--out",
-                                   tmp_->File("ch"), "-q"},
-          {"channel", "--dem", tmp_->File("dem.tif"), "--views", "cap:42:30:90:0:180", "--resolution", "64",
-           "--area", "pixels", "--keep-channel", "--out", tmp_->File("cap"), "-q"},
+         {std::vector<std::string>{"channel", "--dem", tmp_->File("dem.tif"), "--views",
+                                   "hemisphere:42", "--resolution", "64", "--area", "pixels",
+                                   "--keep-channel", "--out", tmp_->File("ch"), "-q"},
+          {"channel", "--dem", tmp_->File("dem.tif"), "--views", "cap:42:30:90:0:180",
+           "--resolution", "64", "--area", "pixels", "--keep-channel", "--out", tmp_->File("cap"),
+           "-q"},
           {"bestviews", "--channel", tmp_->File("ch"), "--n", "3", "--out", tmp_->File("bv"), "-q"},
-          {"bestviews", "--compare", tmp_->File("ch"), tmp_->File("cap"), "--n", "3", "--out", tmp_->File("cmp"), "-q"},
+          {"bestviews", "--compare", tmp_->File("ch"), tmp_->File("cap"), "--n", "3", "--out",
+           tmp_->File("cmp"), "-q"},
           {"enhance", "--channel", tmp_->File("ch"), "--out", tmp_->File("en"), "-q"}}) {
       const auto r = test::RunCli(args);
       ASSERT_EQ(r.exit_code, 0) << args[0] << ": " << r.stderr_text;
@@ -68,18 +72,20 @@ test::TempDir* ReportCli::tmp_ = nullptr;
 
 TEST_F(ReportCli, FolderContentsAndBuffers) {
   const std::string out = tmp_->File("report");
-  const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--enhance", tmp_->File("en"),
-                               "--bestviews", tmp_->File("bv"), "--out", out, "-q"});
+  const auto r =
+      test::RunCli({"report", "--channel", tmp_->File("ch"), "--enhance", tmp_->File("en"),
+                    "--bestviews", tmp_->File("bv"), "--out", out, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_NE(r.stdout_text.find((fs::absolute(out) / "index.html").string()), std::string::npos);
-  for (const char* f : {"index.html", "viewer.js", "report.css", "data.js", "report.json", "img/hillshade.png",
-                        "img/i1.png", "img/i2.png", "img/i3.png"}) {
+  for (const char* f : {"index.html", "viewer.js", "report.css", "data.js", "report.json",
+                        "img/hillshade.png", "img/i1.png", "img/i2.png", "img/i3.png"}) {
     EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
   }
   const json report = json::parse(ReadFile(fs::path(out) / "report.json"));
   // The libraries are vendored (src/report/web/vendor): every report has them.
   EXPECT_TRUE(report["libraries"].get<bool>());
-  for (const char* f : {"lib/three.min.js", "lib/chart.umd.js", "lib/LICENSE.three.txt", "lib/LICENSE.chart.js.md"}) {
+  for (const char* f : {"lib/three.min.js", "lib/chart.umd.js", "lib/LICENSE.three.txt",
+                        "lib/LICENSE.chart.js.md"}) {
     EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
   }
   const json data = ReadData(out);
@@ -123,8 +129,9 @@ TEST_F(ReportCli, FolderContentsAndBuffers) {
     EXPECT_EQ(meta["cameras"][k]["fy"], cams[k]["fy"]);
     for (size_t i = 0; i < 3; ++i) {
       EXPECT_NEAR(meta["cameras"][k]["center"][i].get<double>(), vp[3 * k + i], 1e-2);
-      EXPECT_NEAR(cams[k]["center"][i].get<double>() - meta["cameras"][k]["center"][i].get<double>(),
-                  cams[0]["center"][i].get<double>() - meta["cameras"][0]["center"][i].get<double>(), 1e-6);
+      EXPECT_NEAR(
+          cams[k]["center"][i].get<double>() - meta["cameras"][k]["center"][i].get<double>(),
+          cams[0]["center"][i].get<double>() - meta["cameras"][0]["center"][i].get<double>(), 1e-6);
     }
   }
   EXPECT_EQ(meta["histograms"]["i2"]["counts"].size(), 40u);
@@ -138,10 +145,15 @@ TEST_F(ReportCli, FolderContentsAndBuffers) {
 TEST_F(ReportCli, OrthophotoTextureAndObscurance) {
   // A constant-colour orthophoto reaching 50 m beyond the DEM on every side.
   const std::string ortho = tmp_->File("ortho.tif");
-  test::WriteRgbRaster(ortho, 40, 35, [](int, int) { return std::array<uint8_t, 3>{200, 100, 50}; },
-                       {502290.0, 10.0, 0.0, 5203460.0, 0.0, -10.0}, 32633);
+  test::WriteRgbRaster(
+      ortho, 40, 35,
+      [](int, int) {
+        return std::array<uint8_t, 3>{200, 100, 50};
+      },
+      {502290.0, 10.0, 0.0, 5203460.0, 0.0, -10.0}, 32633);
   const std::string out = tmp_->File("tex_report");
-  const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--texture", ortho, "--out", out, "-q"});
+  const auto r = test::RunCli(
+      {"report", "--channel", tmp_->File("ch"), "--texture", ortho, "--out", out, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const json data = ReadData(out);
   const json& meta = data["meta"];
@@ -192,7 +204,10 @@ TEST_F(ReportCli, OrthophotoTextureAndObscurance) {
   EXPECT_LT(lo, hi);  // hills and valleys: not one value
 
   const std::string none = tmp_->File("no_obscurance");
-  ASSERT_EQ(test::RunCli({"report", "--channel", tmp_->File("ch"), "--obscurance-rays", "0", "--out", none, "-q"}).exit_code, 0);
+  ASSERT_EQ(test::RunCli({"report", "--channel", tmp_->File("ch"), "--obscurance-rays", "0",
+                          "--out", none, "-q"})
+                .exit_code,
+            0);
   const json plain = ReadData(none);
   EXPECT_FALSE(plain["buffers"].contains("s_obscurance"));
   EXPECT_TRUE(plain["meta"]["obscurance"].is_null());
@@ -201,8 +216,10 @@ TEST_F(ReportCli, OrthophotoTextureAndObscurance) {
 
   // Decimated, the texture travels as per-vertex colours only.
   const std::string small = tmp_->File("tex_small");
-  ASSERT_EQ(test::RunCli({"report", "--channel", tmp_->File("ch"), "--texture", ortho, "--max-triangles", "300",
-                          "--out", small, "-q"}).exit_code, 0);
+  ASSERT_EQ(test::RunCli({"report", "--channel", tmp_->File("ch"), "--texture", ortho,
+                          "--max-triangles", "300", "--out", small, "-q"})
+                .exit_code,
+            0);
   const json dec = ReadData(small);
   EXPECT_TRUE(dec["meta"]["mesh"]["decimated"].get<bool>());
   EXPECT_FALSE(dec["meta"].contains("textured_mesh"));
@@ -219,17 +236,20 @@ TEST_F(ReportCli, OrthophotoTextureAndObscurance) {
 TEST_F(ReportCli, MeshTexturesAndMaterials) {
   test::TempDir dir;
   test::WriteText(dir.path() / "tex.ppm", "P3\n2 2\n255\n255 0 0  0 255 0\n0 0 255  255 255 255\n");
-  test::WriteText(dir.path() / "m.mtl", "newmtl photo\nKd 1 1 1\nmap_Kd tex.ppm\nnewmtl rock\nKd 0.2 0.4 0.6\n");
+  test::WriteText(dir.path() / "m.mtl",
+                  "newmtl photo\nKd 1 1 1\nmap_Kd tex.ppm\nnewmtl rock\nKd 0.2 0.4 0.6\n");
   test::WriteText(dir.path() / "m.obj",
                   "mtllib m.mtl\n"
                   "v 0 0 0\nv 10 0 0\nv 10 10 1\nv 0 10 1\nv 5 15 4\n"
                   "vt 0.25 0.25\nvt 0.75 0.25\nvt 0.75 0.75\nvt 0.25 0.75\n"
                   "usemtl photo\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"
                   "usemtl rock\nf 4 3 5\n");
-  const auto ch = test::RunCli({"channel", "--mesh", (dir.path() / "m.obj").string(), "--views", "sphere:12",
-                                "--resolution", "32", "--cull", "none", "--out", dir.File("ch"), "-q"});
+  const auto ch =
+      test::RunCli({"channel", "--mesh", (dir.path() / "m.obj").string(), "--views", "sphere:12",
+                    "--resolution", "32", "--cull", "none", "--out", dir.File("ch"), "-q"});
   ASSERT_EQ(ch.exit_code, 0) << ch.stderr_text;
-  const auto r = test::RunCli({"report", "--channel", dir.File("ch"), "--out", dir.File("rep"), "-q"});
+  const auto r =
+      test::RunCli({"report", "--channel", dir.File("ch"), "--out", dir.File("rep"), "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const json data = ReadData(dir.File("rep"));
   const json& meta = data["meta"];
@@ -273,17 +293,20 @@ TEST_F(ReportCli, MeshTexturesAndMaterials) {
 
 TEST_F(ReportCli, DecimatesOverBudget) {
   const std::string out = tmp_->File("small");
-  const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--max-triangles", "300", "--out", out, "-q"});
+  const auto r = test::RunCli(
+      {"report", "--channel", tmp_->File("ch"), "--max-triangles", "300", "--out", out, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const json meta = ReadData(out)["meta"];
   EXPECT_TRUE(meta["mesh"]["decimated"].get<bool>());
   EXPECT_LE(meta["mesh"]["viewer_triangles"].get<size_t>(), 300u);
-  EXPECT_EQ(Decode<uint32_t>(ReadData(out), "indices").size(), 3 * meta["mesh"]["viewer_triangles"].get<size_t>());
+  EXPECT_EQ(Decode<uint32_t>(ReadData(out), "indices").size(),
+            3 * meta["mesh"]["viewer_triangles"].get<size_t>());
 }
 
 TEST_F(ReportCli, CompareGivesTwoSets) {
   const std::string out = tmp_->File("cmp_report");
-  const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--bestviews", tmp_->File("cmp"), "--out", out, "-q"});
+  const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--bestviews",
+                               tmp_->File("cmp"), "--out", out, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const json bv = ReadData(out)["meta"]["bestviews"];
   EXPECT_TRUE(bv["compare"].get<bool>());
@@ -293,7 +316,8 @@ TEST_F(ReportCli, CompareGivesTwoSets) {
 
 TEST_F(ReportCli, WithoutItsLibrariesTheReportSaysSoEvenWhenQuiet) {
   // A web folder without vendor/ (as a damaged install would have).
-  const fs::path web = fs::path(std::getenv("TERRAINFO_CLI")).parent_path() / ".." / "share" / "terrainfo" / "web";
+  const fs::path web =
+      fs::path(std::getenv("TERRAINFO_CLI")).parent_path() / ".." / "share" / "terrainfo" / "web";
   ASSERT_TRUE(fs::is_regular_file(web / "vendor" / "three.min.js")) << web;
   const fs::path bare = tmp_->File("web-without-vendor");
   fs::create_directories(bare);
@@ -303,8 +327,9 @@ TEST_F(ReportCli, WithoutItsLibrariesTheReportSaysSoEvenWhenQuiet) {
   const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--out", out, "-q"});
   ::unsetenv("TERRAINFO_REPORT_WEB");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("warning: report: " + (bare / "vendor").string() +
-                               ": three.min.js, LICENSE.three.txt, chart.umd.js, LICENSE.chart.js.md missing"),
+  EXPECT_NE(r.stderr_text.find(
+                "warning: report: " + (bare / "vendor").string() +
+                ": three.min.js, LICENSE.three.txt, chart.umd.js, LICENSE.chart.js.md missing"),
             std::string::npos)
       << r.stderr_text;
   const json report = json::parse(ReadFile(fs::path(out) / "report.json"));
@@ -321,7 +346,8 @@ TEST_F(ReportCli, BadInputsWriteNothing) {
   for (const char* f : {"summary.json", "polygonal.ply", "viewpoints.csv"}) {
     fs::copy_file(fs::path(tmp_->File("ch")) / f, bad.path() / "broken" / f);
   }
-  std::ofstream(bad.path() / "broken" / "polygonal.csv") << "triangle,seen,p,i1,i2,i3,i1_tsallis,i2_tsallis\n0,1,x\n";
+  std::ofstream(bad.path() / "broken" / "polygonal.csv")
+      << "triangle,seen,p,i1,i2,i3,i1_tsallis,i2_tsallis\n0,1,x\n";
   const std::pair<std::vector<std::string>, std::string> cases[] = {
       {{"--channel", bad.File("missing")}, "no summary.json"},
       {{"--channel", bad.File("notchannel")}, "field command"},
@@ -341,7 +367,8 @@ TEST_F(ReportCli, BadInputsWriteNothing) {
   }
   // Out-of-range budgets are usage errors naming the flag (no wrap of -1 to 2^64 - 1).
   for (const char* n : {"0", "-1", "99", "1e12"}) {
-    const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--max-triangles", n, "--out", bad.File("out"), "-q"});
+    const auto r = test::RunCli({"report", "--channel", tmp_->File("ch"), "--max-triangles", n,
+                                 "--out", bad.File("out"), "-q"});
     EXPECT_EQ(r.exit_code, 2) << n << ": " << r.stderr_text;
     EXPECT_NE(r.stderr_text.find("--max-triangles"), std::string::npos) << r.stderr_text;
     EXPECT_FALSE(fs::exists(bad.path() / "out")) << n;

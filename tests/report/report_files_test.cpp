@@ -12,8 +12,12 @@ namespace terrainfo::report {
 namespace {
 
 TEST(Base64, Rfc4648Vectors) {
-  const std::pair<const char*, const char*> cases[] = {{"", ""},         {"f", "Zg=="},     {"fo", "Zm8="},
-                                                       {"foo", "Zm9v"},  {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="},
+  const std::pair<const char*, const char*> cases[] = {{"", ""},
+                                                       {"f", "Zg=="},
+                                                       {"fo", "Zm8="},
+                                                       {"foo", "Zm9v"},
+                                                       {"foob", "Zm9vYg=="},
+                                                       {"fooba", "Zm9vYmE="},
                                                        {"foobar", "Zm9vYmFy"}};
   for (const auto& [in, out] : cases) {
     EXPECT_EQ(Base64(in, std::strlen(in)), out);
@@ -33,7 +37,8 @@ TEST(Buffers, Float32RoundTrip) {
   EXPECT_EQ(back, v);
   const std::string js = DataScript("{\"a\": 1}", {b, Uint32Buffer("i", {1, 2, 3})});
   EXPECT_NE(js.find("window.TERRAINFO_DATA = {\"meta\": {\"a\": 1}"), std::string::npos);
-  EXPECT_NE(js.find("\"i\": {\"type\": \"u32\", \"base64\": \"" + Base64(Uint32Buffer("i", {1, 2, 3}).bytes.data(), 12)),
+  EXPECT_NE(js.find("\"i\": {\"type\": \"u32\", \"base64\": \"" +
+                    Base64(Uint32Buffer("i", {1, 2, 3}).bytes.data(), 12)),
             std::string::npos);
 }
 

@@ -11,7 +11,8 @@
 namespace terrainfo {
 namespace {
 
-SparseChannel MakeChannel(size_t triangles, const std::vector<std::vector<std::pair<uint32_t, double>>>& rows) {
+SparseChannel MakeChannel(size_t triangles,
+                          const std::vector<std::vector<std::pair<uint32_t, double>>>& rows) {
   SparseChannel ch;
   ch.num_triangles = triangles;
   for (const auto& r : rows) {
@@ -152,7 +153,8 @@ std::vector<double> DenseImportance(const SparseChannel& ch, ViewScore score) {
   }
   double lo = INFINITY, hi = -INFINITY;
   for (double x : f) lo = std::min(lo, x), hi = std::max(hi, x);
-  for (double& x : f) x = score == ViewScore::kVq3 ? 1 - (x - lo) / (hi - lo) : (x - lo) / (hi - lo);
+  for (double& x : f)
+    x = score == ViewScore::kVq3 ? 1 - (x - lo) / (hi - lo) : (x - lo) / (hi - lo);
   return f;
 }
 
@@ -200,7 +202,8 @@ SparseChannel RandomChannel(std::mt19937_64& rng, size_t nz, size_t nv, bool int
   for (size_t v = 0; v < nv; ++v) {
     const double density = 0.05 + 0.5 * u(rng);
     for (uint32_t z = 0; z < nz; ++z) {
-      if (u(rng) < density) rows[v].push_back({z, integer ? double(1 + rng() % 20) : 0.01 + 5 * u(rng)});
+      if (u(rng) < density)
+        rows[v].push_back({z, integer ? double(1 + rng() % 20) : 0.01 + 5 * u(rng)});
     }
   }
   return MakeChannel(nz, rows);
@@ -211,7 +214,8 @@ TEST(BestViews, ImportanceMatchesDefinition) {
   const ChannelTriangleStats s = ComputeTriangleStats(ch);
   for (ViewScore score : {ViewScore::kVq1, ViewScore::kVq2, ViewScore::kVq3}) {
     const std::vector<double> got = ScaledImportance(s, score), want = DenseImportance(ch, score);
-    for (size_t z = 0; z < 4; ++z) EXPECT_NEAR(got[z], want[z], 1e-12) << ViewScoreName(score) << " z" << z;
+    for (size_t z = 0; z < 4; ++z)
+      EXPECT_NEAR(got[z], want[z], 1e-12) << ViewScoreName(score) << " z" << z;
   }
 }
 
@@ -285,7 +289,8 @@ TEST(BestViews, IncrementalEqualsRecomputationOnRandomChannels) {
 
 TEST(BestViews, TiesGoToTheLowestViewDeterministically) {
   // Views 1 and 2 are identical, view 0 sees less: 1 wins over 2 every time.
-  const SparseChannel ch = MakeChannel(3, {{{0, 1}}, {{0, 2}, {1, 2}, {2, 2}}, {{0, 2}, {1, 2}, {2, 2}}});
+  const SparseChannel ch =
+      MakeChannel(3, {{{0, 1}}, {{0, 2}, {1, 2}, {2, 2}}, {{0, 2}, {1, 2}, {2, 2}}});
   const ChannelTriangleStats s = ComputeTriangleStats(ch);
   for (int run = 0; run < 3; ++run) {
     const BestViewsResult r = SelectBestViews(ch, s, {1, 1, 1}, Opts("any"));

@@ -21,7 +21,10 @@ std::vector<ViewHits> Rows(std::mt19937_64& rng, size_t nz) {
       if (rng() % 3 != 0) continue;
       h.ids.push_back(static_cast<uint32_t>((z * 7919u) % nz));  // not sorted: negative deltas
       const double k = double(1 + rng() % 300);
-      h.areas.push_back(v == 0 ? k : v == 1 ? k * 0.25 : v == 2 ? static_cast<float>(k / 7) : k / 7);
+      h.areas.push_back(v == 0   ? k
+                        : v == 1 ? k * 0.25
+                        : v == 2 ? static_cast<float>(k / 7)
+                                 : k / 7);
       h.total += h.areas.back();
     }
     h.unit = v == 0 ? 1.0 : v == 1 ? 0.25 : 0.0;

@@ -84,8 +84,9 @@ TEST(MergedViews, TourMovesToNeighboursAndStopsAtTheThreshold) {
 TEST(MergedViews, SphereNeighboursOfAnIcosahedron) {
   // The 12 icosahedron vertices: each has exactly 5 neighbours.
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3d> d = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                          {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Vec3d> d = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                          {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                          {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   for (const auto& n : SphereNeighbours(d)) EXPECT_EQ(n.size(), 5u);
 }
 

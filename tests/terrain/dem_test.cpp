@@ -203,8 +203,8 @@ TEST(ImportDem, Float32NodataMatchesInFloat) {
   const std::string path = dir.File("f32nodata.tif");
   const double nd = -3.40282e+38;
   const float ndf = static_cast<float>(nd);
-  WriteRaster(path, 3, 3, {1, 2, 3, 4, 5, 6, 7, 8, ndf}, NorthUp(500000, 5000000, 10), 32633,
-              true, nd);
+  WriteRaster(path, 3, 3, {1, 2, 3, 4, 5, 6, 7, 8, ndf}, NorthUp(500000, 5000000, 10), 32633, true,
+              nd);
   const DemResult r = ImportDem(path);
   EXPECT_EQ(r.valid_cells, 8u);
   EXPECT_EQ(r.grid.first_triangle[8], DemGrid::kNoCell);
@@ -236,8 +236,8 @@ TEST(ImportDem, MirroredRasterStaysCcw) {
 }
 TEST(ImportDem, RotatedRasterStaysCcw) {
   const double a = 30 * std::numbers::pi / 180;
-  ExpectCcwWithGeotransform({500000, 10 * std::cos(a), 10 * std::sin(a), 5000000,
-                             10 * std::sin(a), -10 * std::cos(a)});
+  ExpectCcwWithGeotransform(
+      {500000, 10 * std::cos(a), 10 * std::sin(a), 5000000, 10 * std::sin(a), -10 * std::cos(a)});
 }
 
 // ---- Geographic input -----------------------------------------------------------------------
@@ -265,8 +265,8 @@ TEST(ImportDem, GeographicDemBecomesLocalEnuMetres) {
   const double east = (se - sw).Norm(), north = (nw - sw).Norm();
   EXPECT_NEAR(east, 78.8, 78.8 * 0.005);
   EXPECT_NEAR(north, 111.1, 111.1 * 0.005);
-  EXPECT_GT(se.x - sw.x, 78.0);   // east is +x
-  EXPECT_GT(nw.y - sw.y, 110.0);  // north is +y
+  EXPECT_GT(se.x - sw.x, 78.0);               // east is +x
+  EXPECT_GT(nw.y - sw.y, 110.0);              // north is +y
   EXPECT_NEAR(nw.x, 0.0 - 78.85 * 0.5, 0.5);  // centred on the grid centre
 }
 

@@ -39,10 +39,10 @@ TEST(CellValues, MeanOfTwoTrianglesIgnoringNaN) {
   grid.first_triangle = {0, DemGrid::kNoCell, 2, 4};
   const std::vector<double> cells = CellValues(grid, {1, 3, kNaN, kNaN, kNaN, 5});
   ASSERT_EQ(cells.size(), 4u);
-  EXPECT_DOUBLE_EQ(cells[0], 2.0);  // mean of both
+  EXPECT_DOUBLE_EQ(cells[0], 2.0);    // mean of both
   EXPECT_TRUE(std::isnan(cells[1]));  // nodata cell
   EXPECT_TRUE(std::isnan(cells[2]));  // both triangles unseen
-  EXPECT_DOUBLE_EQ(cells[3], 5.0);  // the one seen triangle
+  EXPECT_DOUBLE_EQ(cells[3], 5.0);    // the one seen triangle
 }
 
 TEST(CellValues, FieldTooShortThrows) {
@@ -113,9 +113,9 @@ TEST(WriteGeoTiff, UnwritablePathThrowsIoErrorAndWritesNothing) {
   TempDir dir;
   const DemResult dem = SmallDem(dir);
   const auto before = test::ListFiles(dir.path());
-  EXPECT_THROW(WriteGeoTiff(dir.File("no/such/folder/x.tif"), dem.grid,
-                            std::vector<double>(12, 1.0)),
-               IoError);
+  EXPECT_THROW(
+      WriteGeoTiff(dir.File("no/such/folder/x.tif"), dem.grid, std::vector<double>(12, 1.0)),
+      IoError);
   EXPECT_EQ(test::ListFiles(dir.path()), before);
 }
 
@@ -182,16 +182,15 @@ TEST(WritePly, HeaderAndBinaryBodyReadBack) {
   ASSERT_GE(p.header.size(), 10u);
   EXPECT_EQ(p.header[0], "ply");
   EXPECT_EQ(p.header[1], "format binary_little_endian 1.0");
-  const std::vector<std::string> elements{
-      "element vertex " + std::to_string(mesh.NumVertices()),
-      "property float x",
-      "property float y",
-      "property float z",
-      "element face " + std::to_string(nt),
-      "property list uchar uint vertex_indices",
-      "property float i1",
-      "property float i2",
-      "end_header"};
+  const std::vector<std::string> elements{"element vertex " + std::to_string(mesh.NumVertices()),
+                                          "property float x",
+                                          "property float y",
+                                          "property float z",
+                                          "element face " + std::to_string(nt),
+                                          "property list uchar uint vertex_indices",
+                                          "property float i1",
+                                          "property float i2",
+                                          "end_header"};
   ASSERT_GE(p.header.size(), elements.size());
   EXPECT_EQ(std::vector<std::string>(p.header.end() - elements.size(), p.header.end()), elements);
 

@@ -40,7 +40,8 @@ struct Fixture {
       t.vertex_colors.push_back({uint8_t(10 * v), uint8_t(255 - 10 * v), 7});
     }
     std::vector<double> f1, f2;
-    for (size_t z = 0; z < mesh.NumTriangles(); ++z) f1.push_back(0.25 * z), f2.push_back(1.0 - 0.05 * z);
+    for (size_t z = 0; z < mesh.NumTriangles(); ++z)
+      f1.push_back(0.25 * z), f2.push_back(1.0 - 0.05 * z);
     t.face_fields = {{"i2", f1}, {"grey", f2}};
     std::vector<double> vg(mesh.NumVertices(), 0.5);
     t.vertex_fields = {{"grey", vg}};
@@ -130,7 +131,8 @@ TEST(ExportPly, ColoursUvsAndScalarFieldsReadBack) {
   WritePngStub(tmp.path() / "b.png", 10);
   WriteColoredPly(tmp.File("m.ply"), f.t);
   const PlyBack p = ReadPly(tmp.path() / "m.ply", f.mesh.NumVertices(), f.mesh.NumTriangles());
-  EXPECT_NE(p.header.find("comment TextureFile a.png\ncomment TextureFile b.png\n"), std::string::npos);
+  EXPECT_NE(p.header.find("comment TextureFile a.png\ncomment TextureFile b.png\n"),
+            std::string::npos);
   EXPECT_NE(p.header.find("property float i2\nproperty float grey\nend_header"), std::string::npos);
   for (size_t v = 0; v < f.mesh.NumVertices(); ++v) EXPECT_EQ(p.colours[v], f.t.vertex_colors[v]);
   for (size_t z = 0; z < f.mesh.NumTriangles(); ++z) {

@@ -39,7 +39,8 @@ TEST(WriteVtp, ReadsBackWithCellPointAndFieldData) {
   auto ids = vtkSmartPointer<vtkIdList>::New();
   poly->GetCellPoints(5, ids);
   ASSERT_EQ(ids->GetNumberOfIds(), 3);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(ids->GetId(k), static_cast<vtkIdType>(mesh.triangles[5][k]));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(ids->GetId(k), static_cast<vtkIdType>(mesh.triangles[5][k]));
   double p[3];
   poly->GetPoint(7, p);
   EXPECT_FLOAT_EQ(static_cast<float>(p[0]), mesh.vertices[7].x);

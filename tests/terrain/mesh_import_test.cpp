@@ -29,8 +29,8 @@ namespace terrainfo {
 namespace {
 
 namespace fs = std::filesystem;
-using test::WriteText;
 using test::TempDir;
+using test::WriteText;
 
 Vec3d World(const ImportedMesh& m, uint32_t v) {
   return m.mesh.frame.origin + m.mesh.vertices[v].ToDouble();
@@ -67,10 +67,11 @@ class TexturedObj : public ::testing::Test {
   void SetUp() override {
     WriteText(dir_.path() / "tex" / "rock.png", "png");
     WriteText(dir_.path() / "tex" / "moss.jpg", "jpg");
-    WriteText(dir_.path() / "model.mtl",
-              "# two materials\n"
-              "newmtl rock\nKa 0.1 0.1 0.1\nKd 0.5 0.25 0.125\nmap_Kd -s 1 1 1 -clamp on tex/rock.png\n"
-              "\nnewmtl moss\nKd 0.1 0.9 0.2\nillum 2\nmap_Kd tex\\moss.jpg\n");
+    WriteText(
+        dir_.path() / "model.mtl",
+        "# two materials\n"
+        "newmtl rock\nKa 0.1 0.1 0.1\nKd 0.5 0.25 0.125\nmap_Kd -s 1 1 1 -clamp on tex/rock.png\n"
+        "\nnewmtl moss\nKd 0.1 0.9 0.2\nillum 2\nmap_Kd tex\\moss.jpg\n");
     WriteText(dir_.path() / "model.obj",
               "# quad and triangle\nmtllib model.mtl\no outcrop\n"
               "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0.5\n"
@@ -124,8 +125,8 @@ TEST_F(TexturedObj, CountsUvsAndMaterials) {
 
 TEST_F(TexturedObj, MissingTextureIsAnErrorUnlessAllowed) {
   fs::remove(dir_.path() / "tex" / "moss.jpg");
-  ExpectInputError(Path(), {"model.mtl:10", "map_Kd", "moss.jpg", "not found",
-                            "--allow-missing-textures"});
+  ExpectInputError(Path(),
+                   {"model.mtl:10", "map_Kd", "moss.jpg", "not found", "--allow-missing-textures"});
   MeshImportOptions allow;
   allow.allow_missing_textures = true;
   const ImportedMesh m = ImportMesh(Path(), allow);
@@ -137,8 +138,8 @@ TEST_F(TexturedObj, MissingTextureIsAnErrorUnlessAllowed) {
 
 TEST_F(TexturedObj, MissingMtlIsAnErrorUnlessAllowed) {
   fs::remove(dir_.path() / "model.mtl");
-  ExpectInputError(Path(), {"model.obj:2", "mtllib 'model.mtl'", "not found",
-                            "--allow-missing-textures"});
+  ExpectInputError(Path(),
+                   {"model.obj:2", "mtllib 'model.mtl'", "not found", "--allow-missing-textures"});
   MeshImportOptions allow;
   allow.allow_missing_textures = true;
   const ImportedMesh m = ImportMesh(Path(), allow);
@@ -169,7 +170,8 @@ TEST_F(TexturedObj, NonAsciiPathsWork) {
   fs::create_directories(dir / "Texturen");
   WriteText(dir / "Texturen" / "Wand_ä.png", "png");
   WriteText(dir / "modèle.mtl", "newmtl Fels\nmap_Kd Texturen/Wand_ä.png\n");
-  WriteText(dir / "modèle.obj", "mtllib modèle.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Fels\nf 1 2 3\n");
+  WriteText(dir / "modèle.obj",
+            "mtllib modèle.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Fels\nf 1 2 3\n");
   const ImportedMesh m = ImportMesh((dir / "modèle.obj").string());
   EXPECT_TRUE(m.materials.at(0).texture_found);
   fs::remove(dir / "Texturen" / "Wand_ä.png");
@@ -214,7 +216,8 @@ TEST(ObjImport, DegenerateTrianglesAreDroppedAndCounted) {
 
 TEST(ObjImport, UtmCoordinatesKeepMillimetres) {
   TempDir dir;
-  const double x[] = {500000.123, 500010.987, 500003.5}, y[] = {4649776.456, 4649777.001, 4649790.999};
+  const double x[] = {500000.123, 500010.987, 500003.5},
+               y[] = {4649776.456, 4649777.001, 4649790.999};
   const double z[] = {1234.567, 1240.001, 1229.999};
   std::string text;
   char line[160];
@@ -246,8 +249,8 @@ TEST(ObjImport, CorruptLinesNameFileLineAndField) {
   const std::vector<Case> cases = {
       {"v 0 0 0\nv 1 abc 0\n", {"bad.obj:2", "vertex y", "'abc'", "not a number"}},
       {"v 0 0 0\nv 1 0\n", {"bad.obj:2", "2 values"}},
-      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", {"bad.obj:4", "vertex index '4'", "corner 3",
-                                                "out of range", "3 vertices"}},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",
+       {"bad.obj:4", "vertex index '4'", "corner 3", "out of range", "3 vertices"}},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", {"bad.obj:4", "'-4'", "out of range"}},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n", {"bad.obj:4", "'0'", "out of range"}},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n",
@@ -303,7 +306,8 @@ const std::vector<PlyVertex> kPlyVertices = {{0, 0, 0, 255, 0, 0, 0, 0},
 const std::vector<std::vector<int32_t>> kPlyFaces = {{0, 1, 2, 3}, {1, 4, 2}};
 
 std::string PlyHeader(const std::string& format) {
-  return "ply\nformat " + format + " 1.0\ncomment made by hand\nelement vertex 5\n"
+  return "ply\nformat " + format +
+         " 1.0\ncomment made by hand\nelement vertex 5\n"
          "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
          "property uchar green\nproperty uchar blue\nproperty float s\nproperty float t\n"
          "element face 2\nproperty list uchar int vertex_indices\nproperty uchar flags\n"
@@ -427,8 +431,8 @@ TEST(PlyImport, BadFilesNameWhatIsWrong) {
   std::string ascii = AsciiPly();
   ascii.replace(ascii.find("3 1 4 2 7"), 9, "3 1 9 2 7");
   WriteText(dir.path() / "index.ply", ascii);
-  ExpectInputError(dir.File("index.ply"), {"index.ply", "face 1", "vertex index 9",
-                                           "out of range", "5 vertices"});
+  ExpectInputError(dir.File("index.ply"),
+                   {"index.ply", "face 1", "vertex index 9", "out of range", "5 vertices"});
   std::string word = AsciiPly();
   word.replace(word.find("0.5 0.25"), 8, "0.5 oops");
   WriteText(dir.path() / "word.ply", word);
@@ -577,15 +581,17 @@ TEST(Orientation, RepairTurnsADownwardSurfaceUpAndAClosedOneOutward) {
 
 const fs::path kAssimp = "/usr/share/assimp/models";
 
-#define REQUIRE_ASSIMP_MODELS()                                                              \
-  if (!fs::exists(kAssimp / "OBJ" / "spider.obj")) {                                          \
-    TERRAINFO_SKIP_MISSING_DEP(kAssimp << " is missing: install the Debian package "         \
-                               "assimp-testmodels (bash setup.sh deps) to test the readers"); \
+#define REQUIRE_ASSIMP_MODELS()                                                                  \
+  if (!fs::exists(kAssimp / "OBJ" / "spider.obj")) {                                             \
+    TERRAINFO_SKIP_MISSING_DEP(kAssimp                                                           \
+                               << " is missing: install the Debian package "                     \
+                                  "assimp-testmodels (bash setup.sh deps) to test the readers"); \
   }
 
 TEST(RealModels, SpiderObjWithFiveTexturedMaterials) {
   REQUIRE_ASSIMP_MODELS();
-  // Exported by MilkShape 3D; its MTL writes texture paths with backslashes (".\wal67ar_small.jpg").
+  // Exported by MilkShape 3D; its MTL writes texture paths with backslashes
+  // (".\wal67ar_small.jpg").
   const ImportedMesh m = ImportMesh((kAssimp / "OBJ" / "spider.obj").string());
   EXPECT_EQ(m.polygons, 1368u);
   // 56 faces have zero area (counted independently with a Python script, docs/terrain.md).
@@ -642,7 +648,7 @@ TEST(RealModels, PlyVariants) {
   EXPECT_EQ(quads.mesh.NumTriangles(), 12u);
   const ImportedMesh color = ImportMesh((kAssimp / "PLY" / "float-color.ply").string());
   ASSERT_EQ(color.vertex_colors.size(), 3u);
-  EXPECT_EQ(color.vertex_colors[0], (std::array<uint8_t, 3>{0, 0, 255}));  // float 0 0 1
+  EXPECT_EQ(color.vertex_colors[0], (std::array<uint8_t, 3>{0, 0, 255}));          // float 0 0 1
   const ImportedMesh uv = ImportMesh((kAssimp / "PLY" / "cube_uv.ply").string());  // Blender 2.77
   ASSERT_EQ(uv.triangle_uvs.size(), 12u);
   EXPECT_EQ(uv.uvs[uv.triangle_uvs[0][1]], (std::array<float, 2>{1, 0}));

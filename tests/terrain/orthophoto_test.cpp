@@ -30,9 +30,12 @@ void WriteOrtho(const std::string& path, int w, int h, const std::array<double, 
   std::vector<uint8_t> px(static_cast<size_t>(w) * h);
   for (int b = 1; b <= bands; ++b) {
     for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) px[static_cast<size_t>(y) * w + x] = b == 1 ? uint8_t(x % 256) : b == 2 ? 100 : 200;
+      for (int x = 0; x < w; ++x)
+        px[static_cast<size_t>(y) * w + x] = b == 1 ? uint8_t(x % 256) : b == 2 ? 100 : 200;
     }
-    EXPECT_EQ(ds->GetRasterBand(b)->RasterIO(GF_Write, 0, 0, w, h, px.data(), w, h, GDT_Byte, 0, 0, nullptr), CE_None);
+    EXPECT_EQ(ds->GetRasterBand(b)->RasterIO(GF_Write, 0, 0, w, h, px.data(), w, h, GDT_Byte, 0, 0,
+                                             nullptr),
+              CE_None);
   }
   GDALClose(ds);
 }
@@ -103,7 +106,8 @@ TEST(Orthophoto, DemUvsFollowTheGrid) {
   std::vector<std::array<uint32_t, 3>> tri;
   DemUvs(dem.grid, dem.mesh.NumTriangles(), uvs, tri);
   ASSERT_EQ(tri.size(), dem.mesh.NumTriangles());
-  // Cell (col 3, row 2): triangle (NW, SW, SE) has UVs (3/20, 1 − 2/10), (3/20, 1 − 3/10), (4/20, 1 − 3/10).
+  // Cell (col 3, row 2): triangle (NW, SW, SE) has UVs (3/20, 1 − 2/10), (3/20, 1 − 3/10), (4/20, 1
+  // − 3/10).
   const uint32_t t = dem.grid.first_triangle[2 * 20 + 3];
   EXPECT_FLOAT_EQ(uvs[tri[t][0]][0], 0.15f);
   EXPECT_FLOAT_EQ(uvs[tri[t][0]][1], 0.8f);
@@ -140,8 +144,12 @@ TEST(Orthophoto, EnhancedGeoTiffKeepsTheOrthophotosGeoreferencing) {
   EXPECT_STREQ(srs.GetAuthorityCode(nullptr), "32633");
   EXPECT_EQ(ds->GetRasterCount(), 3);
   uint8_t inside = 0, outside = 0;
-  EXPECT_EQ(ds->GetRasterBand(2)->RasterIO(GF_Read, 50, 30, 1, 1, &inside, 1, 1, GDT_Byte, 0, 0, nullptr), CE_None);
-  EXPECT_EQ(ds->GetRasterBand(2)->RasterIO(GF_Read, 5, 5, 1, 1, &outside, 1, 1, GDT_Byte, 0, 0, nullptr), CE_None);
+  EXPECT_EQ(
+      ds->GetRasterBand(2)->RasterIO(GF_Read, 50, 30, 1, 1, &inside, 1, 1, GDT_Byte, 0, 0, nullptr),
+      CE_None);
+  EXPECT_EQ(
+      ds->GetRasterBand(2)->RasterIO(GF_Read, 5, 5, 1, 1, &outside, 1, 1, GDT_Byte, 0, 0, nullptr),
+      CE_None);
   EXPECT_EQ(inside, 7);
   EXPECT_EQ(outside, 100);  // outside the DEM: as it was
   GDALClose(ds);

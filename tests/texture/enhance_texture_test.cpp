@@ -24,7 +24,8 @@ Image8 Uniform(int w, int h, uint8_t v, int channels = 3) {
 // Two triangles covering the unit square [u0, u1] x [0, 1] of UV space, g(u, v) = a + b·u + c·v.
 std::vector<AtlasTriangle> Quad(double u0, double u1, double a, double b, double c) {
   auto g = [&](float u, float v) { return static_cast<float>(a + b * u + c * v); };
-  const std::array<float, 2> p00{float(u0), 0}, p10{float(u1), 0}, p11{float(u1), 1}, p01{float(u0), 1};
+  const std::array<float, 2> p00{float(u0), 0}, p10{float(u1), 0}, p11{float(u1), 1},
+      p01{float(u0), 1};
   AtlasTriangle t1{{p00, p10, p11}, {g(p00[0], p00[1]), g(p10[0], p10[1]), g(p11[0], p11[1])}};
   AtlasTriangle t2{{p00, p11, p01}, {g(p00[0], p00[1]), g(p11[0], p11[1]), g(p01[0], p01[1])}};
   return {t1, t2};
@@ -138,7 +139,8 @@ TEST(AtlasBake, QuadWithKnownUvsIsExact) {
 TEST(AtlasBake, TexelsOutsideTrianglesArePaddedFromTheIsland) {
   const int w = 16, h = 8;
   std::vector<uint8_t> covered;
-  const std::vector<float> field = BakeGreyField(w, h, Quad(0, 0.5, 0.1, 1.0, 0.0), 2, covered, -1.f);
+  const std::vector<float> field =
+      BakeGreyField(w, h, Quad(0, 0.5, 0.1, 1.0, 0.0), 2, covered, -1.f);
   const float edge = static_cast<float>(0.1 + 1.0 * (7.5 / 16));  // column 7, the island's last
   for (int j = 0; j < h; ++j) {
     for (int i = 0; i < w; ++i) {
@@ -160,10 +162,13 @@ TEST(AtlasBake, GreyModePreservesMeanLuminance) {
   const int w = 256, h = 256, n = 16;
   std::vector<AtlasTriangle> tris;
   double sum = 0, area = 0;
-  auto g = [](double u, double v) { return 0.15 + 0.8 * std::pow(std::sin(3.1 * u) * std::cos(2.3 * v), 2); };
+  auto g = [](double u, double v) {
+    return 0.15 + 0.8 * std::pow(std::sin(3.1 * u) * std::cos(2.3 * v), 2);
+  };
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {
-      const float u0 = float(x) / n, u1 = float(x + 1) / n, v0 = float(y) / n, v1 = float(y + 1) / n;
+      const float u0 = float(x) / n, u1 = float(x + 1) / n, v0 = float(y) / n,
+                  v1 = float(y + 1) / n;
       const std::array<float, 2> a{u0, v0}, b{u1, v0}, c{u1, v1}, d{u0, v1};
       for (const auto& tri : {std::array{a, b, c}, std::array{a, c, d}}) {
         AtlasTriangle t;
@@ -208,8 +213,10 @@ TEST(AtlasBake, EqualizeIsNotBaked) {
 
 Mesh Square(double half, double z, bool facing_up) {
   Mesh m;
-  m.vertices = {{float(-half), float(-half), float(z)}, {float(half), float(-half), float(z)},
-                {float(half), float(half), float(z)}, {float(-half), float(half), float(z)}};
+  m.vertices = {{float(-half), float(-half), float(z)},
+                {float(half), float(-half), float(z)},
+                {float(half), float(half), float(z)},
+                {float(-half), float(half), float(z)}};
   if (facing_up) {
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
   } else {

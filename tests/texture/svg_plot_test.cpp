@@ -142,9 +142,8 @@ size_t PointCount(const Element& polyline) {
 }
 
 bool HasText(const std::vector<Element>& els, const std::string& text) {
-  return std::any_of(els.begin(), els.end(), [&](const Element& e) {
-    return e.name == "text" && e.text == text;
-  });
+  return std::any_of(els.begin(), els.end(),
+                     [&](const Element& e) { return e.name == "text" && e.text == text; });
 }
 
 std::vector<Series> ThreeSeries() {
@@ -202,8 +201,10 @@ std::vector<std::string> TickLabels(const std::vector<Element>& els, const std::
   std::vector<std::string> out;
   bool in = false;
   for (const auto& e : els) {
-    if (e.name == "g") in = e.attrs.count("class") && e.attrs.at("class") == group;
-    else if (in && e.name == "text") out.push_back(e.text);
+    if (e.name == "g")
+      in = e.attrs.count("class") && e.attrs.at("class") == group;
+    else if (in && e.name == "text")
+      out.push_back(e.text);
   }
   return out;
 }
@@ -223,8 +224,10 @@ TEST(SvgLinePlot, Log2AxisTicksAndExplicitTicks) {
   std::vector<double> tick_x;
   bool in = false;
   for (const auto& e : els) {
-    if (e.name == "g") in = e.attrs.count("class") && e.attrs.at("class") == "x-ticks";
-    else if (in && e.name == "text") tick_x.push_back(std::stod(e.attrs.at("x")));
+    if (e.name == "g")
+      in = e.attrs.count("class") && e.attrs.at("class") == "x-ticks";
+    else if (in && e.name == "text")
+      tick_x.push_back(std::stod(e.attrs.at("x")));
   }
   ASSERT_EQ(tick_x.size(), 4u);
   EXPECT_NEAR(tick_x[1] - tick_x[0], tick_x[2] - tick_x[1], 0.02);

@@ -90,8 +90,8 @@ TEST(Footprint, NadirCameraOverAPlaneIsItsImageRectangle) {
   // Upper-left image corner: x = −100 m (west), y = +50 m (north), on the plane.
   EXPECT_NEAR(poly[0].x, -100, 1e-9);
   EXPECT_NEAR(poly[0].y, 50, 1e-9);
-  EXPECT_NEAR(poly[4].x, 100, 1e-9);   // upper right
-  EXPECT_NEAR(poly[8].y, -50, 1e-9);   // lower right
+  EXPECT_NEAR(poly[4].x, 100, 1e-9);  // upper right
+  EXPECT_NEAR(poly[8].y, -50, 1e-9);  // lower right
   for (const Vec3d& p : poly) EXPECT_NEAR(p.z, 0, 1e-9);
 }
 
@@ -121,7 +121,8 @@ TEST(ScaleToLongSide, KeepsTheAspectAndTheCornerRays) {
   }
   const Camera full = ScaleToLongSide(c, 0);
   EXPECT_EQ(full.width, 6000);
-  const Camera tall = ScaleToLongSide(LookAtCamera("t", {0, 0, 9}, {0, 0, 0}, {0, 1, 0}, 40, 3000, 4000), 1000);
+  const Camera tall =
+      ScaleToLongSide(LookAtCamera("t", {0, 0, 9}, {0, 0, 0}, {0, 1, 0}, 40, 3000, 4000), 1000);
   EXPECT_EQ(tall.height, 1000);
   EXPECT_EQ(tall.width, 750);
 }

@@ -93,11 +93,11 @@ TEST(Orientation, YprLevelLooksNorthAndPitchMinus90IsNadir) {
   EXPECT_NEAR(Row(level, 0).x, 1, 1e-15);   // right = east
   EXPECT_NEAR(Row(level, 1).z, -1, 1e-15);  // image down = world down
   const Mat3 east = CamFromWorldYprNed(90, 0, 0);
-  EXPECT_NEAR(Row(east, 2).x, 1, 1e-15);    // yaw clockwise from north: 90 = east
+  EXPECT_NEAR(Row(east, 2).x, 1, 1e-15);  // yaw clockwise from north: 90 = east
   const Mat3 up = CamFromWorldYprNed(0, 30, 0);
-  EXPECT_GT(Row(up, 2).z, 0.49);            // pitch positive = nose up
+  EXPECT_GT(Row(up, 2).z, 0.49);  // pitch positive = nose up
   const Mat3 right_down = CamFromWorldYprNed(0, 0, 20);
-  EXPECT_LT(Row(right_down, 0).z, -0.3);    // roll positive = right side down
+  EXPECT_LT(Row(right_down, 0).z, -0.3);  // roll positive = right side down
   const Mat3 nadir = CamFromWorldYprNed(0, -90, 0), opk = CamFromWorldOpk(0, 0, 0);
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(nadir[i], opk[i], 1e-15) << i;
 }
@@ -154,7 +154,8 @@ TEST(CsvPoses, OpkAndYprGiveTheSameCameraInAProjectedCrs) {
 
 TEST(CsvPoses, FocalInMillimetresWithSensorSize) {
   const PoseSet set = ParseCsvPoses(
-      "name;x;y;z;omega;phi;kappa;focal_mm;sensor_width_mm;sensor_height_mm;image_width;image_height\n"
+      "name;x;y;z;omega;phi;kappa;focal_mm;sensor_width_mm;sensor_height_mm;image_width;image_"
+      "height\n"
       "p1;0;0;100;0;0;0;35;36;24;6000;4000\n",
       "mm.csv");
   ASSERT_EQ(set.cameras.size(), 1u);
@@ -246,9 +247,9 @@ std::array<double, 4> Quaternion(const Mat3& r) {
 std::string ImagesLine(int id, const Camera& c, int camera_id) {
   const auto q = Quaternion(c.cam_from_world);
   const Vec3d t = Apply(c.cam_from_world, c.center) * -1.0;  // t = −R·C
-  return std::to_string(id) + " " + F(q[0]) + " " + F(q[1]) + " " + F(q[2]) + " " + F(q[3]) +
-         " " + F(t.x) + " " + F(t.y) + " " + F(t.z) + " " + std::to_string(camera_id) + " " +
-         c.name + "\n";
+  return std::to_string(id) + " " + F(q[0]) + " " + F(q[1]) + " " + F(q[2]) + " " + F(q[3]) + " " +
+         F(t.x) + " " + F(t.y) + " " + F(t.z) + " " + std::to_string(camera_id) + " " + c.name +
+         "\n";
 }
 
 TEST(ColmapPoses, WorldToCameraQuaternionAndEveryBrownModel) {
@@ -264,8 +265,8 @@ TEST(ColmapPoses, WorldToCameraQuaternionAndEveryBrownModel) {
   std::string images = "# Image list with two lines of data per image:\n";
   std::vector<Camera> known;
   for (int k = 1; k <= 6; ++k) {
-    Camera c = KnownCamera("IMG_000" + std::to_string(k) + ".JPG", base.center + Vec3d{k * 3.0, 0, 0},
-                           120.0 + 7 * k, -35, 4);
+    Camera c = KnownCamera("IMG_000" + std::to_string(k) + ".JPG",
+                           base.center + Vec3d{k * 3.0, 0, 0}, 120.0 + 7 * k, -35, 4);
     images += ImagesLine(k, c, k);
     images += k % 2 ? "100.5 200.25 -1 300 400 7\n" : "\n";  // POINTS2D, or none
     known.push_back(c);
@@ -316,7 +317,8 @@ TEST(ColmapPoses, HandComputedQuaternion) {
   // 90° about camera-frame z: q = (cos 45°, 0, 0, sin 45°); world x maps to camera y.
   const double h = std::sqrt(0.5);
   const std::string images = "1 " + F(h) + " 0 0 " + F(h) + " 1 2 3 1 a.png\n\n";
-  const PoseSet set = ParseColmapPoses("1 SIMPLE_PINHOLE 100 100 50 50 50\n", "c.txt", images, "i.txt");
+  const PoseSet set =
+      ParseColmapPoses("1 SIMPLE_PINHOLE 100 100 50 50 50\n", "c.txt", images, "i.txt");
   const Camera& c = set.cameras[0];
   EXPECT_NEAR(c.ToCamera(c.center + Vec3d{1, 0, 0}).y, 1, 1e-15);
   // C = −Rᵀt: R maps (x,y,z) → (−y, x, z), so Rᵀt = (2, −1, 3) and C = (−2, 1, −3).
@@ -326,19 +328,30 @@ TEST(ColmapPoses, HandComputedQuaternion) {
 }
 
 TEST(ColmapPoses, EveryModelParsesAndFisheyeIsNoted) {
-  const char* models[] = {"SIMPLE_PINHOLE 3",        "PINHOLE 4",         "SIMPLE_RADIAL 4",
-                          "RADIAL 5",                "OPENCV 8",          "OPENCV_FISHEYE 8",
-                          "FULL_OPENCV 12",          "FOV 5",             "SIMPLE_RADIAL_FISHEYE 4",
-                          "RADIAL_FISHEYE 5",        "THIN_PRISM_FISHEYE 12",
-                          "RAD_TAN_THIN_PRISM_FISHEYE 16", "SIMPLE_DIVISION 4", "DIVISION 5",
-                          "SIMPLE_FISHEYE 3",        "FISHEYE 4",         "EUCM 6"};
+  const char* models[] = {"SIMPLE_PINHOLE 3",
+                          "PINHOLE 4",
+                          "SIMPLE_RADIAL 4",
+                          "RADIAL 5",
+                          "OPENCV 8",
+                          "OPENCV_FISHEYE 8",
+                          "FULL_OPENCV 12",
+                          "FOV 5",
+                          "SIMPLE_RADIAL_FISHEYE 4",
+                          "RADIAL_FISHEYE 5",
+                          "THIN_PRISM_FISHEYE 12",
+                          "RAD_TAN_THIN_PRISM_FISHEYE 16",
+                          "SIMPLE_DIVISION 4",
+                          "DIVISION 5",
+                          "SIMPLE_FISHEYE 3",
+                          "FISHEYE 4",
+                          "EUCM 6"};
   for (const std::string m : models) {
     const std::string name = m.substr(0, m.find(' '));
     const int n = std::stoi(m.substr(m.find(' ') + 1));
     std::string line = "7 " + name + " 640 480";
     for (int i = 0; i < n; ++i) line += i == 0 ? " 500" : i < 4 ? " 300" : " 0.01";
-    const PoseSet set = ParseColmapPoses(line + "\n", "cameras.txt",
-                                         "1 1 0 0 0 0 0 0 7 x.jpg\n\n", "images.txt");
+    const PoseSet set =
+        ParseColmapPoses(line + "\n", "cameras.txt", "1 1 0 0 0 0 0 0 7 x.jpg\n\n", "images.txt");
     EXPECT_GT(set.cameras[0].fx, 0) << name;
     if (name.find("FISHEYE") != std::string::npos) {
       EXPECT_FALSE(set.notes.empty()) << name;
@@ -370,19 +383,36 @@ std::string MetashapeXml(const Camera& c, const Mat3& chunk_rot, const Vec3d& ch
          "        <resolution width=\"6000\" height=\"4000\"/>\n"
          "        <calibration type=\"frame\" class=\"adjusted\">\n"
          "          <resolution width=\"6000\" height=\"4000\"/>\n"
-         "          <f>" + F(c.fy) + "</f>\n          <cx>" + F(c.cx - 3000) + "</cx>\n"
-         "          <cy>" + F(c.cy - 2000) + "</cy>\n          <b1>" + F(c.fx - c.fy) + "</b1>\n"
-         "          <k1>" + F(d.k1) + "</k1>\n          <k2>" + F(d.k2) + "</k2>\n"
-         "          <k3>" + F(d.k3) + "</k3>\n          <p1>" + F(d.p2) + "</p1>\n"
-         "          <p2>" + F(d.p1) + "</p2>\n        </calibration>\n      </sensor>\n"
+         "          <f>" +
+         F(c.fy) + "</f>\n          <cx>" + F(c.cx - 3000) +
+         "</cx>\n"
+         "          <cy>" +
+         F(c.cy - 2000) + "</cy>\n          <b1>" + F(c.fx - c.fy) +
+         "</b1>\n"
+         "          <k1>" +
+         F(d.k1) + "</k1>\n          <k2>" + F(d.k2) +
+         "</k2>\n"
+         "          <k3>" +
+         F(d.k3) + "</k3>\n          <p1>" + F(d.p2) +
+         "</p1>\n"
+         "          <p2>" +
+         F(d.p1) +
+         "</p2>\n        </calibration>\n      </sensor>\n"
          "    </sensors>\n    <cameras next_id=\"2\" next_group_id=\"0\">\n"
-         "      <camera id=\"0\" sensor_id=\"0\" label=\"" + c.name + "\">\n"
-         "        <transform>" + m + "</transform>\n      </camera>\n"
+         "      <camera id=\"0\" sensor_id=\"0\" label=\"" +
+         c.name +
+         "\">\n"
+         "        <transform>" +
+         m +
+         "</transform>\n      </camera>\n"
          "      <camera id=\"1\" sensor_id=\"0\" label=\"unaligned\"/>\n"
-         "    </cameras>\n" + reference +
-         "    <transform>\n      <rotation locked=\"false\">" + rot + "</rotation>\n"
-         "      <translation locked=\"false\">" + F(chunk_t.x) + " " + F(chunk_t.y) + " " +
-         F(chunk_t.z) + "</translation>\n      <scale locked=\"true\">" + F(s) + "</scale>\n"
+         "    </cameras>\n" +
+         reference + "    <transform>\n      <rotation locked=\"false\">" + rot +
+         "</rotation>\n"
+         "      <translation locked=\"false\">" +
+         F(chunk_t.x) + " " + F(chunk_t.y) + " " + F(chunk_t.z) +
+         "</translation>\n      <scale locked=\"true\">" + F(s) +
+         "</scale>\n"
          "    </transform>\n  </chunk>\n</document>\n";
 }
 
@@ -407,7 +437,8 @@ TEST(MetashapePoses, ChunkTransformCentreOffsetsAndSwappedTangentialTerms) {
     const double radial = 1 + r2 * (-0.08 + r2 * (0.015 + r2 * -0.001));
     const double xd = x * radial + P1 * (r2 + 2 * x * x) + 2 * P2 * x * y;
     const double yd = y * radial + P2 * (r2 + 2 * y * y) + 2 * P1 * x * y;
-    const double u = 3000 + (known.cx - 3000) + xd * (f + b1), v = 2000 + (known.cy - 2000) + yd * f;
+    const double u = 3000 + (known.cx - 3000) + xd * (f + b1),
+                 v = 2000 + (known.cy - 2000) + yd * f;
     const auto q = got.ProjectDistorted(p);
     worst = std::max(worst, std::hypot((*q)[0] - u, (*q)[1] - v));
   }
@@ -428,9 +459,11 @@ TEST(MetashapePoses, GeoreferencedChunkIsGeocentric) {
   Camera in_ecef = known;
   in_ecef.center = ecef0 + Apply(ecef_from_enu, known.center);
   in_ecef.cam_from_world = Multiply(known.cam_from_world, Transpose(ecef_from_enu));
-  const std::string ref = "    <reference>GEOGCS[\"WGS 84\",DATUM[\"World Geodetic System 1984\","
-                          "SPHEROID[\"WGS 84\",6378137,298.257223563]]]</reference>\n";
-  const PoseSet set = ParseMetashapePoses(MetashapeXml(in_ecef, ecef_from_enu, ecef0, 0.5, ref), "g.xml");
+  const std::string ref =
+      "    <reference>GEOGCS[\"WGS 84\",DATUM[\"World Geodetic System 1984\","
+      "SPHEROID[\"WGS 84\",6378137,298.257223563]]]</reference>\n";
+  const PoseSet set =
+      ParseMetashapePoses(MetashapeXml(in_ecef, ecef_from_enu, ecef0, 0.5, ref), "g.xml");
   EXPECT_EQ(set.frame.kind, PoseFrameKind::kGeocentric);
   const GeorefResult geo = PosesToMeshFrame(set, frame, nullptr);
   EXPECT_LT((geo.cameras[0].center - known.center).Norm(), 1e-6);
@@ -449,12 +482,14 @@ TEST(BundlerPoses, CameraLooksDownMinusZWithYUp) {
   const Vec3d t = Apply(rb, known.center) * -1.0;
   std::string out = "# Bundle file v0.3\n2 0\n0 0 0\n0 0 0\n0 0 0\n0 0 0\n0 0 0\n";
   out += F(known.fx) + " -0.02 0.004\n";
-  for (int r = 0; r < 3; ++r) out += F(rb[3 * r]) + " " + F(rb[3 * r + 1]) + " " + F(rb[3 * r + 2]) + "\n";
+  for (int r = 0; r < 3; ++r)
+    out += F(rb[3 * r]) + " " + F(rb[3 * r + 1]) + " " + F(rb[3 * r + 2]) + "\n";
   out += F(t.x) + " " + F(t.y) + " " + F(t.z) + "\n";
-  const PoseSet set = ParseBundlerPoses(out, "bundle.out", "images/IMG_09.jpg\nimages/IMG_10.jpg 0 4500\n",
-                                        "list.txt", [](const std::string&) {
-                                          return std::optional<std::array<int, 2>>({6000, 4000});
-                                        });
+  const PoseSet set =
+      ParseBundlerPoses(out, "bundle.out", "images/IMG_09.jpg\nimages/IMG_10.jpg 0 4500\n",
+                        "list.txt", [](const std::string&) {
+                          return std::optional<std::array<int, 2>>({6000, 4000});
+                        });
   ASSERT_EQ(set.cameras.size(), 1u);  // the first is unregistered (f = 0)
   const Camera& got = set.cameras[0];
   EXPECT_EQ(got.name, "IMG_10.jpg");
@@ -512,7 +547,9 @@ TEST(PoseErrors, MalformedFilesNameTheLineAndTheField) {
     std::vector<std::string> mentions;
   };
   const std::vector<Case> cases = {
-      {[&] { ParseCsvPoses(header + "a,1,2,3,0,0,0,100,64,48\nb,1,2,3,zero,0,0,100,64,48\n", "p.csv"); },
+      {[&] {
+         ParseCsvPoses(header + "a,1,2,3,0,0,0,100,64,48\nb,1,2,3,zero,0,0,100,64,48\n", "p.csv");
+       },
        {"p.csv:3", "omega", "'zero' is not a number"}},
       {[&] { ParseCsvPoses(header + "a,1,2,3,0,0,0,100,64\n", "p.csv"); },
        {"p.csv:2", "row", "9 fields", "expected 10"}},
@@ -520,31 +557,45 @@ TEST(PoseErrors, MalformedFilesNameTheLineAndTheField) {
        {"p.csv:1", "header", "missing column 'kappa'"}},
       {[&] { ParseCsvPoses(header + "a,1,2,3,0,0,0,-5,64,48\n", "p.csv"); },
        {"p.csv:2", "focal_px", "must be positive"}},
-      {[&] { ParseCsvPoses(header + "a,1,2,3,0,0,0,100,64,48\na,1,2,3,0,0,0,100,64,48\n", "p.csv"); },
+      {[&] {
+         ParseCsvPoses(header + "a,1,2,3,0,0,0,100,64,48\na,1,2,3,0,0,0,100,64,48\n", "p.csv");
+       },
        {"p.csv", "'a' appears twice"}},
-      {[&] { ParseColmapPoses("1 PINHOLE 640 480 500 500 320\n", "cameras.txt", "", "images.txt"); },
+      {[&] {
+         ParseColmapPoses("1 PINHOLE 640 480 500 500 320\n", "cameras.txt", "", "images.txt");
+       },
        {"cameras.txt:1", "PARAMS", "PINHOLE takes 4 parameters"}},
-      {[&] { ParseColmapPoses("1 PINHOLE 640 480 500 500 320 240\n", "cameras.txt",
-                              "# c\n1 1 0 0 0 0 0 0 2 a.jpg\n\n", "images.txt"); },
+      {[&] {
+         ParseColmapPoses("1 PINHOLE 640 480 500 500 320 240\n", "cameras.txt",
+                          "# c\n1 1 0 0 0 0 0 0 2 a.jpg\n\n", "images.txt");
+       },
        {"images.txt:2", "CAMERA_ID", "2 is not in cameras.txt"}},
-      {[&] { ParseColmapPoses("1 PINHOLE 640 480 500 500 320 240\n", "cameras.txt",
-                              "1 1 0 0 x 0 0 0 1 a.jpg\n\n", "images.txt"); },
+      {[&] {
+         ParseColmapPoses("1 PINHOLE 640 480 500 500 320 240\n", "cameras.txt",
+                          "1 1 0 0 x 0 0 0 1 a.jpg\n\n", "images.txt");
+       },
        {"images.txt:1", "QZ", "'x' is not a number"}},
-      {[&] { ParseColmapPoses("1 PINHOLE 640 480 500 500 320 240\n", "cameras.txt",
-                              "1 1 0 0 0 0 0 0 1 a.jpg\n\n2 1 0 0 0 0 0 1 1 a.jpg\n\n", "images.txt"); },
+      {[&] {
+         ParseColmapPoses("1 PINHOLE 640 480 500 500 320 240\n", "cameras.txt",
+                          "1 1 0 0 0 0 0 0 1 a.jpg\n\n2 1 0 0 0 0 0 1 1 a.jpg\n\n", "images.txt");
+       },
        {"images.txt", "'a.jpg' appears twice"}},
       {[&] { ParseMetashapePoses("<document><chunk>\n<cameras>\n<camera", "m.xml"); },
        {"m.xml:3", "XML"}},
       {[&] {
-         ParseMetashapePoses("<document><chunk><sensors><sensor id=\"0\"><resolution width=\"10\" "
-                             "height=\"10\"/><calibration><f>5</f></calibration></sensor></sensors>\n"
-                             "<cameras>\n<camera id=\"0\" sensor_id=\"0\" label=\"a\">\n"
-                             "<transform>1 0 0 0 0 1 0 0 0 0 1</transform></camera></cameras>"
-                             "</chunk></document>", "m.xml");
+         ParseMetashapePoses(
+             "<document><chunk><sensors><sensor id=\"0\"><resolution width=\"10\" "
+             "height=\"10\"/><calibration><f>5</f></calibration></sensor></sensors>\n"
+             "<cameras>\n<camera id=\"0\" sensor_id=\"0\" label=\"a\">\n"
+             "<transform>1 0 0 0 0 1 0 0 0 0 1</transform></camera></cameras>"
+             "</chunk></document>",
+             "m.xml");
        },
        {"m.xml:4", "transform", "11 numbers; expected 16"}},
-      {[&] { ParseBundlerPoses("# Bundle file v0.3\n1 0\n100 0 0\n1 0 0\n0 1 0\n0 0 1\n0 0\n", "b.out",
-                               "a.jpg\n", "list.txt", {}); },
+      {[&] {
+         ParseBundlerPoses("# Bundle file v0.3\n1 0\n100 0 0\n1 0 0\n0 1 0\n0 0 1\n0 0\n", "b.out",
+                           "a.jpg\n", "list.txt", {});
+       },
        {"b.out:7", "camera 0 t", "2 numbers; expected 3"}},
       {[&] { ParseBundlerPoses("# Bundle file v0.3\n2 0\n", "b.out", "a.jpg\n", "list.txt", {}); },
        {"list.txt", "1 image lines for 2 cameras"}},
@@ -557,7 +608,8 @@ TEST(PoseErrors, MalformedFilesNameTheLineAndTheField) {
     const std::string e = ErrorOf(c.read);
     ASSERT_FALSE(e.empty()) << c.mentions[0];
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-    for (const std::string& m : c.mentions) EXPECT_NE(e.find(m), std::string::npos) << e << " / " << m;
+    for (const std::string& m : c.mentions)
+      EXPECT_NE(e.find(m), std::string::npos) << e << " / " << m;
   }
 }
 
@@ -568,9 +620,11 @@ struct CommaDecimal : std::numpunct<char> {
 };
 
 TEST(PoseParsing, IndependentOfTheGlobalLocale) {
-  const std::string csv = "name,x,y,z,omega,phi,kappa,focal_px,width,height\nq,1.5,2.25,3e2,0.5,0,0,1000.5,64,48\n";
+  const std::string csv =
+      "name,x,y,z,omega,phi,kappa,focal_px,width,height\nq,1.5,2.25,3e2,0.5,0,0,1000.5,64,48\n";
   const PoseSet before = ParseCsvPoses(csv, "p.csv");
-  const std::locale old = std::locale::global(std::locale(std::locale::classic(), new CommaDecimal));
+  const std::locale old =
+      std::locale::global(std::locale(std::locale::classic(), new CommaDecimal));
   const PoseSet after = ParseCsvPoses(csv, "p.csv");
   const std::string err = ErrorOf([] {
     ParseColmapPoses("1 PINHOLE 640 480 500,5 500 320 240\n", "cameras.txt", "", "images.txt");
