@@ -68,12 +68,14 @@ add_subdirectory(src/viewsets)
 add_subdirectory(src/channel)
 add_subdirectory(src/select)
 add_subdirectory(src/texture)
+add_subdirectory(src/gl)  # OpenGL through OSMesa, shared by render and engines (docs/render.md)
 add_subdirectory(src/render)  # offscreen renders with OSMesa (docs/render.md)
 add_subdirectory(src/engines)  # Embree and OSMesa visibility engines, --engine (docs/engines.md)
 add_subdirectory(src/report)  # the HTML report's decimation and data files (docs/report.md)
 if(TERRAINFO_MPI)
   add_subdirectory(src/mpi)  # channel and bestviews across MPI ranks (docs/mpi.md)
 endif()
+add_subdirectory(src/app)  # one job per subcommand, below the command line
 add_subdirectory(src/cli)
 include(cmake/install.cmake)  # install rules, the build tree's share/, man page, cpack -G DEB
 add_subdirectory(samples)  # the synthetic survey generator

@@ -39,6 +39,8 @@ terrainfo_test(texture_test texture/shading_test.cpp texture/svg_plot_test.cpp t
 terrainfo_test(channel_test channel/rasterizer_test.cpp channel/measures_test.cpp channel/channel_test.cpp
   channel/sparse_store_test.cpp channel/area_modes_test.cpp channel/area_code_test.cpp
   LIBS terrainfo_channel terrainfo_viewsets terrainfo_terrain terrainfo_testutil)
+terrainfo_test(channel_runner_test channel/ordered_views_test.cpp
+  LIBS terrainfo_channel terrainfo_testutil)
 terrainfo_test(engines_test engines/engines_test.cpp
   LIBS terrainfo_engines terrainfo_channel terrainfo_viewsets terrainfo_testutil nlohmann_json::nlohmann_json)
 add_dependencies(engines_test terrainfo)
@@ -114,6 +116,12 @@ terrainfo_test(render_cli_test cli/render_cli_test.cpp
   LIBS terrainfo_core terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json PkgConfig::OIIO)
 add_dependencies(render_cli_test terrainfo)
 
+# The application jobs called in-process (src/app): options in, result and output folder out.
+terrainfo_test(app_test app/channel_app_test.cpp app/converge_app_test.cpp app/render_app_test.cpp
+  app/enhance_app_test.cpp app/report_app_test.cpp app/views_app_test.cpp app/bestviews_app_test.cpp
+  LIBS terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json)
+target_link_libraries(app_test PRIVATE terrainfo_app)
+
 # channel and bestviews across MPI ranks (docs/mpi.md): mpirun -np 1, 2, 3 against the single-process
 # run on the sample DEM. A build without MPI reports the test as skipped (exit 77).
 if(TERRAINFO_MPI)
@@ -121,12 +129,49 @@ if(TERRAINFO_MPI)
     $<TARGET_FILE:terrainfo> ${MPIEXEC_EXECUTABLE} ${TERRAINFO_SAMPLES_DIR}/jacksboro_fault_dem.tif
     ${CMAKE_CURRENT_BINARY_DIR}/mpi_equal)
   set_tests_properties(mpi_equal PROPERTIES TIMEOUT 900)
+  # The distributed channel in process (tests/mpi/mpi_channel_check.cpp): equality for 1, 2, 3
+  # ranks, and failures injected through ChannelOptions::fault_hook.
+  add_executable(mpi_channel_check mpi/mpi_channel_check.cpp)
+  target_link_libraries(mpi_channel_check PRIVATE terrainfo_mpi terrainfo_testutil terrainfo_warnings)
+  add_test(NAME mpi_channel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_channel_test.sh
+    $<TARGET_FILE:mpi_channel_check> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_channel PROPERTIES TIMEOUT 900)
 else()
   add_test(NAME mpi_equal COMMAND sh -c
     "echo 'mpi_equal skipped: this build has no MPI (configure with -DTERRAINFO_MPI=ON, docs/mpi.md)'; exit 77")
   set_tests_properties(mpi_equal PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME mpi_channel COMMAND sh -c
+    "echo 'mpi_channel skipped: this build has no MPI (configure with -DTERRAINFO_MPI=ON, docs/mpi.md)'; exit 77")
+  set_tests_properties(mpi_channel PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(TERRAINFO_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# The documentation against the program (tests/docs/). docs_cli: every option table of docs/cli.md
+# against `terrainfo CMD --help` (options, defaults, value shapes) and its synopsis against the
+# subcommands. docs_examples: every `terrainfo ...` example in a code block of README.md and
+# docs/*.md runs as written, in a scratch folder per page with the placeholder inputs (dem.tif,
+# poses.csv, ...) made from samples/, and writes the outputs the docs/cli.md tables list; the
+# examples it cannot run (installs, mpirun, benchmarks) are listed, with reasons, in its SKIP list.
+# A few minutes of the sample DEM, so the sanitizer build leaves it to the Release build.
+find_program(TERRAINFO_PYTHON3 python3)
+if(TERRAINFO_PYTHON3)
+  add_test(NAME docs_cli COMMAND ${TERRAINFO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_cli_docs.py
+    $<TARGET_FILE:terrainfo> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_cli PROPERTIES TIMEOUT 120)
+  if(TERRAINFO_SANITIZE)
+    add_test(NAME docs_examples COMMAND sh -c
+      "echo 'docs_examples skipped: the sanitizer build leaves the documentation examples to the Release build'; exit 77")
+  else()
+    add_test(NAME docs_examples COMMAND ${TERRAINFO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_examples.py
+      $<TARGET_FILE:terrainfo> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_examples)
+    set_tests_properties(docs_examples PROPERTIES TIMEOUT 1800)
+  endif()
+  set_tests_properties(docs_examples PROPERTIES SKIP_RETURN_CODE 77)
+else()
+  foreach(t docs_cli docs_examples)
+    add_test(NAME ${t} COMMAND sh -c "echo '${t}: python3 not found (apt-get install python3)'; exit 1")
+  endforeach()
 endif()

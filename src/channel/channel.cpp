@@ -4,11 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <chrono>
-#include <condition_variable>
-#include <exception>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
 
@@ -32,67 +28,6 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Shared state of ForEachViewOrdered: rows rendered out of order wait in `pending` until every
-// earlier row has been consumed.
-struct OrderedQueue {
-  std::mutex mutex;
-  std::condition_variable cv;
-  size_t next = 0, turn = 0, max_ahead = 0;
-  bool draining = false, stop = false;
-  std::map<size_t, std::unique_ptr<ViewHits>> pending;
-  std::vector<std::unique_ptr<ViewHits>> pool;
-  std::exception_ptr error;
-};
-
-void OrderedWorker(OrderedQueue& q, const std::vector<Camera>& cameras,
-                   const VisibilityEngine& engine,
-                   const std::function<void(size_t, const ViewHits&)>& consume,
-                   const std::function<void(ViewHits&)>& prepare) {
-  try {
-    std::unique_ptr<EngineWorker> worker = engine.NewWorker();
-    for (;;) {
-      std::unique_ptr<ViewHits> row;
-      size_t v;
-      {
-        std::unique_lock<std::mutex> lock(q.mutex);
-        q.cv.wait(lock, [&] { return q.stop || q.next < q.turn + q.max_ahead; });
-        if (q.stop || q.next >= cameras.size()) return;
-        v = q.next++;
-        if (!q.pool.empty()) {
-          row = std::move(q.pool.back());
-          q.pool.pop_back();
-        } else {
-          row = std::make_unique<ViewHits>();
-        }
-      }
-      worker->Render(cameras[v], *row);
-      if (prepare) prepare(*row);
-      std::unique_lock<std::mutex> lock(q.mutex);
-      q.pending.emplace(v, std::move(row));
-      if (q.draining) continue;
-      q.draining = true;
-      for (auto it = q.pending.find(q.turn); it != q.pending.end() && !q.stop;
-           it = q.pending.find(q.turn)) {
-        std::unique_ptr<ViewHits> ready = std::move(it->second);
-        q.pending.erase(it);
-        lock.unlock();
-        consume(q.turn, *ready);  // only the draining thread touches turn's row
-        lock.lock();
-        q.pool.push_back(std::move(ready));
-        ++q.turn;
-        q.cv.notify_all();
-      }
-      q.draining = false;
-    }
-  } catch (...) {
-    std::lock_guard<std::mutex> lock(q.mutex);
-    if (!q.error) q.error = std::current_exception();
-    q.stop = true;
-    q.draining = false;
-    q.cv.notify_all();
-  }
-}
-
 // After this many views the store's size so far forecasts the whole view set's.
 constexpr size_t kStoreForecastViews = 16;
 
@@ -111,26 +46,12 @@ constexpr size_t kMaxSumsBlocks = 1024;
 
 void ChannelOptions::Check() const {
   if (threads < 0 || threads > 1024) {
-    throw InputError("--threads " + std::to_string(threads) + ": expected 0 (all) to 1024");
+    throw FieldError("threads", std::to_string(threads), "expected 0 (all) to 1024");
   }
   if (!std::isfinite(alpha) || alpha <= 0 || alpha == 1) {
-    throw InputError("--alpha " + FormatDouble(alpha) +
-                     ": expected a Tsallis entropic index > 0 and different from 1");
+    throw FieldError("alpha", FormatDouble(alpha),
+                     "expected a Tsallis entropic index > 0 and different from 1");
   }
-}
-
-void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
-                        int threads, const std::function<void(size_t, const ViewHits&)>& consume,
-                        const std::function<void(ViewHits&)>& prepare, size_t rows_ahead) {
-  OrderedQueue q;
-  q.max_ahead = rows_ahead > 0 ? rows_ahead : 2 * static_cast<size_t>(threads) + 1;
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) {
-    pool.emplace_back([&] { OrderedWorker(q, cameras, engine, consume, prepare); });
-  }
-  OrderedWorker(q, cameras, engine, consume, prepare);
-  for (auto& th : pool) th.join();
-  if (q.error) std::rethrow_exception(q.error);
 }
 
 ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_triangles,
@@ -192,6 +113,7 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
     ForEachViewOrdered(
         cameras, engine, result.threads,
         [&](size_t v, const ViewHits& hits) {
+          if (options.fault_hook) options.fault_hook(0, v);
           if (deferred) {
             accumulator.AddViewStats(hits);
             if (!store.TryAppend(hits)) {  // over the budget: the rows so far, this one, no store

@@ -1,5 +1,5 @@
 #pragma once
-// The visibility channel between a view set and a mesh, and all its measures (SPEC.md §3–5).
+// The visibility channel between a view set and a mesh, and all its measures (docs/method.md §3–5).
 //
 // Pass 1 renders every view and adds its row to the per-triangle accumulators, in view order
 // (rows are rendered in parallel, consumed in order), so the result is bitwise identical for any
@@ -15,6 +15,7 @@
 
 #include "channel/engine.h"
 #include "channel/measures.h"
+#include "channel/ordered_views.h"  // ForEachViewOrdered
 #include "core/camera.h"
 
 namespace terrainfo {
@@ -33,7 +34,11 @@ struct ChannelOptions {
   // seen, which are the channel's own.
   std::function<void(size_t, const ViewHits&)> on_row;
   std::function<void(PolygonalMeasures&)> adjust_polygonal;
-  void Check() const;  // throws InputError naming --threads or --alpha
+  // For tests: fault_hook(rank, v) runs in pass 1 on the process that rendered view v (rank 0 in
+  // one process, its MPI rank across ranks), before the row is used; it may throw, to make that
+  // process fail in the middle of pass 1.
+  std::function<void(int rank, size_t view)> fault_hook;
+  void Check() const;  // throws FieldError naming the field: "threads" or "alpha"
 };
 
 struct ChannelResult {
@@ -49,14 +54,5 @@ struct ChannelResult {
 
 ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_triangles,
                              const VisibilityEngine& engine, const ChannelOptions& options);
-
-// Renders views [0, n) on `threads` workers and calls consume(v, hits) for v = 0, 1, 2, ... in
-// order, one call at a time. At most `rows_ahead` rows, the one due next included, are being
-// rendered or waiting at once (0: 2 per thread + 1); each holds its entries. Exceptions from
-// workers or consume are rethrown after all workers stopped.
-// `prepare`, when given, runs on each row in the thread that rendered it, before consume.
-void ForEachViewOrdered(const std::vector<Camera>& cameras, const VisibilityEngine& engine,
-                        int threads, const std::function<void(size_t, const ViewHits&)>& consume,
-                        const std::function<void(ViewHits&)>& prepare = {}, size_t rows_ahead = 0);
 
 }  // namespace terrainfo

@@ -42,8 +42,8 @@ double Log2(double x) { return std::log2(x); }
 PolygonalAccumulator::PolygonalAccumulator(size_t num_triangles, double alpha)
     : sums_(num_triangles, Sums{0, 0, 0, 0, 0, 0}), pow_table_(kTable, 0.0), alpha_(alpha) {
   if (!std::isfinite(alpha) || alpha <= 0 || alpha == 1) {
-    throw InputError("--alpha " + FormatDouble(alpha) +
-                     ": expected a Tsallis entropic index > 0 and different from 1");
+    throw FieldError("alpha", FormatDouble(alpha),
+                     "expected a Tsallis entropic index > 0 and different from 1");
   }
   for (int k = 1; k < kTable; ++k) pow_table_[k] = std::pow(static_cast<double>(k), alpha);
   code_pow_mantissa_.resize(1024);

@@ -46,7 +46,7 @@ struct PolygonalMeasures {
 
 class PolygonalAccumulator {
  public:
-  // alpha: Tsallis entropic index, finite, > 0 and ≠ 1.
+  // alpha: Tsallis entropic index, finite, > 0 and ≠ 1 (else FieldError for the field "alpha").
   PolygonalAccumulator(size_t num_triangles, double alpha);
   // Precomputes log2 a and a^α of every entry into the row (thread-safe; optional): lets the
   // expensive part of AddView run in parallel, in the threads that render.

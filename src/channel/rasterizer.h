@@ -29,7 +29,7 @@ namespace terrainfo {
 
 enum class CullMode { kBack, kNone };
 
-// "back" or "none"; anything else throws InputError naming `--cull`.
+// "back" or "none"; anything else throws FieldError for the field "cull" (RasterOptions::cull).
 CullMode ParseCullMode(const std::string& text);
 const char* CullModeName(CullMode mode);
 
@@ -47,7 +47,8 @@ struct AreaSpec {
   std::string Name() const;  // "pixels", "supersample:4", "analytic"
 };
 
-// "pixels", "analytic" or "supersample:K"; anything else throws InputError naming `--area`.
+// "pixels", "analytic" or "supersample:K"; anything else throws FieldError for the field "area"
+// (RasterOptions::area).
 AreaSpec ParseAreaSpec(const std::string& text);
 
 // True when this CPU can run the vector kernel of RasterOptions::vector_samples (AVX-512F/VL).
@@ -64,7 +65,7 @@ struct RasterOptions {
   // (AVX-512) where the CPU can; the results are the same bit for bit (false: one at a time, for
   // tests).
   bool vector_samples = true;
-  void Check() const;  // throws InputError naming the wrong field
+  void Check() const;  // throws FieldError naming the wrong field ("near_m")
 };
 
 struct ItemBuffer {

@@ -6,38 +6,18 @@
 #include <functional>
 #include <string>
 
+#include "app/channel_job.h"
 #include "channel/channel.h"
 #include "cli/input.h"
+#include "cli/view_options.h"  // AddResolutionOption
 #include "viewsets/load_views.h"
 
 namespace terrainfo::cli {
 
 using Action = std::function<int()>;
 
-// Options shared by the channel and demo subcommands.
-struct ChannelArgs {
-  InputArgs input;  // --dem or --mesh (demo: the bundled DEM)
-  std::string views = "hemisphere:642";
-  int resolution_px = -1;  // -1: 640 (generated sets) or 1024 (photo sets); 0: photo size
-  std::string image_size;  // --image-size WxH for Bundler poses without readable images
-  std::string cull = "back";
-  std::string area =
-      "analytic";               // area mode: pixels, analytic, supersample:K (docs/convergence.md)
-  std::string engine = "auto";  // auto, raster, embree, osmesa (docs/engines.md)
-  double alpha = 0.6;
-  double distance_factor = 3.0;
-  double near_m = 1e-3;
-  int threads = 0;
-  long long store_mb = -1;  // sparse-store budget for pass 2 in MiB; -1 = a quarter of the RAM
-  bool quiet = false;
-  bool keep_channel = false;  // channel --keep-channel: also write channel.tfc (docs/bestviews.md)
-  std::string
-      polygonal_from;  // channel --polygonal-from DIR: I1-I3 of an earlier run (docs/cli.md)
-  std::string
-      texture;  // channel/enhance --texture ORTHO: orthophoto draped on a DEM (docs/enhance.md)
-  std::string mpi_accumulate = "owners";  // channel --mpi-accumulate (MPI builds only, docs/mpi.md)
-  std::string out;
-};
+// The channel job's options (app/channel_job.h), under the name the commands used.
+using ChannelArgs = app::ChannelJobOptions;
 
 void AddChannelCommand(CLI::App& app, Action& action);
 // The options common to channel and demo (all but the input and --out).
@@ -55,7 +35,10 @@ void AddEnhanceCommand(CLI::App& app, Action& action);
 void AddRenderCommand(CLI::App& app, Action& action);
 
 // terrainfo report: the offline HTML report of a channel (and enhance, bestviews) run
-// (cmd_report.cpp).
+// (cmd_report.cpp, app/report.h).
+void AddReportCommand(CLI::App& app, Action& action);
+// Transitional, for cmd_demo.cpp until it calls app::RunReport: app::ReportOptions and whether to
+// print the index's path.
 struct ReportArgs {
   std::string channel;             // --channel DIR (terrainfo channel output)
   std::string enhance;             // --enhance DIR (optional)
@@ -69,25 +52,20 @@ struct ReportArgs {
   bool print_path = true;  // print "terrainfo report: INDEX" (the demo prints it after its commit)
   std::string out;
 };
-void AddReportCommand(CLI::App& app, Action& action);
-// Writes the report; returns the process exit code (throws InputError/IoError like the others).
+// app::RunReport with its final lines; returns the process exit code.
 int RunReport(const ReportArgs& args);
 
-// The sparse-store budget of --store-mb: -1 = a quarter of the physical memory, otherwise MiB
-// (0 = always re-render); below -1 is an InputError.
-size_t StoreBudget(long long store_mb);
+using app::MakeChannelOptions;
+using app::StoreBudget;
 
-// The channel options shared by channel and converge, checked (--store-mb, then --threads and
-// --alpha: InputError naming the first wrong one).
-ChannelOptions MakeChannelOptions(int threads, double alpha, bool quiet, long long store_mb);
-
-// Runs the whole channel job and writes its outputs; returns the process exit code.
+// app::RunChannel with the job's notes and final line on stderr; returns the process exit code.
 int RunChannelJob(const ChannelArgs& args);
 
-// terrainfo views and the view loading channel shares (cmd_views.cpp).
+// terrainfo views: a view set exported for checking (cmd_views.cpp, app/views.h).
 void AddViewsCommand(CLI::App& app, Action& action);
-// --resolution N or 'full' (stored as 0).
-void AddResolutionOption(CLI::App& cmd, int& resolution_px, const std::string& what);
+
+// Transitional (channel_views_compat.cpp, forwarding to app/view_loading.h); no command uses them
+// any more.
 // args with resolution_px -1 replaced by 640 (generated sets) or 1024 (photo sets).
 ChannelArgs WithDefaultResolution(const ChannelArgs& args);
 // The view options of --views, --resolution, --distance, --image-size, checked.

@@ -1,29 +1,19 @@
 #pragma once
-// Shared between `terrainfo channel --texture` and `terrainfo enhance` (cmd_enhance.cpp).
-#include <filesystem>
-#include <nlohmann/json.hpp>
+// Transitional: the CLI's names for app/channel_folder.h and the demo's enhance call, until
+// cmd_render.cpp and cmd_demo.cpp use src/app directly; then this header goes.
 #include <string>
-#include <vector>
 
+#include "app/channel_folder.h"
 #include "cli/input.h"
 
 namespace terrainfo::cli {
 
-// Checks that `texture` can be draped on the DEM of `input` (InputError otherwise: a mesh input,
-// an unreadable image, an unsupported pixel format, no overlap) and returns what summary.json
-// records under input.texture: path (absolute), size, bands, crs_name, reprojected, coverage.
-nlohmann::json CheckDrapedTexture(const std::string& texture, const JobInput& input);
+using app::CheckDrapedTexture;
+using app::InputOfChannelFolder;
+using app::ReadMeasureColumn;
 
-// The input a `terrainfo channel` folder records in its summary.json (InputError when it records
-// none or the input is gone); also used by terrainfo render.
-InputArgs InputOfChannelFolder(const std::filesystem::path& dir, const nlohmann::json& summary);
-// One column of polygonal.csv ("i1", "i2", ...), NaN for unseen triangles; InputError for a missing
-// file or column, a bad number or a row count other than `triangles`.
-std::vector<double> ReadMeasureColumn(const std::filesystem::path& csv, const std::string& column,
-                                      size_t triangles);
-
-// terrainfo enhance with every option at its default on a channel folder (the demo); returns the
-// exit code like the command.
+// terrainfo enhance with every option at its default on a channel folder (the demo), its final
+// line on stderr unless quiet; returns the exit code like the command.
 int RunEnhanceOfChannel(const std::string& channel_dir, const std::string& out, bool quiet);
 
 }  // namespace terrainfo::cli

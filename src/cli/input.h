@@ -1,62 +1,14 @@
 #pragma once
-// The terrain a job reads: a DEM (--dem) or an imported mesh (--mesh), shared by channel and
-// converge (docs/cli.md).
-#include <CLI/CLI.hpp>
-
-#include <nlohmann/json.hpp>
-#include <optional>
-#include <string>
-#include <vector>
-
-#include "core/mesh.h"
-#include "terrain/dem.h"
-#include "terrain/mesh_import.h"
+// Transitional: the CLI's names for app/input.h while the commands move to src/app.
+#include "app/input.h"
+#include "cli/input_options.h"
 
 namespace terrainfo::cli {
-
-struct InputArgs {
-  std::string dem;   // --dem PATH
-  std::string mesh;  // --mesh PATH (exclusive with --dem)
-  bool allow_missing_textures = false;
-  bool allow_outside_textures = false;
-  bool repair = false;
-};
-
-// Registers --dem, --mesh and the mesh options; --dem and --mesh exclude each other and the mesh
-// options need --mesh (usage errors, exit 2).
-void AddInputOptions(CLI::App& cmd, InputArgs& args);
-// Call from the subcommand's callback: a usage error (exit 2) when neither --dem nor --mesh is
-// given.
-void RequireInput(const InputArgs& args);
-
-struct JobInput {
-  std::string path;                    // the file as given
-  std::optional<DemResult> dem;        // set for --dem
-  std::optional<ImportedMesh> meshed;  // set for --mesh
-  double seconds = 0;                  // wall time of the import
-
-  const Mesh& mesh() const { return dem ? dem->mesh : meshed->mesh; }
-  // "1478 triangles (30×25 cells, CRS ...)" or "1368 triangles (obj, 5 materials, CRS ...)".
-  std::string Describe() const;
-  // summary.json "input" (docs/cli.md): the DEM's grid, or the mesh's format, counts, materials,
-  // orientation.
-  nlohmann::json Json() const;
-  // Warnings the import printed (mesh import only), for summary.json.
-  std::vector<std::string> Warnings() const;
-};
-
-// Reads the DEM or the mesh; InputError (exit 3) for bad input.
-JobInput LoadInput(const InputArgs& args);
-
-// (flag, path) pairs of a command's inputs, for GuardOutput.
-using NamedInputs = std::vector<std::pair<std::string, std::string>>;
-// The file or folder a --views SPEC names ("" for generated sets such as hemisphere:642).
-std::string ViewSpecPath(const std::string& spec);
-// The inputs a terrainfo output folder records in its summary.json (the DEM or mesh, the draped
-// texture), named "FLAG's input" for messages; none when it has no readable summary.
-NamedInputs RecordedInputs(const std::string& flag, const std::string& dir);
-// Refuses, before any work (InputError, exit 3), an --out that is an input folder or holds an
-// input: replacing it would delete that input (core/output_dir.h).
-void GuardOutput(const std::string& out, const NamedInputs& inputs);
-
+using InputArgs = app::InputOptions;
+using app::GuardOutput;
+using app::JobInput;
+using app::LoadInput;
+using app::NamedInputs;
+using app::RecordedInputs;
+using app::ViewSpecPath;
 }  // namespace terrainfo::cli

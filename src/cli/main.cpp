@@ -8,6 +8,7 @@
 
 #include "channel/rasterizer.h"
 #include "cli/commands.h"
+#include "cli/field_flags.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "engines/engine_select.h"
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
     }
 #endif
     return action();
+  } catch (const FieldError& e) {
+    return fail(kExitBadInput, cli::ReportedMessage(e).c_str());
   } catch (const InputError& e) {
     return fail(kExitBadInput, e.what());
   } catch (const std::bad_alloc&) {

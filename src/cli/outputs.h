@@ -1,43 +1,14 @@
 #pragma once
-// Data-file writers of the channel job: CSV tables with 17 significant digits.
-#include <string>
-#include <vector>
-
-#include "channel/channel.h"
-#include "core/camera.h"
-#include "core/mesh.h"
+// Transitional: the CLI's names for app/outputs.h while the commands move to src/app.
+#include "app/outputs.h"
 
 namespace terrainfo::cli {
-
-// Appends `text` as one CSV field: as is, or quoted (RFC 4180) when it holds a comma, a quote or
-// a line break.
-void AppendCsvText(std::string& out, const std::string& text);
-
-// polygonal.csv: triangle,seen,p,i1,i2,i3,i1_tsallis,i2_tsallis (NaN for unseen triangles).
-void WritePolygonalCsv(const std::string& path, const PolygonalMeasures& m);
-
-// viewpoints.csv: view,name,x,y,z,p,vmi,i2,i3,vq1,vq2,vq3; camera centres in world coordinates
-// (origin added back); NaN measures for views that saw nothing.
-void WriteViewpointsCsv(const std::string& path, const std::vector<Camera>& cameras,
-                        const Frame& frame, const ViewpointMeasures& v);
-
-// polygonal.csv read back (as WritePolygonalCsv writes it), for `expected_triangles` triangles.
-// Throws InputError naming the file, the line and the field on any mismatch.
-struct PolygonalTable {
-  std::vector<uint8_t> seen;
-  std::vector<double> p, i1, i2, i3, i1_tsallis, i2_tsallis;
-};
-PolygonalTable ReadPolygonalCsv(const std::string& path, size_t expected_triangles);
-
-// cameras.json (docs/cli.md, `terrainfo views`): one JSON object per camera and line, {name,
-// center (world, the origin added back), R (row-major world->camera), fx, fy, cx, cy, width,
-// height, k1, k2, k3, p1, p2}.
-void WriteCamerasJson(const std::string& path, const std::vector<Camera>& cameras,
-                      const Vec3d& origin);
-
-// Writes `text` to `path`, throwing IoError on failure.
-void WriteTextFile(const std::string& path, const std::string& text);
-// The whole file's bytes; IoError when it cannot be opened or read.
-std::string ReadFileBytes(const std::string& path);
-
+using app::AppendCsvText;
+using app::PolygonalTable;
+using app::ReadFileBytes;
+using app::ReadPolygonalCsv;
+using app::WriteCamerasJson;
+using app::WritePolygonalCsv;
+using app::WriteTextFile;
+using app::WriteViewpointsCsv;
 }  // namespace terrainfo::cli

@@ -18,6 +18,29 @@ class InputError : public Error {
   using Error::Error;
 };
 
+// Bad value of one field of an options struct (the library's name for it, e.g. "area", "near_m",
+// "max_views"): what() is "FIELD VALUE: EXPECTED" ("FIELD: EXPECTED" when value is empty). The
+// library never knows how the value was given; a front end that took it from a flag or a keyword
+// reports it under that name (the CLI: cli::ReportedMessage, "--area foo: ...").
+class FieldError : public InputError {
+ public:
+  FieldError(std::string field, std::string value, std::string expected);
+  const std::string& field() const { return field_; }
+  const std::string& value() const { return value_; }
+  const std::string& expected() const { return expected_; }
+  // The message with `name` in place of the field: "NAME VALUE: EXPECTED".
+  std::string MessageAs(const std::string& name) const;
+
+ private:
+  std::string field_, value_, expected_;
+};
+
+// The name under which an options field is reported in a composed message ("--out DIR would
+// replace NAME's input"): the field itself ("out", "near_m") unless a front end set a namer (the
+// CLI sets its flags: "--out", "--near"). Set once, at start-up, before any job runs.
+std::string OptionName(const std::string& field);
+void SetOptionNamer(std::string (*namer)(const std::string& field));
+
 // Failure to read or write for reasons outside the input's content (disk full, permissions).
 class IoError : public Error {
  public:

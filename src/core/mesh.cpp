@@ -30,4 +30,26 @@ std::vector<double> VertexValues(const Mesh& mesh, const std::vector<double>& pe
   return sum;
 }
 
+Mesh SubMesh(const Mesh& mesh, const std::vector<uint8_t>& keep, std::vector<size_t>& kept) {
+  constexpr uint32_t kNone = 0xFFFFFFFFu;
+  Mesh sub;
+  sub.frame = mesh.frame;
+  std::vector<uint32_t> remap(mesh.NumVertices(), kNone);
+  for (size_t z = 0; z < mesh.NumTriangles(); ++z) {
+    if (!keep[z]) continue;
+    std::array<uint32_t, 3> t{};
+    for (int k = 0; k < 3; ++k) {
+      uint32_t& r = remap[mesh.triangles[z][k]];
+      if (r == kNone) {
+        r = static_cast<uint32_t>(sub.vertices.size());
+        sub.vertices.push_back(mesh.vertices[mesh.triangles[z][k]]);
+      }
+      t[k] = r;
+    }
+    sub.triangles.push_back(t);
+    kept.push_back(z);
+  }
+  return sub;
+}
+
 }  // namespace terrainfo

@@ -36,6 +36,11 @@ struct Mesh {
 // mean over the vertex's incident triangles whose value is finite; NaN when there is none.
 std::vector<double> VertexValues(const Mesh& mesh, const std::vector<double>& per_triangle);
 
+// The mesh of the triangles flagged in `keep` (one flag a triangle), in the same frame, with only
+// the vertices they use (in first-use order); `kept` gets the index in `mesh` of each triangle
+// kept.
+Mesh SubMesh(const Mesh& mesh, const std::vector<uint8_t>& keep, std::vector<size_t>& kept);
+
 // Where a DEM-derived mesh came from: the raster grid, and which triangles each cell produced.
 // A valid cell k (row-major) owns triangles first_triangle[k] and first_triangle[k] + 1; a nodata
 // cell holds kNoCell. Per-triangle fields map back onto the DEM grid through this.

@@ -7,6 +7,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdint>
@@ -470,7 +471,29 @@ void OutputDir::RemoveCreatedParents() {
   for (const fs::path& p : created_parents_) fs::remove(p, ec);  // innermost first; only if empty
 }
 
-fs::path OutputDir::File(const std::string& name) const { return staging_ / name; }
+fs::path OutputDir::File(const std::string& name) {
+  {
+    std::lock_guard<std::mutex> lock(files_mutex_);
+    if (std::find(files_.begin(), files_.end(), name) == files_.end()) files_.push_back(name);
+  }
+  return staging_ / name;
+}
+
+std::vector<std::string> OutputDir::Files() const {
+  std::lock_guard<std::mutex> lock(files_mutex_);
+  return files_;
+}
+
+std::vector<std::string> OutputDir::StagedFiles() const {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(staging_, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_regular_file(ec)) names.push_back(it->path().lexically_relative(staging_).string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 void OutputDir::Commit() {
   if (nested_ || committed_) {

@@ -22,6 +22,7 @@
 // first.
 #include <filesystem>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,14 @@ class OutputDir {
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
 
-  // Path inside the staging folder where the file `name` should be written.
-  std::filesystem::path File(const std::string& name) const;
+  // Path inside the staging folder where the file `name` (a relative path) should be written; the
+  // name joins Files(). Thread-safe; a job asks for its names in a fixed order (before handing them
+  // to worker threads) so that Files() is the same on every run.
+  std::filesystem::path File(const std::string& name);
+  // The files asked for with File(), each once, in the order they were first asked for.
+  std::vector<std::string> Files() const;
+  // The files actually in the staging folder (relative paths, sorted), for checking Files().
+  std::vector<std::string> StagedFiles() const;
   // Replaces the destination with the staged folder (see above). Inside an OutputGroup it only
   // marks this folder done; the group commits.
   void Commit();
@@ -68,6 +75,8 @@ class OutputDir {
   bool nested_ = false;                                 // inside an OutputGroup: the group commits
   std::vector<std::filesystem::path> created_parents_;  // innermost first
   bool committed_ = false;
+  std::vector<std::string> files_;  // File() names, first-asked order
+  mutable std::mutex files_mutex_;
 };
 
 // One staging folder for several outputs that must appear together (terrainfo demo): while it

@@ -17,7 +17,7 @@ EngineKind ParseEngineKind(const std::string& text) {
   if (text == "raster") return EngineKind::kRaster;
   if (text == "embree") return EngineKind::kEmbree;
   if (text == "osmesa") return EngineKind::kOsmesa;
-  throw InputError("--engine: expected auto, raster, embree or osmesa, got '" + text + "'");
+  throw FieldError("engine", "", "expected auto, raster, embree or osmesa, got '" + text + "'");
 }
 
 const char* EngineKindName(EngineKind kind) {

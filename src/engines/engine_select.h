@@ -1,5 +1,6 @@
 #pragma once
-// --engine auto|raster|embree|osmesa (docs/engines.md).
+// The visibility engine by name (auto, raster, embree or osmesa), the choice `auto` makes, and the
+// engine of a kind (docs/engines.md).
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,7 +14,7 @@ namespace terrainfo {
 
 enum class EngineKind { kAuto, kRaster, kEmbree, kOsmesa };
 
-// "auto", "raster", "embree" or "osmesa"; anything else throws InputError naming `--engine`.
+// "auto", "raster", "embree" or "osmesa"; anything else throws FieldError for the field "engine".
 EngineKind ParseEngineKind(const std::string& text);
 const char* EngineKindName(EngineKind kind);
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "render/renderer.h"
+#include "gl/gl_context.h"
 
 namespace terrainfo {
 
@@ -27,24 +27,9 @@ layout(location = 0) out uint item;
 void main() { item = uint(gl_PrimitiveID); }
 )";
 
-OSMesaContext CoreContext() {
-  const int attribs[] = {OSMESA_FORMAT,
-                         OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS,
-                         0,
-                         OSMESA_STENCIL_BITS,
-                         0,
-                         OSMESA_ACCUM_BITS,
-                         0,
-                         OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION,
-                         4,
-                         OSMESA_CONTEXT_MINOR_VERSION,
-                         5,
-                         0};
-  return OSMesaCreateContextAttribs(attribs, nullptr);
-}
+// A core 4.5 context. Views draw into a framebuffer of their own (an R32UI colour and a depth
+// render buffer), so the context's own 1×1 buffer needs no depth.
+OSMesaContext CoreContext() { return CreateCoreContext(4, 5, 0); }
 
 // clip = P · [R | −R·c] · p_world, column-major, with P mapping pixel coordinates (u, v) of
 // Camera::Project to window coordinates (no flip: glReadPixels' first row is the image's top) and

@@ -9,7 +9,7 @@
 //    and equal depths go to the triangle drawn first, i.e. the lower id, as in the rasterizer.
 //  - GL samples pixel centres (i + 0.5, j + 0.5); geometry nearer than near_m along the optical
 //    axis is clipped; CullMode::kBack culls the triangles whose counter-clockwise side faces away.
-//  - glibc's malloc thresholds are raised first (render/renderer.h TuneMallocForLlvmpipe) so that
+//  - glibc's malloc thresholds are raised first (gl/gl_context.h TuneMallocForLlvmpipe) so that
 //    llvmpipe's per-frame buffers stay in the heap instead of page-faulting in a fresh mmap.
 // Each worker has its own context, created on the thread that renders with it; the mesh is
 // uploaded once per context. Every area mode works (channel/rasterizer.h NewItemWorker).

@@ -9,6 +9,8 @@
 // store, or by re-rendering them) in parallel; rank 0 gathers them.
 //
 // With Accumulation::kRows or kOwners the outputs are bitwise those of ComputeChannel for any K.
+// Code: this function in channel_mpi.cpp, the strategies of pass 1 in accumulate_{owners,rows,
+// sums}.cpp, the row gather in row_gather.cpp; channel_runner_mpi.h puts it behind ChannelRunner.
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -51,6 +53,8 @@ class RowGather {
 // (options.on_row is not used: ask for `gather` instead). Every rank gets the polygonal measures;
 // the viewpoint measures, the store figures and `info` are complete on rank 0 only. `gather`, when
 // given, receives the rows' gatherer (for --keep-channel), valid while `cameras` and `engine` live.
+// options.fault_hook(rank, v) runs on the rank that rendered view v, before its row is used in
+// pass 1 (tests make one rank fail with it: tests/mpi/).
 ChannelResult ComputeChannelDistributed(const std::vector<Camera>& cameras, size_t num_triangles,
                                         const VisibilityEngine& engine,
                                         const ChannelOptions& options,

@@ -4,19 +4,17 @@
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
+#include "gl/gl_context.h"
 #include "render/render_internal.h"
 #include "render/renderer.h"
 #include "texture/image_io.h"
@@ -219,27 +217,11 @@ GLuint UploadTexture(const Image8& image) {
   return t;
 }
 
+// Core profile 3.3 when Mesa offers it, else a compatibility context; 24 bits of depth.
 OSMesaContext CreateContext() {
-  const int core[] = {OSMESA_FORMAT,
-                      OSMESA_RGBA,
-                      OSMESA_DEPTH_BITS,
-                      24,
-                      OSMESA_STENCIL_BITS,
-                      0,
-                      OSMESA_ACCUM_BITS,
-                      0,
-                      OSMESA_PROFILE,
-                      OSMESA_CORE_PROFILE,
-                      OSMESA_CONTEXT_MAJOR_VERSION,
-                      3,
-                      OSMESA_CONTEXT_MINOR_VERSION,
-                      3,
-                      0};
-  OSMesaContext ctx = OSMesaCreateContextAttribs(core, nullptr);
+  OSMesaContext ctx = CreateCoreContext(3, 3, 24);
   if (ctx != nullptr) return ctx;
-  const int compat[] = {
-      OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
-  return OSMesaCreateContextAttribs(compat, nullptr);
+  return CreateCompatContext(24);
 }
 
 // Column-major 4x4 matrices for glUniformMatrix4fv.
@@ -259,38 +241,7 @@ std::array<float, 16> CamFromWorld(const Camera& cam) {
   return m;
 }
 
-GLuint CompileShader(GLenum kind, const char* src, const std::string& who) {
-  const GLuint sh = glCreateShader(kind);
-  glShaderSource(sh, 1, &src, nullptr);
-  glCompileShader(sh);
-  GLint ok = 0;
-  glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(sh, sizeof log, nullptr, log);
-    glDeleteShader(sh);
-    throw Error(who + ": shader compilation failed: " + log);
-  }
-  return sh;
-}
-
 }  // namespace
-
-unsigned LinkGlProgram(const char* vertex_source, const char* fragment_source,
-                       const std::string& who) {
-  const GLuint p = glCreateProgram();
-  const GLuint vs = CompileShader(GL_VERTEX_SHADER, vertex_source, who);
-  const GLuint fs = CompileShader(GL_FRAGMENT_SHADER, fragment_source, who);
-  glAttachShader(p, vs);
-  glAttachShader(p, fs);
-  glLinkProgram(p);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) throw Error(who + ": shader program failed to link");
-  return p;
-}
 
 // Clip coordinates from camera coordinates: x_ndc = 2u/W − 1 and y_ndc = 2v/H − 1 with (u, v) the
 // pixel coordinates of Camera::Project. Window row j then covers v ∈ [j, j+1) and glReadPixels'
@@ -341,19 +292,6 @@ void RenderOptions::Check() const {
     throw InputError("render: near_m/far_m: expected 0 < near < far (or 0 for automatic)");
   }
   if (max_texture_side < 0) throw InputError("render: max_texture_side: expected >= 0");
-}
-
-void TuneMallocForLlvmpipe() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    if (std::getenv("TERRAINFO_NO_MALLOPT") != nullptr) return;
-    // llvmpipe allocates and frees its per-frame and texture buffers (tens of MiB) repeatedly:
-    // above glibc's default thresholds each one is a fresh mmap that page-faults on first touch
-    // and is unmapped again. Keep them in the heap (32 MiB is glibc's largest mmap threshold)
-    // and do not trim the heap after each frame.
-    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
-    mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-  });
 }
 
 std::optional<std::string> OffscreenUnavailable() {

@@ -82,13 +82,4 @@ RenderResult RenderView(const RenderScene& scene, const Camera& camera,
 // Whether an OSMesa context can be created here; the reason when not.
 std::optional<std::string> OffscreenUnavailable();
 
-// In the current GL context: compiles a vertex and a fragment shader (GLSL) and links them into a
-// program; throws Error "<who>: shader compilation failed: <log>" or "... failed to link".
-unsigned LinkGlProgram(const char* vertex_source, const char* fragment_source,
-                       const std::string& who);
-
-// Sets the glibc malloc thresholds that keep llvmpipe's large per-frame allocations out of mmap
-// (docs/render.md). Called by RenderView; idempotent; only when TERRAINFO_NO_MALLOPT is unset.
-void TuneMallocForLlvmpipe();
-
 }  // namespace terrainfo

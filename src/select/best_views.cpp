@@ -127,7 +127,7 @@ ViewScore ParseViewScore(const std::string& text) {
   if (text == "vq1") return ViewScore::kVq1;
   if (text == "vq2") return ViewScore::kVq2;
   if (text == "vq3") return ViewScore::kVq3;
-  throw InputError("--score " + text + ": expected vq1, vq2 or vq3");
+  throw FieldError("score", text, "expected vq1, vq2 or vq3");
 }
 
 const char* ViewScoreName(ViewScore s) {
@@ -146,18 +146,18 @@ CoverageCriterion ParseCriterion(const std::string& text) {
       return c;
     }
   }
-  throw InputError("--criterion " + text + ": expected any, quality or quality:T with 0 <= T < 1");
+  throw FieldError("criterion", text, "expected any, quality or quality:T with 0 <= T < 1");
 }
 
 void BestViewsOptions::Check() const {
   if (max_views < 1)
-    throw InputError("--n " + std::to_string(max_views) + ": expected at least 1 view");
+    throw FieldError("max_views", std::to_string(max_views), "expected at least 1 view");
   if (!(coverage_target > 0 && coverage_target <= 1)) {
-    throw InputError("--coverage " + FormatDouble(coverage_target) +
-                     ": expected a fraction in (0, 1]");
+    throw FieldError("coverage_target", FormatDouble(coverage_target),
+                     "expected a fraction in (0, 1]");
   }
   if (criterion.quality && !(criterion.tau >= 0 && criterion.tau < 1)) {
-    throw InputError("--criterion " + criterion.Name() + ": expected 0 <= T < 1");
+    throw FieldError("criterion", criterion.Name(), "expected 0 <= T < 1");
   }
 }
 

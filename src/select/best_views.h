@@ -32,10 +32,10 @@ struct CoverageCriterion {
   std::string Name() const;  // "any" or "quality:0.5"
 };
 
-// "vq1" | "vq2" | "vq3"; InputError naming --score otherwise.
+// "vq1" | "vq2" | "vq3"; FieldError for the field "score" otherwise.
 ViewScore ParseViewScore(const std::string& text);
 const char* ViewScoreName(ViewScore s);
-// "any" | "quality" (τ = 0.5) | "quality:τ"; InputError naming --criterion otherwise.
+// "any" | "quality" (τ = 0.5) | "quality:τ"; FieldError for the field "criterion" otherwise.
 CoverageCriterion ParseCriterion(const std::string& text);
 
 struct BestViewsOptions {
@@ -43,7 +43,7 @@ struct BestViewsOptions {
   size_t max_views = 10;              // N ≥ 1
   CoverageCriterion criterion;        // default quality:0.5
   double coverage_target = 0.9;       // in (0, 1]
-  void Check() const;                 // InputError naming --n, --coverage or --criterion
+  void Check() const;                 // FieldError naming max_views, coverage_target or criterion
 };
 
 // Per-triangle quantities of the channel needed by every selection.

@@ -344,8 +344,8 @@ void Orient(RawMesh& raw, const std::vector<Vec3d>& local, const MeshImportOptio
     std::snprintf(share, sizeof share, "%.1f%%", 100.0 * report.facing_away_fraction);
     raw.Warning(raw.path + ": " + share +
                 " of the surface faces away (open parts facing down, "
-                "closed parts inward); with --cull back the views see its back side: use "
-                "--repair to turn it up (or outward), or --cull none");
+                "closed parts inward); with cull 'back' the views see its back side: turn it up "
+                "(or outward) with the repair option, or use cull 'none'");
   }
 }
 

@@ -212,7 +212,8 @@ void CheckOrthoBudget(const std::string& path, GDALDataset& ds) {
 
 void OrthoOptions::Check() const {
   if (max_texture_side < 16 || max_texture_side > 32768) {
-    ThrowInput("--texture-size " + std::to_string(max_texture_side), "expected 16 to 32768 texels");
+    throw FieldError("max_texture_side", std::to_string(max_texture_side),
+                     "expected 16 to 32768 texels");
   }
 }
 

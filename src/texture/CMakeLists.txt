@@ -5,7 +5,11 @@ add_library(terrainfo_texture
   blend.cpp
   atlas_bake.cpp
   image_io.cpp
-  obscurance.cpp)
+  obscurance.cpp
+  hillshade.cpp
+  grey_field.cpp
+  bake_plan.cpp
+  field_agreement.cpp)
 target_include_directories(terrainfo_texture PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(terrainfo_texture
   PUBLIC terrainfo_core Threads::Threads

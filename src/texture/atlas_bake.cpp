@@ -122,10 +122,11 @@ int ResolveThreads(int threads) {
 void BakeOptions::Check() const {
   blend.Check();
   if (blend.mode == BlendMode::kEqualize) {
-    ThrowInput("--mode equalize", "equalisation is image-space and is not baked per triangle");
+    throw FieldError("mode", "equalize",
+                     "equalisation is image-space and is not baked per triangle");
   }
   if (threads < 0 || threads > 1024) {
-    ThrowInput("--threads " + std::to_string(threads), "expected 0 (all) to 1024");
+    throw FieldError("threads", std::to_string(threads), "expected 0 (all) to 1024");
   }
 }
 

@@ -26,7 +26,7 @@ struct AtlasTriangle {
 struct BakeOptions {
   BlendOptions blend;  // mode (not equalize), weight, opacity, L
   int threads = 0;     // 0 = all hardware threads
-  void Check() const;  // InputError naming the wrong field
+  void Check() const;  // FieldError naming the wrong field
 };
 
 struct BakeResult {

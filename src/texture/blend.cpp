@@ -68,10 +68,10 @@ std::optional<BlendMode> ParseBlendMode(std::string_view name) {
 
 void BlendOptions::Check() const {
   if (!(weight >= 0.0 && weight <= 1.0)) {
-    ThrowInput("--weight " + FormatDouble(weight), "expected a blend weight from 0 to 1");
+    throw FieldError("weight", FormatDouble(weight), "expected a blend weight from 0 to 1");
   }
   if (!(opacity >= 0.0 && opacity <= 1.0)) {
-    ThrowInput("--opacity " + FormatDouble(opacity), "expected an opacity from 0 to 1");
+    throw FieldError("opacity", FormatDouble(opacity), "expected an opacity from 0 to 1");
   }
   if (!(mean_grey > 0.0) || !std::isfinite(mean_grey)) {
     ThrowInput("mean grey " + FormatDouble(mean_grey),

@@ -39,7 +39,7 @@ struct BlendOptions {
   double weight = 1.0;     // w of grey and thermal, in [0, 1]
   double opacity = 1.0;    // o of multiply, overlay, softlight, luminosity and equalize, in [0, 1]
   double mean_grey = 1.0;  // L: area-weighted mean of g over the surface, > 0
-  void Check() const;      // InputError naming --weight, --opacity or the mean grey
+  void Check() const;      // FieldError naming weight or opacity; InputError for the mean grey
 };
 
 Rgb Thermal(double g);

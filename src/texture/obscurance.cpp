@@ -71,18 +71,17 @@ double TriangleObscurance(const Mesh& mesh, size_t z, const ObscuranceOptions& o
 
 void ObscuranceOptions::Check() const {
   if (rays < 1 || rays > 65536) {
-    ThrowInput("--obscurance-rays " + std::to_string(rays),
-               "expected 1 to 65536 rays per triangle");
+    throw FieldError("rays", std::to_string(rays), "expected 1 to 65536 rays per triangle");
   }
   if (!(max_distance_fraction > 0.0) || !std::isfinite(max_distance_fraction)) {
-    ThrowInput("--obscurance-distance " + FormatDouble(max_distance_fraction),
-               "expected a positive fraction of the bounding radius, e.g. 0.25");
+    throw FieldError("max_distance_fraction", FormatDouble(max_distance_fraction),
+                     "expected a positive fraction of the bounding radius, e.g. 0.25");
   }
   if (!(max_distance_m >= 0.0) || !std::isfinite(max_distance_m)) {
     ThrowInput("obscurance max distance " + FormatDouble(max_distance_m), "expected metres >= 0");
   }
   if (threads < 0 || threads > 1024) {
-    ThrowInput("--threads " + std::to_string(threads), "expected 0 (all) to 1024");
+    throw FieldError("threads", std::to_string(threads), "expected 0 (all) to 1024");
   }
 }
 

@@ -22,7 +22,7 @@ struct ObscuranceOptions {
   double max_distance_m = 0;            // d_max in metres; 0 = use the fraction
   int threads = 0;                      // 0 = all hardware threads
   uint64_t seed = 1;                    // random stream
-  void Check() const;                   // InputError naming --obscurance-rays / -distance
+  void Check() const;                   // FieldError naming the wrong field
 };
 
 // Distance to the nearest hit along origin + t·direction (unit direction), t in (0, t_max];

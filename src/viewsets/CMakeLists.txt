@@ -14,11 +14,12 @@ add_library(terrainfo_viewsets
   xml_dom.cpp
   georef.cpp
   raycast.cpp
-  load_views.cpp)
+  load_views.cpp
+  footprints.cpp)
 target_include_directories(terrainfo_viewsets PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(terrainfo_viewsets PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(terrainfo_viewsets
-  PUBLIC terrainfo_core
+  PUBLIC terrainfo_core nlohmann_json::nlohmann_json  # footprints.h
   PRIVATE CGAL::CGAL EXPAT::EXPAT ${GeographicLib_LIBRARIES} terrainfo_warnings)
 # GCC 12 at -O2 flags CGAL's Min_sphere_of_spheres_d support set as maybe-uninitialized (a false
 # positive inside CGAL's inlined code); silence it for this one translation unit only.

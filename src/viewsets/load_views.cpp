@@ -33,8 +33,8 @@ std::optional<Vec3d> HitPoint(const Camera& cam, const RayCaster& caster, double
 void ViewSourceOptions::Check() const {
   generated.Check();
   if (photo_long_side_px != 0 && (photo_long_side_px < 16 || photo_long_side_px > kMaxSide)) {
-    ThrowInput("--resolution " + std::to_string(photo_long_side_px),
-               "image side out of range; expected 16 to 16384 pixels or 'full'");
+    throw FieldError("photo_long_side_px", std::to_string(photo_long_side_px),
+                     "image side out of range; expected 16 to 16384 pixels or 'full'");
   }
 }
 
@@ -142,9 +142,10 @@ LoadedViews LoadViews(const std::string& spec, const Mesh& mesh, const RayCaster
   out.set.sphere = SmallestEnclosingSphere(mesh);
   for (const Camera& cam : geo.cameras) {
     if (options.photo_long_side_px == 0 && std::max(cam.width, cam.height) > kMaxSide) {
-      ThrowInput("--resolution full", "photo '" + cam.name + "' is " + std::to_string(cam.width) +
-                                          "x" + std::to_string(cam.height) +
-                                          "; expected at most 16384 pixels a side (give a number)");
+      throw FieldError("photo_long_side_px", "full",
+                       "photo '" + cam.name + "' is " + std::to_string(cam.width) + "x" +
+                           std::to_string(cam.height) +
+                           "; expected at most 16384 pixels a side (give a number)");
     }
     if (auto why = ScreenCamera(cam, caster)) {
       out.dropped.push_back({cam.name, *why});

@@ -20,7 +20,7 @@ struct ViewSourceOptions {
   int photo_long_side_px = 1024;  // photo views: long side in pixels (16..16384); 0 = photo size
   PoseReadOptions read;           // Bundler image size, anchor long side
   CrsMapFactory crs;              // CRS transformations (GDAL), for poses in another CRS
-  void Check() const;             // throws InputError naming --resolution
+  void Check() const;             // throws FieldError naming the wrong field
 };
 
 struct DroppedView {

@@ -141,7 +141,7 @@ PoseSet ReadPoses(const std::string& spec, const PoseReadOptions& options) {
       if (prefix == f) format = f, file = spec.substr(colon + 1);
     }
   }
-  if (file.empty()) ThrowInput("--views " + spec, "missing file name after the format");
+  if (file.empty()) throw FieldError("view_spec", spec, "missing file name after the format");
   if (format.empty()) format = DetectFormat(file);
   if (format == "colmap") return ReadColmap(file);
   if (format == "bundler") return ReadBundler(file, options);

@@ -95,7 +95,7 @@ struct Spec {
 };
 
 [[noreturn]] void BadSpec(const std::string& spec, const std::string& what) {
-  ThrowInput("--views " + spec, what);
+  throw FieldError("view_spec", spec, what);
 }
 
 std::vector<std::string_view> SplitFields(std::string_view s) {
@@ -227,13 +227,13 @@ Camera PlaceCamera(const std::string& name, const Vec3d& u, const BoundingSphere
 
 void ViewSetOptions::Check() const {
   if (!std::isfinite(distance_factor) || distance_factor <= 1.0) {
-    ThrowInput("--distance " + FormatDouble(distance_factor),
-               "the camera distance must be finite and above 1; expected a factor of the bounding "
-               "radius such as 3");
+    throw FieldError("distance_factor", FormatDouble(distance_factor),
+                     "the camera distance must be finite and above 1; expected a factor of the "
+                     "bounding radius such as 3");
   }
   if (resolution_px < 16 || resolution_px > 16384) {
-    ThrowInput("--resolution " + std::to_string(resolution_px),
-               "image side out of range; expected 16 to 16384 pixels");
+    throw FieldError("resolution_px", std::to_string(resolution_px),
+                     "image side out of range; expected 16 to 16384 pixels");
   }
 }
 

@@ -30,7 +30,7 @@ struct BoundingSphere {
 struct ViewSetOptions {
   double distance_factor = 3.0;  // d: camera distance in bounding radii (finite, > 1)
   int resolution_px = 640;       // square image side, pixels, in [16, 16384]
-  void Check() const;            // throws InputError naming the wrong option
+  void Check() const;            // throws FieldError naming the wrong field
 };
 
 struct ViewSet {
@@ -50,9 +50,10 @@ std::vector<Vec3d> IcosphereDirections(int count);
 BoundingSphere SmallestEnclosingSphere(const Mesh& mesh);
 
 // Parses and builds a generated view set. A bad spec (unknown kind, missing or invalid N, wrong
-// field count, angle out of range, EL0 > EL1, a cap selecting no direction) throws InputError
-// with one line "--views SPEC: what is wrong; expected ...", e.g. "--views sphere:100: 100 is not
-// an icosphere vertex count; expected one of 12, 42, 162, ...". Bad options throw through
+// field count, angle out of range, EL0 > EL1, a cap selecting no direction) throws FieldError
+// for the field "view_spec" with the spec as its value and one line "what is wrong; expected ..."
+// as its expected(), e.g. what() "view_spec sphere:100: 100 is not an icosphere vertex count;
+// expected one of 12, 42, 162, ...". Bad options throw through
 // options.Check(); a mesh whose vertices all coincide throws InputError.
 ViewSet MakeViewSet(const std::string& spec, const Mesh& mesh, const ViewSetOptions& options = {});
 

@@ -12,9 +12,24 @@
 # identical.
 set -euo pipefail
 
+# The jobs run under the fixed path $SCRATCH. Where unshare can give the run its own mount namespace
+# (root), a private folder is bound there, so that several comparisons can run at once.
+SCRATCH=/tmp/terrainfo-same-outputs
+
 run() {
-  local build=$1 out=$2 scratch=${TMPDIR:-/tmp}/terrainfo-same-outputs
-  rm -rf "$scratch" && mkdir -p "$scratch/prefix" "$scratch/run"
+  local build=$1 out=$2
+  mkdir -p "$SCRATCH"
+  if [ "${SAME_OUTPUTS_INSIDE:-0}" != 1 ] && unshare --mount true 2>/dev/null; then
+    local private
+    private=$(mktemp -d "${TMPDIR:-/tmp}/same-outputs.XXXXXX")
+    SAME_OUTPUTS_INSIDE=1 unshare --mount bash -c \
+      'mount --make-rprivate / && mount --bind "$1" "$2" && "$3" run "$4" "$5"' \
+      _ "$private" "$SCRATCH" "$(readlink -f "$0")" "$(readlink -f "$build")" "$private.result"
+    rm -rf "$out" && mv "$private.result" "$out" && rm -rf "$private"
+    return
+  fi
+  local scratch=$SCRATCH
+  rm -rf "${scratch:?}"/* && mkdir -p "$scratch/prefix" "$scratch/run"
   cp -a "$build/bin" "$build/share" "$scratch/prefix/"
   local t="$scratch/prefix/bin/terrainfo" s="$scratch/prefix/share/terrainfo/samples"
   (
@@ -32,7 +47,7 @@ run() {
     "$t" render --channel survey --measure i2 --views "$s/helicopter_survey/poses.csv" \
       --view L1_005.JPG --out render -q
   )
-  rm -rf "$out" && mv "$scratch/run" "$out" && rm -rf "$scratch"
+  rm -rf "$out" && mv "$scratch/run" "$out" && rm -rf "${scratch:?}"/*
 }
 
 strip_json() {  # strip_json FILE: the JSON without timings and git revision, canonical
@@ -67,7 +82,7 @@ compare() {
     case "$f" in
       *summary.json|*report.json|*/data.js)
         if ! diff <(strip_json "$a/$f") <(strip_json "$b/$f") >/dev/null; then
-          echo "differs: $f"; diff <(strip_json "$a/$f") <(strip_json "$b/$f") | head -20; bad=1
+          echo "differs: $f"; diff <(strip_json "$a/$f") <(strip_json "$b/$f") | head -20 || true; bad=1
         fi ;;
       */converge.csv)  # its ms_per_view column is a timing
         if ! diff <(strip_csv "$a/$f") <(strip_csv "$b/$f") >/dev/null; then

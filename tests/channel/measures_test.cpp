@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "core/error.h"
 #include "dense_reference.h"
@@ -176,6 +177,14 @@ TEST(Measures, TsallisTendsToShannonInNats) {
 TEST(Measures, RejectsInvalidAlpha) {
   for (double alpha : {1.0, 0.0, -0.5, std::nan("")}) {
     EXPECT_THROW(PolygonalAccumulator(3, alpha), InputError) << alpha;
+  }
+  try {
+    PolygonalAccumulator(3, 1.0);
+    ADD_FAILURE() << "alpha 1 did not throw";
+  } catch (const FieldError& e) {  // the field, not a command-line flag
+    EXPECT_EQ(e.field(), "alpha");
+    EXPECT_EQ(std::string(e.what()),
+              "alpha 1: expected a Tsallis entropic index > 0 and different from 1");
   }
 }
 

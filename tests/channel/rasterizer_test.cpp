@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <string>
 
 #include "core/error.h"
 #include "raycast_reference.h"
@@ -155,6 +157,33 @@ TEST(Rasterizer, RejectsBadOptions) {
   EXPECT_EQ(ParseCullMode("none"), CullMode::kNone);
   const Mesh m = TwoTriangleSquare();
   EXPECT_THROW(Rasterizer(m, RasterOptions{CullMode::kBack, 0.0, {}}), InputError);
+}
+
+// What the library says about a bad option: the RasterOptions field, the value and what was
+// expected, never a command-line flag (the CLI names its flag instead, tests/cli).
+std::string FieldMessage(const std::function<void()>& f, const std::string& field) {
+  try {
+    f();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), field);
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no FieldError for " << field;
+  return "";
+}
+
+TEST(Rasterizer, BadOptionsAreFieldErrorsNamingTheField) {
+  EXPECT_EQ(FieldMessage([] { ParseCullMode("front"); }, "cull"),
+            "cull front: expected 'back' or 'none'");
+  EXPECT_EQ(FieldMessage([] { ParseAreaSpec("foo"); }, "area"),
+            "area foo: expected pixels, analytic or supersample:K");
+  EXPECT_EQ(FieldMessage([] { ParseAreaSpec("supersample:99"); }, "area"),
+            "area supersample:99: expected supersample:K with K from 2 to 16");
+  RasterOptions near;
+  near.near_m = -1;
+  EXPECT_EQ(FieldMessage([&] { near.Check(); }, "near_m"),
+            "near_m -1: expected a positive distance in metres");
 }
 
 TEST(Rasterizer, CountItemsCountsPixelsPerTriangle) {

@@ -66,6 +66,12 @@ TEST(Engines, ParsesNamesAndChooses) {
   }
   EXPECT_THROW(ParseEngineKind("gpu"), InputError);
   EXPECT_THROW(ParseEngineKind(""), InputError);
+  try {  // the library names the field; the CLI prints its flag (EnginesCli below)
+    ParseEngineKind("gpu");
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "engine");
+    EXPECT_EQ(std::string(e.what()), "engine: expected auto, raster, embree or osmesa, got 'gpu'");
+  }
   const Mesh small = test::SyntheticTerrain(20, 20);
   EXPECT_EQ(ChooseEngine(EngineKind::kOsmesa, small, ParseAreaSpec("pixels"), {}).kind,
             EngineKind::kOsmesa);

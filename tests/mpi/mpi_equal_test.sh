@@ -4,8 +4,8 @@
 #  - channel, --mpi-accumulate owners (the default) and rows: polygonal.csv, viewpoints.csv and
 #    channel.tfc byte for byte (the exact modes); --mpi-accumulate sums within 1e-12 of each
 #    column's scale;
-#  - bestviews: bestviews.csv and assignment.ply byte for byte;
-#  - a rank that fails aborts the job with its rank and message and leaves no output.
+#  - bestviews: bestviews.csv and assignment.ply byte for byte.
+# A rank that fails in pass 1 is tested in process (mpi_channel_test.sh, ChannelOptions::fault_hook).
 set -euo pipefail
 terrainfo=$1 mpirun=$2 dem=$3 work=$4
 here=$(cd "$(dirname "$0")" && pwd)
@@ -69,17 +69,4 @@ $compare "$work/single/polygonal.csv" "$work/sums3/polygonal.csv" --rel 1e-12 --
 $compare "$work/single/viewpoints.csv" "$work/sums3/viewpoints.csv" --rel 1e-12 --columnwise
 cmp "$work/single/channel.tfc" "$work/sums3/channel.tfc"
 
-for mode in owners rows; do
-  echo "== a failing rank (--mpi-accumulate $mode)"
-  set +e
-  TERRAINFO_MPI_TEST_FAIL_RANK=1 "$mpirun" --oversubscribe -np 2 "$terrainfo" channel "${opts[@]}" \
-    --mpi-accumulate "$mode" --out "$work/failed" 2> "$work/failed.stderr"
-  rc=$?
-  set -e
-  cat "$work/failed.stderr"
-  [ "$rc" -ne 0 ] || { echo "FAIL: the job succeeded"; exit 1; }
-  grep -q "terrainfo: rank 1: error: " "$work/failed.stderr" || { echo "FAIL: no rank in the message"; exit 1; }
-  [ ! -e "$work/failed" ] || { echo "FAIL: output left behind"; exit 1; }
-  if ls -a "$work" | grep -q partial; then echo "FAIL: a staging folder was left behind"; exit 1; fi
-done
 echo "PASS"

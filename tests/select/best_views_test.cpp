@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
+#include <string>
 
+#include "core/error.h"
 #include "select/best_views.h"
 
 namespace terrainfo {
@@ -306,6 +309,34 @@ TEST(BestViews, OptionsAreChecked) {
   BestViewsOptions o;
   o.coverage_target = 0;
   EXPECT_THROW(o.Check(), InputError);
+}
+
+// The library names the BestViewsOptions field and the value, never a command-line flag.
+TEST(BestViews, BadOptionsAreFieldErrorsNamingTheField) {
+  const auto message = [](const std::function<void()>& f, const std::string& field) {
+    try {
+      f();
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.field(), field);
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "no FieldError for " << field;
+    return std::string();
+  };
+  EXPECT_EQ(message([] { ParseViewScore("vq4"); }, "score"), "score vq4: expected vq1, vq2 or vq3");
+  EXPECT_EQ(message([] { ParseCriterion("some"); }, "criterion"),
+            "criterion some: expected any, quality or quality:T with 0 <= T < 1");
+  BestViewsOptions o;
+  o.max_views = 0;
+  EXPECT_EQ(message([&] { o.Check(); }, "max_views"), "max_views 0: expected at least 1 view");
+  o.max_views = 3;
+  o.coverage_target = 1.5;
+  EXPECT_EQ(message([&] { o.Check(); }, "coverage_target"),
+            "coverage_target 1.5: expected a fraction in (0, 1]");
+  o.coverage_target = 0.9;
+  o.criterion.quality = true;
+  o.criterion.tau = 1;
+  EXPECT_EQ(message([&] { o.Check(); }, "criterion"), "criterion quality:1: expected 0 <= T < 1");
 }
 
 }  // namespace

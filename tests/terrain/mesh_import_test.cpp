@@ -548,6 +548,9 @@ TEST(Orientation, RepairTurnsADownwardSurfaceUpAndAClosedOneOutward) {
   EXPECT_DOUBLE_EQ(d.orientation.facing_away_fraction, 1.0);
   ASSERT_FALSE(d.warnings.empty());
   EXPECT_NE(d.warnings.back().find("faces away"), std::string::npos);
+  // The advice names the options (repair, cull), not command-line flags.
+  EXPECT_NE(d.warnings.back().find("repair option"), std::string::npos) << d.warnings.back();
+  EXPECT_EQ(d.warnings.back().find("--"), std::string::npos) << d.warnings.back();
   MeshImportOptions repair;
   repair.repair = true;
   const ImportedMesh du = ImportMesh(dir.File("down.obj"), repair);

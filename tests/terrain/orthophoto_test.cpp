@@ -155,5 +155,18 @@ TEST(Orthophoto, EnhancedGeoTiffKeepsTheOrthophotosGeoreferencing) {
   GDALClose(ds);
 }
 
+// The library names the OrthoOptions field, never a command-line flag.
+TEST(Orthophoto, BadTextureSideIsAFieldError) {
+  OrthoOptions o;
+  o.max_texture_side = 8;
+  try {
+    o.Check();
+    ADD_FAILURE() << "8 texels did not throw";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "max_texture_side");
+    EXPECT_EQ(std::string(e.what()), "max_texture_side 8: expected 16 to 32768 texels");
+  }
+}
+
 }  // namespace
 }  // namespace terrainfo

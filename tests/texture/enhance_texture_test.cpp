@@ -81,8 +81,9 @@ TEST(Blend, OptionsAreChecked) {
   try {
     o.Check();
     FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--weight"), std::string::npos);
+  } catch (const FieldError& e) {  // the field, never a command-line flag
+    EXPECT_EQ(e.field(), "weight");
+    EXPECT_EQ(std::string(e.what()), "weight 1.5: expected a blend weight from 0 to 1");
   }
   o.weight = 1;
   o.opacity = -0.1;
@@ -207,6 +208,21 @@ TEST(AtlasBake, EqualizeIsNotBaked) {
   BakeOptions o;
   o.blend.mode = BlendMode::kEqualize;
   EXPECT_THROW(BakeAtlas(Uniform(4, 4, 1), {}, o), InputError);
+  try {
+    o.Check();
+    ADD_FAILURE() << "equalize did not throw";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "mode");
+    EXPECT_EQ(e.value(), "equalize");
+  }
+  o.blend.mode = BlendMode::kGrey;
+  o.threads = -1;
+  try {
+    o.Check();
+    ADD_FAILURE() << "threads -1 did not throw";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(std::string(e.what()), "threads -1: expected 0 (all) to 1024");
+  }
 }
 
 // ---- Obscurances ---------------------------------------------------------------------------
@@ -273,6 +289,27 @@ TEST(Obscurance, OptionsAreChecked) {
   o.rays = 4;
   o.max_distance_fraction = -1;
   EXPECT_THROW(o.Check(), InputError);
+}
+
+// The library names the ObscuranceOptions field, never a command-line flag.
+TEST(Obscurance, BadOptionsAreFieldErrorsNamingTheField) {
+  ObscuranceOptions o;
+  o.rays = 0;
+  try {
+    o.Check();
+    ADD_FAILURE() << "0 rays did not throw";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(std::string(e.what()), "rays 0: expected 1 to 65536 rays per triangle");
+  }
+  o.rays = 4;
+  o.max_distance_fraction = -1;
+  try {
+    o.Check();
+    ADD_FAILURE() << "distance -1 did not throw";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "max_distance_fraction");
+    EXPECT_EQ(e.value(), "-1");
+  }
 }
 
 }  // namespace

@@ -127,5 +127,30 @@ TEST(ScaleToLongSide, KeepsTheAspectAndTheCornerRays) {
   EXPECT_EQ(tall.width, 750);
 }
 
+// Bad options are FieldErrors of the options' fields, naming no command-line flag.
+TEST(ViewSourceOptions, CheckThrowsAFieldErrorOfTheWrongField) {
+  ViewSourceOptions o;
+  o.photo_long_side_px = 8;
+  try {
+    o.Check();
+    ADD_FAILURE() << "8 pixels did not throw";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "photo_long_side_px");
+    EXPECT_EQ(std::string(e.what()),
+              "photo_long_side_px 8: image side out of range; expected 16 to 16384 pixels or "
+              "'full'");
+  }
+  o.photo_long_side_px = 0;  // the photos' own size
+  EXPECT_NO_THROW(o.Check());
+  o.generated.distance_factor = 0.5;
+  try {
+    o.Check();
+    ADD_FAILURE() << "distance 0.5 did not throw";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "distance_factor");
+    EXPECT_EQ(e.value(), "0.5");
+  }
+}
+
 }  // namespace
 }  // namespace terrainfo

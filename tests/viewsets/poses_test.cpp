@@ -644,5 +644,17 @@ TEST(PoseSpec, GeneratedSpecsAreNotPoseFiles) {
   EXPECT_TRUE(IsPoseSpec("flight/bundle.out"));
 }
 
+// A format without a file: a FieldError of the view spec, naming no command-line flag.
+TEST(PoseSpec, AFormatWithoutAFileIsAFieldErrorOfTheViewSpec) {
+  try {
+    ReadPoses("csv:");
+    ADD_FAILURE() << "csv: did not throw";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "view_spec");
+    EXPECT_EQ(e.value(), "csv:");
+    EXPECT_EQ(std::string(e.what()), "view_spec csv:: missing file name after the format");
+  }
+}
+
 }  // namespace
 }  // namespace terrainfo

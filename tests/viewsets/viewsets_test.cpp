@@ -185,15 +185,31 @@ TEST(Spec, BadSpecsThrowOneLineNamingTheSpec) {
         "cap:642:0:90:0:361", "cap:642:x:90:0:360", "cap:642:nan:90:0:360", "cap:12:30:80:0:360",
         "hemisphere:-42", "sphere: 42"}) {
     const std::string msg = SpecError(spec);
-    EXPECT_EQ(msg.rfind("--views " + spec + ": ", 0), 0u) << spec << " -> " << msg;
+    EXPECT_EQ(msg.rfind(spec.empty() ? "view_spec: " : "view_spec " + spec + ": ", 0), 0u)
+        << spec << " -> " << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
     EXPECT_NE(msg.find("; expected "), std::string::npos) << msg;
   }
 }
 
+// The library names the field of a bad spec, never a command-line flag; the value is the spec.
+TEST(Spec, BadSpecsAreFieldErrorsOfTheViewSpec) {
+  for (const std::string spec : {"sphere:100", "cube:12", "cap:642:50:10:0:360"}) {
+    try {
+      MakeViewSet(spec, UnitCube());
+      ADD_FAILURE() << spec << " did not throw";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.field(), "view_spec");
+      EXPECT_EQ(e.value(), spec);
+      EXPECT_EQ(std::string(e.what()), "view_spec " + spec + ": " + e.expected());
+      EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Spec, MessagesSayWhatIsWrong) {
   EXPECT_EQ(SpecError("sphere:100"),
-            "--views sphere:100: 100 is not an icosphere vertex count; expected one of 12, 42, "
+            "view_spec sphere:100: 100 is not an icosphere vertex count; expected one of 12, 42, "
             "162, 642, 2562, 10242, 40962, 163842");
   EXPECT_NE(SpecError("sphere:").find("missing vertex count"), std::string::npos);
   EXPECT_NE(SpecError("hemisphere:abc").find("'abc' is not a whole number"), std::string::npos);
@@ -219,9 +235,11 @@ TEST(Options, CheckNamesTheOption) {
   };
   EXPECT_EQ(message(3.0, 640), "");
   for (double d : {1.0, 0.5, -3.0, std::nan(""), HUGE_VAL}) {
-    EXPECT_EQ(message(d, 640).rfind("--distance", 0), 0u) << d;
+    EXPECT_EQ(message(d, 640).rfind("distance_factor ", 0), 0u) << d;
   }
-  for (int px : {15, 0, 16385}) EXPECT_EQ(message(3.0, px).rfind("--resolution", 0), 0u) << px;
+  for (int px : {15, 0, 16385}) {
+    EXPECT_EQ(message(3.0, px).rfind("resolution_px " + std::to_string(px) + ": ", 0), 0u) << px;
+  }
   EXPECT_EQ(message(1.0001, 16), "");
   EXPECT_EQ(message(3.0, 16384), "");
   EXPECT_THROW(MakeViewSet("sphere:12", UnitCube(), {1.0, 640}), InputError);

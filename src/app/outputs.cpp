@@ -1,4 +1,4 @@
-#include "cli/outputs.h"
+#include "app/outputs.h"
 
 #include <nlohmann/json.hpp>
 
@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "core/text.h"
 
-namespace terrainfo::cli {
+namespace terrainfo::app {
 
 namespace {
 
@@ -214,4 +214,4 @@ std::string ReadFileBytes(const std::string& path) {
   return ss.str();
 }
 
-}  // namespace terrainfo::cli
+}  // namespace terrainfo::app

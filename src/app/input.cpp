@@ -1,5 +1,6 @@
-#include "cli/input.h"
+#include "app/input.h"
 
+#include "core/error.h"
 #include "core/output_dir.h"
 #include "viewsets/poses.h"
 
@@ -8,36 +9,12 @@
 #include <filesystem>
 #include <set>
 
-namespace terrainfo::cli {
+namespace terrainfo::app {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-void AddInputOptions(CLI::App& cmd, InputArgs& a) {
-  CLI::Option* dem = cmd.add_option("--dem", a.dem, "DEM raster (any GDAL format; band 1)");
-  CLI::Option* mesh = cmd.add_option(
-      "--mesh", a.mesh,
-      "Triangle or polygon mesh instead of a DEM: .obj (with its .mtl and textures), .ply "
-      "(ascii or binary) or .vtp");
-  dem->excludes(mesh);
-  cmd.add_flag("--allow-missing-textures", a.allow_missing_textures,
-               "With --mesh: go on (with a warning) when an MTL or texture file is missing")
-      ->needs(mesh);
-  cmd.add_flag("--allow-outside-textures", a.allow_outside_textures,
-               "With --mesh: use (with a warning) MTL and texture files outside the model's "
-               "folder; refused otherwise")
-      ->needs(mesh);
-  cmd.add_flag("--repair", a.repair,
-               "With --mesh: orient the faces consistently (CGAL), outward for closed parts and "
-               "facing up (+z) for open ones, so that --cull back is meaningful")
-      ->needs(mesh);
-}
-
-void RequireInput(const InputArgs& a) {
-  if (a.dem.empty() && a.mesh.empty()) throw CLI::RequiredError("--dem or --mesh");
-}
-
-JobInput LoadInput(const InputArgs& a) {
+JobInput LoadInput(const InputOptions& a) {
   JobInput in;
   const auto t0 = std::chrono::steady_clock::now();
   if (!a.mesh.empty()) {
@@ -181,8 +158,8 @@ void GuardOutput(const std::string& out, const NamedInputs& inputs) {
   for (const auto& [what, path] : inputs) {
     if (!path.empty()) named.emplace_back(what, path);
   }
-  CheckOutputAgainstInputs("--out", out, named);
+  CheckOutputAgainstInputs(OptionName("out"), out, named);
   OutputDir::CheckDestination(out);
 }
 
-}  // namespace terrainfo::cli
+}  // namespace terrainfo::app

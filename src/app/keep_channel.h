@@ -1,17 +1,19 @@
 #pragma once
-// `terrainfo channel --keep-channel`: pass 1 of the channel also streams every view's row, in
-// view order, into the channel file (src/channel/channel_file.h, docs/bestviews.md) through
-// ChannelOptions::on_row: no extra rendering, and the measures are bitwise those of a run without
-// --keep-channel (tested).
+// The channel kept (ChannelJobOptions::keep_channel, `terrainfo channel --keep-channel`): pass 1 of
+// the channel also streams every view's row, in view order, into the channel file
+// (src/channel/channel_file.h, docs/bestviews.md) through ChannelOptions::on_row: no extra
+// rendering, and the measures are bitwise those of a run without keep_channel (tested).
 #include <string>
 #include <vector>
 
 #include "channel/channel.h"
 #include "channel/rasterizer.h"
-#include "cli/commands.h"
+#include "app/input.h"
 #include "viewsets/viewsets.h"
 
-namespace terrainfo::cli {
+namespace terrainfo::app {
+
+struct ChannelJobOptions;
 
 struct KeptChannel {
   size_t file_bytes = 0, row_bytes = 0, nonzeros = 0;
@@ -20,7 +22,7 @@ struct KeptChannel {
 
 // The file's metadata block: input (absolute path and import flags), view set, raster options,
 // resolution and every camera (docs/bestviews.md).
-std::string ChannelFileMetadata(const ChannelArgs& args, const JobInput& input,
+std::string ChannelFileMetadata(const ChannelJobOptions& options, const JobInput& input,
                                 const ViewSet& views, bool photos, const RasterOptions& raster);
 
 // ComputeChannel, with every pass-1 row also written to `path` (a staged file).
@@ -29,4 +31,4 @@ ChannelResult ComputeChannelKeeping(const std::vector<Camera>& cameras, const Me
                                     const std::string& path, const std::string& metadata_json,
                                     KeptChannel* kept);
 
-}  // namespace terrainfo::cli
+}  // namespace terrainfo::app

@@ -1,13 +1,14 @@
-#include "cli/keep_channel.h"
+#include "app/keep_channel.h"
 
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "app/channel_job.h"
 #include "channel/channel_file.h"
 
-namespace terrainfo::cli {
+namespace terrainfo::app {
 
 namespace {
 
@@ -27,7 +28,7 @@ json CameraJson(const Camera& c) {
 
 }  // namespace
 
-std::string ChannelFileMetadata(const ChannelArgs& args, const JobInput& input,
+std::string ChannelFileMetadata(const ChannelJobOptions& args, const JobInput& input,
                                 const ViewSet& views, bool photos, const RasterOptions& raster) {
   namespace fs = std::filesystem;
   const Mesh& mesh = input.mesh();
@@ -86,4 +87,4 @@ ChannelResult ComputeChannelKeeping(const std::vector<Camera>& cameras, const Me
   return result;
 }
 
-}  // namespace terrainfo::cli
+}  // namespace terrainfo::app

@@ -1,0 +1,41 @@
+#pragma once
+// A view set drawn for GIS and 3-D viewers: the cameras' footprints on the terrain as GeoJSON
+// (RFC 7946 polygons in the terrain's CRS) and their frusta as a PLY of edges (docs/cli.md,
+// terrainfo views and bestviews).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/mesh.h"
+#include "viewsets/raycast.h"
+
+namespace terrainfo {
+
+// The "crs" member QGIS reads from a GeoJSON file: "EPSG:32617" -> the OGC URN
+// urn:ogc:def:crs:EPSG::32617; null for a local ENU frame or a CRS without an EPSG name.
+nlohmann::json GeoJsonCrs(const Frame& frame);
+
+// An empty FeatureCollection called `name`, with the frame's "crs" when it has one.
+nlohmann::json FeatureCollection(const std::string& name, const Frame& frame);
+
+// The camera's footprint on the terrain (Footprint, viewsets/load_views.h, 16 samples an image
+// edge) as a GeoJSON Polygon in GIS coordinates, counter-clockwise and closed; null when no image
+// ray meets the terrain.
+nlohmann::json FootprintGeometry(const Camera& camera, const RayCaster& caster, const Frame& frame);
+
+// A Feature {"name": camera's name} with its FootprintGeometry; a null geometry carries the note
+// "no image ray meets the terrain".
+nlohmann::json FootprintFeature(const Camera& camera, const RayCaster& caster, const Frame& frame);
+
+// The depth at which a frustum is drawn: where the optical axis meets the terrain (caster may be
+// null: no terrain), else `fallback`.
+double FrustumDepth(const Camera& camera, const RayCaster* caster, double fallback);
+
+// frusta.ply (ASCII): per camera its centre and the four image corners at depth[i] along the
+// optical axis, in world coordinates (`origin` added back), and the eight edges between them;
+// `frame_text` goes into a comment.
+std::string FrustaPly(const std::vector<Camera>& cameras, const std::vector<double>& depth,
+                      const Vec3d& origin, const std::string& frame_text);
+
+}  // namespace terrainfo
