@@ -27,11 +27,11 @@ target_link_libraries(terrainfo_app
   PUBLIC terrainfo_core terrainfo_terrain terrainfo_viewsets terrainfo_channel terrainfo_engines
     terrainfo_select terrainfo_texture terrainfo_report terrainfo_render nlohmann_json::nlohmann_json
   PRIVATE terrainfo_warnings)
-# Local or distributed, chosen once (app/channel_job.h ThisProcessDistribution): the MPI build
+# Local or distributed, chosen once (app/channel_job.h ThisProcessChannelRunner): the MPI build
 # compiles the MPI distribution, every other build the one that computes in this process.
 if(TERRAINFO_MPI)
   target_sources(terrainfo_app PRIVATE distribution_mpi.cpp bestviews_mpi.cpp)
   target_link_libraries(terrainfo_app PUBLIC terrainfo_mpi)
 else()
-  target_sources(terrainfo_app PRIVATE distribution_none.cpp)
+  target_sources(terrainfo_app PRIVATE distribution_none.cpp bestviews_none.cpp)
 endif()

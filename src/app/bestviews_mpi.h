@@ -1,6 +1,7 @@
 #pragma once
-// The bestviews selection across MPI ranks (docs/mpi.md, src/mpi/best_views_mpi.h); compiled only
-// in an MPI build (-DTERRAINFO_MPI=ON), src/app/bestviews_mpi.cpp.
+// The bestviews selection across MPI ranks (docs/mpi.md, src/mpi/best_views_mpi.h): implemented in
+// src/app/bestviews_mpi.cpp in an MPI build (-DTERRAINFO_MPI=ON), by bestviews_none.cpp (always
+// null) in every other build.
 #include <memory>
 
 #include "app/bestviews.h"

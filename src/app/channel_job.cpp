@@ -15,6 +15,7 @@
 #include "app/channel_folder.h"
 #include "app/keep_channel.h"
 #include "app/outputs.h"
+#include "channel/channel_file.h"
 #include "channel/agreement.h"
 #include "core/error.h"
 #include "core/memory_budget.h"
@@ -277,9 +278,11 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   ChannelJobOptions args = given;
   args.resolution_px = DefaultedResolution(args.views, args.resolution_px);
   const Stopwatch clock;
-  ChannelDistribution* const distribution = args.distribution.get();
-  const bool leader = !distribution || distribution->Leader();
-  // Under a distribution every process runs this job; the leader alone prints and writes.
+  const std::shared_ptr<ChannelRunner> runner =
+      args.runner ? args.runner : std::shared_ptr<ChannelRunner>(MakeLocalChannelRunner());
+  const bool distributed = runner->distributed();
+  const bool leader = runner->leader();
+  // Across ranks every process runs this job; the leader alone prints and writes.
   const JobProgress progress(given_progress.quiet() || !leader);
   if (!leader) args.quiet = true;
   // Every input is validated before any output exists.
@@ -292,7 +295,10 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   const ViewSourceOptions view_options = MakeViewSourceOptions(args.ViewLoad());
   ChannelOptions channel_options =
       MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
-  if (distribution) distribution->Prepare(args, channel_options);
+  // The automatic store budget (a quarter of the RAM) is shared by the processes of a node.
+  if (args.store_mb == -1) {
+    channel_options.store_budget_bytes /= static_cast<size_t>(runner->processes_on_node());
+  }
   if (args.out.empty()) throw FieldError("out", "", "an output folder is required");
 
   const JobInput input = LoadInput(args.input);
@@ -316,36 +322,60 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
       FitRenderThreads(views.cameras, raster.area, channel_options.threads, args.resolution_px);
   progress.Note("%s: %s; %zu views (%s) at %d px", input.path.c_str(), input.Describe().c_str(),
                 views.cameras.size(), views.spec.c_str(), args.resolution_px);
-  // A distributed run creates the output folder after the computation (ChannelDistribution).
+  // In one process the output folder exists from here; across ranks the leader creates it once
+  // every rank has finished both passes (ChannelRowSink::open, or after Run).
   std::optional<OutputDir> staged;
   ChannelFiles files;
-  const auto name_files = [&](OutputDir& out) {
-    files = NameChannelFiles(out, input.dem.has_value());
-  };
-  if (!distribution) {
+  const auto create_out = [&] {
+    if (staged || !leader) return;
     staged.emplace(args.out);
-    name_files(*staged);
-  }
+    files = NameChannelFiles(*staged, input.dem.has_value());
+  };
+  if (!distributed) create_out();
 
   const EngineChoice engine_choice = ChooseEngine(engine_kind, mesh, raster.area, views.cameras);
   const std::unique_ptr<VisibilityEngine> engine_ptr = MakeEngine(engine_choice.kind, mesh, raster);
   const VisibilityEngine& engine = *engine_ptr;
   progress.Note("engine %s (%s)", engine.Name(), engine_choice.reason.c_str());
-  KeptChannel kept;  // keep_channel: rows also streamed into channel.tfc (keep_channel.h)
-  json mpi_json;     // summary.json "mpi" (distributed runs)
-  const std::string metadata =
-      args.keep_channel ? ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster)
-                        : std::string();
-  const ChannelResult result = [&] {
-    if (distribution) {
-      return distribution->Compute(args, views.cameras, mesh, engine, channel_options, metadata,
-                                   name_files, staged, kept, mpi_json);
-    }
-    return args.keep_channel
-               ? ComputeChannelKeeping(views.cameras, mesh, engine, channel_options,
-                                       staged->File("channel.tfc").string(), metadata, &kept)
-               : ComputeChannel(views.cameras, mesh.NumTriangles(), engine, channel_options);
-  }();
+  // keep_channel: every pass-1 row also streamed, in view order, into channel.tfc.
+  KeptChannel kept;
+  std::unique_ptr<ChannelFileWriter> writer;
+  ChannelRowSink sink;
+  if (args.keep_channel) {
+    sink.open = [&] {
+      create_out();
+      writer = std::make_unique<ChannelFileWriter>(
+          staged->File("channel.tfc").string(),
+          ChannelFileHeaderOf(
+              mesh, views.cameras.size(),
+              ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster)));
+    };
+    sink.row = [&](size_t, const ViewHits& hits) { writer->Append(hits); };
+  }
+  const Stopwatch render_clock;
+  ChannelRunInfo info;
+  const ChannelResult result =
+      runner->Run(views.cameras, mesh.NumTriangles(), engine, channel_options,
+                  args.keep_channel ? &sink : nullptr, &info);
+  if (writer) {
+    writer->Finish();
+    kept.file_bytes = writer->bytes();
+    kept.row_bytes = writer->row_bytes();
+    kept.nonzeros = writer->nonzeros();
+  }
+  kept.seconds_render = render_clock.Seconds();
+  json mpi_json;  // summary.json "mpi" (distributed runs)
+  if (distributed) {
+    mpi_json = {{"ranks", info.ranks},
+                {"threads_per_rank", result.threads},
+                {"views_per_rank", info.views_per_rank},
+                {"distribution", info.distribution},
+                {"accumulation", info.accumulation},
+                {"reduction", info.reduction},
+                {"sums_bytes", info.sums_bytes},
+                {"seconds_reduce", info.seconds_reduce}};
+  }
+  create_out();
   ChannelJobResult job;
   if (!staged) return job;  // not the leader: the leader writes the outputs
   OutputDir& out = *staged;
@@ -365,8 +395,9 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   warnings.insert(warnings.end(), agreement.begin(), agreement.end());
 
   const Stopwatch write_clock;
-  const int write_threads =
-      distribution ? distribution->WriteThreads(result.threads) : std::max(1, result.threads);
+  // The leader alone writes: across ranks on its node's cores too, the others being done.
+  runner->UseNodeCores();
+  const int write_threads = std::max(1, result.threads) * runner->processes_on_node();
   WriteChannelFiles(files, input, views, mesh, result, write_threads);
   json summary = SummaryJson(args, input, views, result, raster, engine_choice);
   if (!args.polygonal_from.empty()) {

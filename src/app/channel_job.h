@@ -13,13 +13,12 @@
 #include "app/job.h"
 #include "app/view_loading.h"
 #include "channel/channel.h"
+#include "channel/channel_runner.h"
 #include "channel/rasterizer.h"
 #include "core/output_dir.h"
 #include "engines/engine_select.h"
 
 namespace terrainfo::app {
-
-class ChannelDistribution;
 
 struct ChannelJobOptions {
   InputOptions input;
@@ -40,43 +39,18 @@ struct ChannelJobOptions {
   std::string texture;                    // orthophoto draped on a DEM (docs/enhance.md)
   std::string mpi_accumulate = "owners";  // distributed runs: owners, rows or sums (docs/mpi.md)
   std::string out;
-  std::shared_ptr<ChannelDistribution> distribution;  // null: computed in this process
+  // Where the channel runs (ThisProcessChannelRunner); null: in this process. Across MPI ranks
+  // every process runs the job and the leader alone speaks and writes; the output folder is then
+  // created once every rank has finished both passes, so that a failing rank leaves nothing.
+  std::shared_ptr<ChannelRunner> runner;
 
   ViewLoadOptions ViewLoad() const { return {views, resolution_px, distance_factor, image_size}; }
 };
 
-struct KeptChannel;
-
-// The channel computed across processes (docs/mpi.md) instead of in this one. Every process runs
-// the job; the leader (rank 0) alone speaks and writes. ThisProcessDistribution() gives the
-// distribution the program was started in: none (null) unless this is an MPI build under mpirun.
-class ChannelDistribution {
- public:
-  virtual ~ChannelDistribution() = default;
-  // This process prints and writes the outputs.
-  virtual bool Leader() const = 0;
-  // Before the computation, on every process: checks the accumulation (mpi_accumulate) and shares
-  // an automatic store budget among the processes of a node.
-  virtual void Prepare(const ChannelJobOptions& options, ChannelOptions& channel) = 0;
-  // The channel across the processes. The leader creates `out` only once every process has
-  // finished both passes (a failing process leaves no output) and calls on_created with it (the job
-  // names its files); with keep_channel it then writes
-  // channel.tfc from the rows the processes send in view order. Fills summary.json's "mpi" block.
-  virtual ChannelResult Compute(const ChannelJobOptions& options,
-                                const std::vector<Camera>& cameras, const Mesh& mesh,
-                                const VisibilityEngine& engine, const ChannelOptions& channel,
-                                const std::string& metadata_json,
-                                const std::function<void(OutputDir&)>& on_created,
-                                std::optional<OutputDir>& out, KeptChannel& kept,
-                                nlohmann::json& mpi_json) = 0;
-  // Threads for writing the outputs on the leader: its own, plus the cores of the node's other
-  // processes, done by then (the leader is bound to them).
-  virtual int WriteThreads(int run_threads) = 0;
-};
-
-// The distribution of this process: null unless an MPI build runs under mpirun with more than one
-// rank (src/app/distribution_mpi.cpp; src/app/distribution_none.cpp otherwise).
-std::shared_ptr<ChannelDistribution> ThisProcessDistribution();
+// The runner of this process (channel/channel_runner.h): across the ranks of an MPI job when an MPI
+// build was started by mpirun (accumulation: owners, rows or sums, else a FieldError of
+// mpi_accumulate), else in this process. Chosen once, by the front end; collective under MPI.
+std::shared_ptr<ChannelRunner> ThisProcessChannelRunner(const std::string& accumulation);
 // Whether this build can distribute the channel at all (an MPI build).
 bool CanDistribute();
 

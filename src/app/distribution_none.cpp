@@ -1,9 +1,11 @@
-// A build without MPI: the channel is always computed in this process.
+// A build without MPI: the channel always runs in this process.
 #include "app/channel_job.h"
 
 namespace terrainfo::app {
 
-std::shared_ptr<ChannelDistribution> ThisProcessDistribution() { return nullptr; }
+std::shared_ptr<ChannelRunner> ThisProcessChannelRunner(const std::string&) {
+  return MakeLocalChannelRunner();
+}
 
 bool CanDistribute() { return false; }
 

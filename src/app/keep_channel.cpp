@@ -64,27 +64,14 @@ std::string ChannelFileMetadata(const ChannelJobOptions& args, const JobInput& i
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-ChannelResult ComputeChannelKeeping(const std::vector<Camera>& cameras, const Mesh& mesh,
-                                    const VisibilityEngine& engine, const ChannelOptions& options,
-                                    const std::string& path, const std::string& metadata_json,
-                                    KeptChannel* kept) {
-  const auto t0 = std::chrono::steady_clock::now();
+ChannelFileHeader ChannelFileHeaderOf(const Mesh& mesh, size_t num_views,
+                                      const std::string& metadata_json) {
   ChannelFileHeader header;
   header.num_triangles = mesh.NumTriangles();
-  header.num_views = cameras.size();
+  header.num_views = num_views;
   header.mesh_fingerprint = MeshFingerprint(mesh);
   header.metadata_json = metadata_json;
-  ChannelFileWriter writer(path, header);
-  ChannelOptions with_hook = options;
-  with_hook.on_row = [&](size_t, const ViewHits& hits) { writer.Append(hits); };
-  ChannelResult result = ComputeChannel(cameras, mesh.NumTriangles(), engine, with_hook);
-  writer.Finish();
-  kept->file_bytes = writer.bytes();
-  kept->row_bytes = writer.row_bytes();
-  kept->nonzeros = writer.nonzeros();
-  kept->seconds_render =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
+  return header;
 }
 
 }  // namespace terrainfo::app

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "channel/channel.h"
+#include "channel/channel_file.h"
 #include "channel/rasterizer.h"
 #include "app/input.h"
 #include "viewsets/viewsets.h"
@@ -25,10 +26,8 @@ struct KeptChannel {
 std::string ChannelFileMetadata(const ChannelJobOptions& options, const JobInput& input,
                                 const ViewSet& views, bool photos, const RasterOptions& raster);
 
-// ComputeChannel, with every pass-1 row also written to `path` (a staged file).
-ChannelResult ComputeChannelKeeping(const std::vector<Camera>& cameras, const Mesh& mesh,
-                                    const VisibilityEngine& engine, const ChannelOptions& options,
-                                    const std::string& path, const std::string& metadata_json,
-                                    KeptChannel* kept);
+// The channel file's header for this mesh, view count and metadata block.
+ChannelFileHeader ChannelFileHeaderOf(const Mesh& mesh, size_t num_views,
+                                      const std::string& metadata_json);
 
 }  // namespace terrainfo::app

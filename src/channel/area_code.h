@@ -1,5 +1,5 @@
 #pragma once
-// 16-bit area codes for analytic areas (SPEC.md §3; docs/channel.md "Area modes").
+// 16-bit area codes for analytic areas (docs/method.md §3; docs/channel.md "Area modes").
 //
 // An analytic area a_z(v) is a positive number of square pixels from ~1e-9 (a sliver) to the whole
 // image (≤ 2^28 at 16384²). Analytic mode rounds every area to 11 significant bits — a 6-bit binary

@@ -1,6 +1,6 @@
 #pragma once
 // The visibility-channel engine interface (CONVENTIONS.md: backends injected). An engine turns a
-// camera into the list of triangles it sees and how much of each: a_z(v) of SPEC.md §3.
+// camera into the list of triangles it sees and how much of each: a_z(v) of docs/method.md §3.
 // Engines are shared between threads; each thread renders through its own EngineWorker.
 #include <cstdint>
 #include <memory>

@@ -238,7 +238,7 @@ ViewpointEvaluator::ViewpointEvaluator(const PolygonalMeasures& m) : m_(m) {
   double lo_k[3], inv_range[3];
   for (int k = 0; k < 3; ++k) {
     lo_k[k] = std::isfinite(lo[k]) ? lo[k] : 0.0;
-    // A constant field scales to 0 (SPEC.md §6).
+    // A constant field scales to 0 (docs/method.md §6).
     inv_range[k] = hi[k] > lo[k] ? 1.0 / (hi[k] - lo[k]) : 0.0;
   }
   coef_.assign(m.p.size(), Coefficients{kNaN, kNaN, kNaN, kNaN, kNaN});

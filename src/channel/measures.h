@@ -1,13 +1,13 @@
 #pragma once
-// The information measures of the visibility channel (SPEC.md §3–5), computed in one streaming
+// The information measures of the visibility channel (docs/method.md §3–5), computed in one streaming
 // pass over the views with O(|Z|) memory, never a dense views×triangles matrix.
 //
 // Pass 1 (PolygonalAccumulator): every view's row a_z(v) updates six per-triangle sums,
 //   S_z = Σ_v a,  L_z = Σ_v a·log a,  P_z = Σ_v a·log a_t(v),  Q_z = Σ_v a·H(Z|v),
 //   R_z = Σ_v a^α·a_t(v)^(1−α),  U_z = Σ_v a^α,
-// from which Finish() gives I1, I2, I3 (bits) and the Tsallis I1α, I2α (nats) of SPEC.md §4.
+// from which Finish() gives I1, I2, I3 (bits) and the Tsallis I1α, I2α (nats) of docs/method.md §4.
 // Pass 2 (ViewpointEvaluator): each view's row again, with the polygonal measures known, gives
-// VMI, I2(v), I3(v) and VQ1–3 (SPEC.md §5).
+// VMI, I2(v), I3(v) and VQ1–3 (docs/method.md §5).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -28,8 +28,8 @@ struct PolygonalMeasures {
   double alpha = 0.6;  // Tsallis entropic index used
   // Per triangle; NaN where unseen (S_z = 0).
   std::vector<double> p;                       // p(z)
-  std::vector<double> i1, i2, i3;              // SPEC.md §4, bits
-  std::vector<double> i1_tsallis, i2_tsallis;  // SPEC.md §4 (thesis eqs. 5.15, 5.17), nats
+  std::vector<double> i1, i2, i3;              // docs/method.md §4, bits
+  std::vector<double> i1_tsallis, i2_tsallis;  // docs/method.md §4 (thesis eqs. 5.15, 5.17), nats
   std::vector<uint8_t> seen;                   // 1 when S_z > 0
   std::vector<ViewStats> views;                // per view, in AddView order (a_t = 0: dropped)
   double total_area = 0;                       // A
@@ -101,8 +101,8 @@ class PolygonalAccumulator {
 struct ViewpointMeasures {
   // Per view, in the order of PolygonalMeasures::views; NaN for dropped views (a_t = 0).
   std::vector<double> p;              // p(v)
-  std::vector<double> vmi, i2, i3;    // SPEC.md §5, bits
-  std::vector<double> vq1, vq2, vq3;  // SPEC.md §5
+  std::vector<double> vmi, i2, i3;    // docs/method.md §5, bits
+  std::vector<double> vq1, vq2, vq3;  // docs/method.md §5
 };
 
 // Pass 2. Holds per-triangle log2 p(z) and the min–max ranges of I1, I2, I3 over seen triangles

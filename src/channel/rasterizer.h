@@ -33,7 +33,7 @@ enum class CullMode { kBack, kNone };
 CullMode ParseCullMode(const std::string& text);
 const char* CullModeName(CullMode mode);
 
-// How a_z(v) is measured (SPEC.md §3; docs/channel.md "Area modes").
+// How a_z(v) is measured (docs/method.md §3; docs/channel.md "Area modes").
 //  pixels         the number of pixel centres showing z (the thesis's count)
 //  supersample:K  pixel centres at K× the resolution, rendered in K×K tiles of the view's own
 //                 size (memory does not grow with K), divided by K²
@@ -58,7 +58,7 @@ bool VectorSamplesAvailable();
 bool VectorKernelsCompiled();
 
 struct RasterOptions {
-  CullMode cull = CullMode::kBack;  // face handling (SPEC.md §3)
+  CullMode cull = CullMode::kBack;  // face handling (docs/method.md §3)
   double near_m = 1e-3;             // near-plane distance along the optical axis, metres (> 0)
   AreaSpec area;                    // how a_z(v) is measured
   // Analytic mode: measure triangles, and test the samples of sub-pixel ones, eight at a time
@@ -107,7 +107,7 @@ class Rasterizer {
   // analytic mode — coverage, inv_depth, surface — but into buffer.own_items, leaving the items
   // as they are.
   void Cover(const Camera& camera, ItemBuffer& buffer);
-  // Analytic areas (SPEC.md §3) of the view just rendered into `buffer`: per triangle, its exact
+  // Analytic areas (docs/method.md §3) of the view just rendered into `buffer`: per triangle, its exact
   // projected area in pixels clipped to the image, times its visible fraction — pixels won over
   // pixel centres covered when it covers at least kCoveredMin centres, otherwise the share of
   // three screen-space sample points that pass a depth test against the visible surface's plane.
@@ -156,7 +156,7 @@ class Rasterizer {
 namespace terrainfo {
 
 // The built-in engine: pixel counting on the rasterizer's item buffer (a_z(v) = number of pixels
-// showing z, SPEC.md §3). Each worker keeps its own buffers and an O(|Z|) counter array.
+// showing z, docs/method.md §3). Each worker keeps its own buffers and an O(|Z|) counter array.
 class RasterEngine : public VisibilityEngine {
  public:
   RasterEngine(const Mesh& mesh, const RasterOptions& options);

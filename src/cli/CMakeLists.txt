@@ -1,5 +1,5 @@
 add_executable(terrainfo main.cpp field_flags.cpp results.cpp input_options.cpp cmd_channel.cpp cmd_converge.cpp cmd_demo.cpp cmd_views.cpp
-  view_options.cpp channel_views_compat.cpp cmd_bestviews.cpp cmd_enhance.cpp
+  view_options.cpp cmd_bestviews.cpp cmd_enhance.cpp
   cmd_report.cpp
   cmd_render.cpp)
 target_include_directories(terrainfo PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR})
@@ -17,6 +17,5 @@ add_custom_target(terrainfo_build_info
   COMMENT "git revision for terrainfo --version")
 add_dependencies(terrainfo terrainfo_build_info terrainfo_share)
 if(TERRAINFO_MPI)
-  target_sources(terrainfo PRIVATE mpi_jobs.cpp)
   target_link_libraries(terrainfo PRIVATE terrainfo_mpi)  # defines TERRAINFO_WITH_MPI (docs/mpi.md)
 endif()

@@ -9,9 +9,7 @@
 #include "cli/commands.h"
 #include "cli/input_options.h"
 #include "core/error.h"
-#ifdef TERRAINFO_WITH_MPI
 #include "app/bestviews_mpi.h"
-#endif
 
 namespace terrainfo::cli {
 
@@ -19,9 +17,7 @@ namespace {
 
 int RunBestviewsJob(const app::BestviewsOptions& given) {
   app::BestviewsOptions options = given;
-#ifdef TERRAINFO_WITH_MPI
   options.distribution = app::BestviewsAcrossRanks();  // null unless mpirun started us
-#endif
   const app::BestviewsResult r = app::RunBestviews(options, app::JobProgress(options.quiet));
   if (r.wrote && !r.compared && !options.quiet) {
     std::fprintf(stderr, "terrainfo: %zu views selected (%s), coverage %.4f, %.2f s\n", r.selected,
@@ -36,7 +32,7 @@ void AddBestviewsCommand(CLI::App& app, Action& action) {
   auto a = std::make_shared<app::BestviewsOptions>();
   CLI::App* cmd = app.add_subcommand(
       "bestviews",
-      "N best views with coverage-quality discarding (SPEC.md section 7) from a channel kept by\n"
+      "N best views with coverage-quality discarding (docs/method.md §7) from a channel kept by\n"
       "terrainfo channel --keep-channel. Writes bestviews.csv (rank,view,name,gain,\n"
       "cumulative_gain,coverage), bestviews.svg/.png (gain and coverage against rank),\n"
       "assignment.ply (per face the best selected view and its quality), uncovered.ply, for a DEM\n"

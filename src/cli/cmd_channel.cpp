@@ -5,18 +5,15 @@
 #include "app/channel_job.h"
 #include "cli/commands.h"
 #include "cli/input_options.h"
+#include "cli/results.h"
 #include "core/error.h"
 
 namespace terrainfo::cli {
 
 int RunChannelJob(const ChannelArgs& args) {
   app::ChannelJobOptions options = args;
-  options.distribution = app::ThisProcessDistribution();
-  const app::ChannelJobResult r = app::RunChannel(options, app::JobProgress(args.quiet));
-  if (r.wrote && !args.quiet) {
-    std::fprintf(stderr, "terrainfo: I(V;Z) = %.6f bits, %zu/%zu triangles seen, %.1f s\n",
-                 r.mutual_information_bits, r.seen_triangles, r.triangles, r.seconds);
-  }
+  options.runner = app::ThisProcessChannelRunner(options.mpi_accumulate);
+  PrintChannelResult(app::RunChannel(options, app::JobProgress(args.quiet)), args.quiet);
   return kExitOk;
 }
 

@@ -46,7 +46,7 @@ void AddDemoCommand(CLI::App& app, Action& action) {
   cmd->add_option("--out", options->channel.out, "Output folder")->capture_default_str();
   cmd->callback([options, &action] {
     action = [options] {
-      options->channel.distribution = app::ThisProcessDistribution();
+      options->channel.runner = app::ThisProcessChannelRunner(options->channel.mpi_accumulate);
       return RunDemoCommand(*options);
     };
   });

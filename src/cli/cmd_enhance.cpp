@@ -1,29 +1,12 @@
 // terrainfo enhance: the command line of app::RunEnhance (app/enhance.h, docs/enhance.md).
-#include <cstdio>
 #include <memory>
 
 #include "app/enhance.h"
 #include "cli/commands.h"
-#include "cli/enhance.h"
+#include "cli/results.h"
 #include "core/error.h"
 
 namespace terrainfo::cli {
-
-namespace {
-
-int RunAndReport(const app::EnhanceOptions& options) {
-  const bool quiet = options.channel_job.quiet;
-  const app::EnhanceResult r = app::RunEnhance(options, app::JobProgress(quiet));
-  if (!quiet) {
-    std::fprintf(
-        stderr, "terrainfo enhance: %s, %s mode, L = %.4f, %zu texture(s), %.1f s; outputs in %s\n",
-        r.measure.c_str(), r.mode.c_str(), r.mean_grey, r.textures.size(), r.seconds,
-        r.out.c_str());
-  }
-  return kExitOk;
-}
-
-}  // namespace
 
 void AddEnhanceCommand(CLI::App& app, Action& action) {
   auto args = std::make_shared<app::EnhanceOptions>();
@@ -75,16 +58,12 @@ void AddEnhanceCommand(CLI::App& app, Action& action) {
       ->required();
   cmd->callback([args, &action, channel] {
     if (channel->count() == 0) RequireInput(args->channel_job.input);
-    action = [args] { return RunAndReport(*args); };
+    action = [args] {
+      const bool quiet = args->channel_job.quiet;
+      PrintEnhanceResult(app::RunEnhance(*args, app::JobProgress(quiet)), quiet);
+      return kExitOk;
+    };
   });
-}
-
-int RunEnhanceOfChannel(const std::string& channel_dir, const std::string& out, bool quiet) {
-  app::EnhanceOptions options;
-  options.channel = channel_dir;
-  options.out = out;
-  options.channel_job.quiet = quiet;
-  return RunAndReport(options);
 }
 
 }  // namespace terrainfo::cli

@@ -1,44 +1,12 @@
 // terrainfo report: the command line of app::RunReport (app/report.h, docs/report.md).
-#include <cstdio>
 #include <memory>
 
 #include "app/report.h"
 #include "cli/commands.h"
+#include "cli/results.h"
 #include "core/error.h"
 
 namespace terrainfo::cli {
-
-namespace {
-
-// Runs the report and prints its final lines: the index (stdout, when print_path) and the viewer's
-// size (stderr, unless quiet).
-int RunAndReport(const app::ReportOptions& options, bool print_path) {
-  const app::ReportResult r = app::RunReport(options, app::JobProgress(options.quiet));
-  if (print_path) std::printf("terrainfo report: %s\n", r.index.c_str());
-  if (!options.quiet) {
-    std::fprintf(stderr, "terrainfo report: %zu triangles in the viewer (of %zu%s)\n",
-                 r.viewer_triangles, r.triangles,
-                 r.decimated ? ", decimated by vertex clustering" : "");
-  }
-  return kExitOk;
-}
-
-}  // namespace
-
-int RunReport(const ReportArgs& a) {
-  app::ReportOptions options;
-  options.channel = a.channel;
-  options.enhance = a.enhance;
-  options.bestviews = a.bestviews;
-  options.max_triangles = a.max_triangles;
-  options.texture = a.texture;
-  options.obscurance_rays = a.obscurance_rays;
-  options.obscurance_distance = a.obscurance_distance;
-  options.threads = a.threads;
-  options.quiet = a.quiet;
-  options.out = a.out;
-  return RunAndReport(options, a.print_path);
-}
 
 void AddReportCommand(CLI::App& app, Action& action) {
   auto a = std::make_shared<app::ReportOptions>();
@@ -74,7 +42,12 @@ void AddReportCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Report folder (created; written only on success)")->required();
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
-  cmd->callback([a, &action] { action = [a] { return RunAndReport(*a, true); }; });
+  cmd->callback([a, &action] {
+    action = [a] {
+      PrintReportResult(app::RunReport(*a, app::JobProgress(a->quiet)), a->quiet, true);
+      return kExitOk;
+    };
+  });
 }
 
 }  // namespace terrainfo::cli

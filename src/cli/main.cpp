@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "terrainfo: error: %s\n", what);
     return code;
   };
+  // Library messages name options by field; on the command line they are the flags.
+  SetOptionNamer(&cli::FlagOfField);
   CLI::App app{
       "Terrainfo: which parts of a terrain carry shape information, seen from which views."};
   app.set_version_flag("--version", std::function<std::string()>(VersionText),

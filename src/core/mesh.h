@@ -9,7 +9,7 @@
 
 namespace terrainfo {
 
-// How mesh coordinates relate to the input's coordinate reference system (SPEC.md §1).
+// How mesh coordinates relate to the input's coordinate reference system (docs/method.md §1).
 // CRS coordinates of a vertex = origin + vertex (in double). For geographic input the mesh is in a
 // local east-north-up frame and crs_wkt stays the input's geographic CRS; enu_* say where the local
 // tangent plane touches the WGS84 ellipsoid.
@@ -32,7 +32,7 @@ struct Mesh {
   size_t NumVertices() const { return vertices.size(); }
 };
 
-// Per-vertex values of a per-triangle field for smooth display (SPEC.md §6): the area-weighted
+// Per-vertex values of a per-triangle field for smooth display (docs/method.md §6): the area-weighted
 // mean over the vertex's incident triangles whose value is finite; NaN when there is none.
 std::vector<double> VertexValues(const Mesh& mesh, const std::vector<double>& per_triangle);
 

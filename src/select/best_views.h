@@ -1,5 +1,5 @@
 #pragma once
-// N best views with coverage-quality discarding (SPEC.md §7), on a sparse channel.
+// N best views with coverage-quality discarding (docs/method.md §7), on a sparse channel.
 //
 // Quality of triangle z in view v: q = a_z(v)/m_z, m_z = max_v a_z(v). A triangle is covered once
 // a selected view sees it (criterion `any`) or sees it with q > τ (`quality:τ`).
@@ -50,7 +50,7 @@ struct BestViewsOptions {
 struct ChannelTriangleStats {
   std::vector<double> sum;         // S_z = Σ_v a_z(v)
   std::vector<double> max;         // m_z = max_v a_z(v)
-  std::vector<double> i1, i2, i3;  // polygonal information, bits (NaN unseen), SPEC.md §4
+  std::vector<double> i1, i2, i3;  // polygonal information, bits (NaN unseen), docs/method.md §4
   std::vector<uint8_t> seen;
   double total_area = 0;  // A
 };
@@ -71,7 +71,7 @@ class TriangleStatsBuilder {
   PolygonalAccumulator accumulator_;
 };
 
-// I'k(z) of SPEC.md §5: I'1, I'2 = min–max scaled over seen triangles, I'3 = 1 − scaled I3;
+// I'k(z) of docs/method.md §5: I'1, I'2 = min–max scaled over seen triangles, I'3 = 1 − scaled I3;
 // a constant field scales to 0; unseen triangles get 0.
 std::vector<double> ScaledImportance(const ChannelTriangleStats& stats, ViewScore score);
 
@@ -92,7 +92,7 @@ struct BestViewsResult {
   std::string stop_reason;           // "n", "coverage", "no view sees an uncovered triangle"
 };
 
-// The SPEC.md §7 greedy. importance: I'k per triangle. allowed (optional, per view): only those
+// The docs/method.md §7 greedy. importance: I'k per triangle. allowed (optional, per view): only those
 // views may be selected. initially_covered (optional, per triangle): triangles already covered
 // (e.g. by a flown set) — they count towards coverage and weigh nothing.
 BestViewsResult SelectBestViews(const SparseChannel& channel, const ChannelTriangleStats& stats,

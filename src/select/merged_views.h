@@ -1,5 +1,5 @@
 #pragma once
-// The chapter-5 view selections of the thesis (§5.4.2, SPEC.md §7), on a sparse channel.
+// The chapter-5 view selections of the thesis (§5.4.2, docs/method.md §7), on a sparse channel.
 //
 // A set of views v̂ acts as one merged view: p(z|v̂) = Σ_{v∈v̂} a_z(v) / Σ_{v∈v̂} a_t(v)
 // (thesis eqs. 5.20–5.21). Its information against a target distribution t(z) is

@@ -1,5 +1,5 @@
 #pragma once
-// Baking an enhancement into a mesh's own texture atlas (SPEC.md §6 "Baking").
+// Baking an enhancement into a mesh's own texture atlas (docs/method.md §6 "Baking").
 //
 // Contract. Texel (i, j) (column i, row j, row 0 at the top) has its centre at
 // u = (i + ½)/W, v = 1 − (j + ½)/H (v up, as in OBJ). Every triangle is rasterised in UV space:

@@ -1,4 +1,4 @@
-// Texture blending modes of SPEC.md §6 and the histogram-equalisation baseline.
+// Texture blending modes of docs/method.md §6 and the histogram-equalisation baseline.
 #include "texture/blend.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-// Blending a grey value g into a texture colour T (SPEC.md §6), texel by texel.
+// Blending a grey value g into a texture colour T (docs/method.md §6), texel by texel.
 //
 // Contract. T is linear RGB in [0, 1] (8-bit sRGB texels are decoded first, results encoded
 // back); g ∈ [0, 1] is the display grey of a measure (GreyValue, texture/shading.h); L > 0 is the

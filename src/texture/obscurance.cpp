@@ -1,4 +1,4 @@
-// Monte-Carlo obscurances per triangle (texture/obscurance.h, SPEC.md §8).
+// Monte-Carlo obscurances per triangle (texture/obscurance.h, docs/method.md §8).
 #include "texture/obscurance.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-// Obscurances (SPEC.md §8): the ambient-occlusion-like baseline users know, per triangle.
+// Obscurances (docs/method.md §8): the ambient-occlusion-like baseline users know, per triangle.
 //
 // W(z) = (1/π) ∫ ρ(d) cos θ dω over the front hemisphere of triangle z, ρ(d) = √(d/d_max) for a hit
 // at distance d < d_max, else 1 (also when no hit). Monte Carlo: `rays` cosine-weighted rays, each

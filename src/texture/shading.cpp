@@ -1,4 +1,4 @@
-// Display scaling and grey shading of information fields (SPEC.md §6), and grey PNG output.
+// Display scaling and grey shading of information fields (docs/method.md §6), and grey PNG output.
 #include "texture/shading.h"
 
 #include <OpenImageIO/imageio.h>

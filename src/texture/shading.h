@@ -1,5 +1,5 @@
 #pragma once
-// Scaling of information fields for display and the grey shading of SPEC.md §6, and image output.
+// Scaling of information fields for display and the grey shading of docs/method.md §6, and image output.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,7 +11,7 @@ namespace terrainfo {
 // A constant field scales to 0. clip_fraction = c (display default 0.001; 0 gives min–max).
 std::vector<double> ScaleToUnit(const std::vector<double>& values, double clip_fraction = 0.001);
 
-// Grey value g = (1 − s)^power (SPEC.md §6), power > 0.
+// Grey value g = (1 − s)^power (docs/method.md §6), power > 0.
 double GreyValue(double s, double power);
 
 // Display grey of a field (the same formula for I1, I2 and I3: bright = low value): scales it and

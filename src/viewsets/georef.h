@@ -1,5 +1,5 @@
 #pragma once
-// Camera poses into the mesh frame (SPEC.md §1, §9): from the pose file's frame (local, a CRS, or
+// Camera poses into the mesh frame (docs/method.md §1, §9): from the pose file's frame (local, a CRS, or
 // WGS84 geocentric) to the terrain's world frame minus its origin shift.
 //
 // Positions are mapped point by point. Rotations follow the map's local linearisation: each camera

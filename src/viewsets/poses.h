@@ -1,5 +1,5 @@
 #pragma once
-// Flight-path viewpoint sets (SPEC.md §2, §9): real camera poses read from the files surveys
+// Flight-path viewpoint sets (docs/method.md §2, §9): real camera poses read from the files surveys
 // arrive in, converted to the canonical camera (core/camera.h: x right, y down, z forward;
 // x = K·R·(X − C); pixel origin at the top-left corner of the top-left pixel).
 //

@@ -1,4 +1,4 @@
-// Generated view sets (SPEC.md §2): icosphere directions, spec parsing and camera placement.
+// Generated view sets (docs/method.md §2): icosphere directions, spec parsing and camera placement.
 #include "viewsets/viewsets.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-// Generated viewpoint sets (SPEC.md §2): sphere:N, hemisphere:N and cap:N:EL0:EL1:AZ0:AZ1.
+// Generated viewpoint sets (docs/method.md §2): sphere:N, hemisphere:N and cap:N:EL0:EL1:AZ0:AZ1.
 //
 // Directions are the vertices of a subdivided icosahedron, N = 10·4^k + 2 (12, 42, 162, 642, 2562,
 // 10242, 40962, 163842). The base icosahedron has a vertex at +z (the zenith view) and its

@@ -94,7 +94,8 @@ TEST_F(BestviewsApp, SelectsAndWritesTheFolderItsSummaryLists) {
   EXPECT_EQ(summary, r.summary);
   EXPECT_EQ(summary.at("command"), "bestviews");
   EXPECT_EQ(summary.at("selected"), r.selected);
-  EXPECT_EQ(summary.at("views_in_channel"), 21u);
+  EXPECT_EQ(summary.at("views_in_channel"),
+            ReadChannelFile(tmp_->File("ch/channel.tfc")).header.num_views);
   EXPECT_FALSE(summary.contains("mpi"));
   const std::string csv = test::ReadFile(Out() / "bestviews.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(r.selected) + 1);

@@ -52,7 +52,7 @@ TEST(ChannelApp, WritesTheFolderItsSummaryLists) {
   EXPECT_EQ(r.triangles, 2u * 40 * 30);
   EXPECT_GT(r.seen_triangles, r.triangles / 2);
   EXPECT_GT(r.mutual_information_bits, 0.0);
-  EXPECT_EQ(r.views, 21u);  // hemisphere:42: the 21 directions above the horizon
+  EXPECT_EQ(r.views, 26u);  // hemisphere:42: the directions of sphere:42 with z >= 0
   EXPECT_EQ(r.resolution_px, 64);
   const json summary = ReadJson(dir.File("out/summary.json"));
   EXPECT_EQ(summary, r.summary);

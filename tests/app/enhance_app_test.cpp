@@ -56,9 +56,10 @@ void ExpectListedAreWritten(const json& summary, const fs::path& out) {
   std::vector<std::string> files = test::ListFiles(out);
   for (const std::string& l : listed) {
     if (l.back() != '/') continue;
-    files.erase(std::remove_if(files.begin(), files.end(),
-                               [&](const std::string& f) { return f.rfind(l, 0) == 0; }),
-                files.end());
+    files.erase(
+        std::remove_if(files.begin(), files.end(),
+                       [&](const std::string& f) { return f + "/" == l || f.rfind(l, 0) == 0; }),
+        files.end());
     files.push_back(l);
   }
   std::sort(listed.begin(), listed.end());
@@ -75,6 +76,7 @@ TEST(EnhanceApp, ChannelFolderWithItsDrapedOrthophoto) {
   c.resolution_px = 64;
   c.texture = t.ortho;
   c.threads = 2;
+  c.quiet = true;
   c.out = dir.File("ch");
   app::RunChannel(c, app::JobProgress(true));
 

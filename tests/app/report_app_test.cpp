@@ -38,6 +38,7 @@ class ReportApp : public ::testing::Test {
     c.views = "hemisphere:42";
     c.resolution_px = 64;
     c.threads = 2;
+    c.quiet = true;
     c.out = tmp_->File("ch");
     app::RunChannel(c, app::JobProgress(true));
     app::EnhanceOptions e;

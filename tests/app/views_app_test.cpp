@@ -100,10 +100,13 @@ TEST(ViewsApp, GeneratedSetsNeedATerrainAndPosesDoNot) {
   EXPECT_FALSE(fs::exists(f.tmp.path() / "bare" / "footprints.geojson"));
 }
 
-// The error of RunViews (Check agrees), and that nothing was written.
+// The error of RunViews (Check agrees, but for the view set itself, parsed when it is loaded), and
+// that nothing was written.
 void ExpectRefused(const app::ViewsOptions& o, const Fixture& f, const std::string& field) {
   SCOPED_TRACE(field);
-  EXPECT_THROW(o.Check(), InputError);
+  if (field != "view_spec") {
+    EXPECT_THROW(o.Check(), InputError);
+  }
   try {
     app::RunViews(o, app::JobProgress(true));
     ADD_FAILURE() << "no error";

@@ -1,4 +1,4 @@
-// Area modes (SPEC.md §3, issue 3): analytic areas against exact geometry and high-resolution
+// Area modes (docs/method.md §3, issue 3): analytic areas against exact geometry and high-resolution
 // pixel counts, supersampling in tiles, and the channel identities in every mode.
 #include <gtest/gtest.h>
 

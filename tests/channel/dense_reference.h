@@ -1,5 +1,5 @@
 #pragma once
-// Test oracle: the channel measures computed straight from their definitions (SPEC.md §3–5,
+// Test oracle: the channel measures computed straight from their definitions (docs/method.md §3–5,
 // thesis eqs. 5.4, 5.5, 5.14–5.17) on a dense matrix a[v][z]. O(|V|·|Z|), for small channels only.
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-// Measures of the visibility channel: hand-computed values and the identities of SPEC.md §4–5.
+// Measures of the visibility channel: hand-computed values and the identities of docs/method.md §4–5.
 #include "channel/measures.h"
 
 #include <gtest/gtest.h>
@@ -113,7 +113,7 @@ TEST_P(RandomChannels, AccumulatorsMatchDefinitionsAndIdentitiesHold) {
     st1 += m.p[z] * m.i1_tsallis[z];
     st2 += std::pow(m.p[z], alpha) * m.i2_tsallis[z];
   }
-  // Σ_z p(z) Ik(z) = I(V;Z), k = 1, 2, 3 (SPEC.md §4), to 1e-9 relative.
+  // Σ_z p(z) Ik(z) = I(V;Z), k = 1, 2, 3 (docs/method.md §4), to 1e-9 relative.
   EXPECT_NEAR(s1, I, 1e-9 * I);
   EXPECT_NEAR(s2, I, 1e-9 * I);
   EXPECT_NEAR(s3, I, 1e-9 * I);

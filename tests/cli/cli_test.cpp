@@ -1,6 +1,6 @@
 // End-to-end tests of `terrainfo channel` and `terrainfo demo` through the real binary
 // ($TERRAINFO_CLI): every output is read back with an independent reader (GDAL, OpenImageIO, a
-// hand-written PLY and CSV parser) and checked against the definitions of SPEC.md §3–6 and the
+// hand-written PLY and CSV parser) and checked against the definitions of docs/method.md §3–6 and the
 // contracts of docs/cli.md, never against a snapshot of our own output.
 // Bad input, usage errors and help/version are in cli_errors_test.cpp.
 #include <OpenImageIO/imageio.h>
@@ -550,7 +550,7 @@ void CheckPly(const fs::path& out, const Dem& dem, const Csv& csv, const json& s
       }
     }
   }
-  // Per-vertex fields, when written (smooth display, SPEC.md §6): the area-weighted mean of the
+  // Per-vertex fields, when written (smooth display, docs/method.md §6): the area-weighted mean of the
   // finite values of the incident faces, NaN where there is none.
   for (const auto& [name, got] : ply.vertex_fields) {
     SCOPED_TRACE("vertex field " + name);

@@ -1,4 +1,4 @@
-// The N-best-views greedy of SPEC.md §7 (src/select/best_views.h): a hand-computed 3-view,
+// The N-best-views greedy of docs/method.md §7 (src/select/best_views.h): a hand-computed 3-view,
 // 4-triangle case, the stop rule, monotone gains and coverage, incremental == recomputation on
 // random channels, deterministic ties, and the scaled importance against its definition.
 #include <gtest/gtest.h>
@@ -121,7 +121,7 @@ TEST(BestViews, HandCaseImportanceAndTies) {
   EXPECT_EQ(r.stop_reason, "coverage");
 }
 
-// I'k from the definitions of SPEC.md §4–5, densely.
+// I'k from the definitions of docs/method.md §4–5, densely.
 std::vector<double> DenseImportance(const SparseChannel& ch, ViewScore score) {
   const size_t nv = ch.NumViews(), nz = ch.num_triangles;
   std::vector<std::vector<double>> a(nv, std::vector<double>(nz, 0));

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """An independent reader of the terrainfo channel file (docs/bestviews.md, "The channel file"),
 written from the documented format only, in pure Python. It re-derives bestviews.csv: reads every
-row, checks the checksums, computes S_z, m_z, I1-I3 (SPEC.md section 4), the scaled importance
-I'k and the greedy of SPEC.md section 7 (recomputed from scratch at every step), and prints the CSV.
+row, checks the checksums, computes S_z, m_z, I1-I3 (docs/method.md section 4), the scaled importance
+I'k and the greedy of docs/method.md section 7 (recomputed from scratch at every step), and prints the CSV.
 
     read_channel.py CHANNEL.tfc --score vq1 --n 10 --criterion quality:0.5 --coverage 0.9
 """
@@ -87,7 +87,7 @@ def read_channel(path):
 
 
 def importance(nz, rows, score):
-    """I'k per triangle: SPEC.md sections 4-5 (bits), min-max scaled over seen triangles."""
+    """I'k per triangle: docs/method.md sections 4-5 (bits), min-max scaled over seen triangles."""
     A = sum(t for _, _, t in rows)
     S, L, P, Q = [0.0] * nz, [0.0] * nz, [0.0] * nz, [0.0] * nz
     pv, hzv = [], []

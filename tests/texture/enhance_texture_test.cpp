@@ -158,7 +158,7 @@ TEST(AtlasBake, TexelsOutsideTrianglesArePaddedFromTheIsland) {
 }
 
 // The grey mode keeps the area-weighted mean luminance: on a flat surface with a uniform texture,
-// mean(T·(1 + w(g/L − 1))) over the atlas equals T when L is the mean of g (SPEC.md §6).
+// mean(T·(1 + w(g/L − 1))) over the atlas equals T when L is the mean of g (docs/method.md §6).
 TEST(AtlasBake, GreyModePreservesMeanLuminance) {
   const int w = 256, h = 256, n = 16;
   std::vector<AtlasTriangle> tris;
