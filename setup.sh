@@ -30,7 +30,7 @@ PACKAGES=(
 )
 # Only for `setup.sh test`: the browser test of the HTML report (docs/report.md) drives Debian's
 # Chromium with playwright-core, which npm installs (Node and npm: below).
-TEST_PACKAGES=(chromium)
+TEST_PACKAGES=(chromium python3)  # python3: the documentation tests (tests/docs)
 # Node and npm only where there are none: a machine may have another Node distribution (NodeSource,
 # /usr/local) whose package conflicts with Debian's npm, so the test is `command -v`, not dpkg.
 command -v node >/dev/null || TEST_PACKAGES+=(nodejs)
