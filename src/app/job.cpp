@@ -15,24 +15,29 @@ namespace terrainfo::app {
 
 using json = nlohmann::json;
 
+namespace {
+// "PREFIXTEXT" on stderr, TEXT from a printf format.
+void PrintLine(const char* prefix, const char* format, va_list args) {
+  char text[2048];
+  std::vsnprintf(text, sizeof text, format, args);
+  std::fprintf(stderr, "%s%s\n", prefix, text);
+}
+}  // namespace
+
 void JobProgress::Note(const char* format, ...) const {
   if (quiet_) return;
-  char text[2048];
   va_list args;
   va_start(args, format);
-  std::vsnprintf(text, sizeof text, format, args);
+  PrintLine("terrainfo: ", format, args);
   va_end(args);
-  std::fprintf(stderr, "terrainfo: %s\n", text);
 }
 
 void JobProgress::Print(const char* format, ...) const {
   if (quiet_) return;
-  char text[2048];
   va_list args;
   va_start(args, format);
-  std::vsnprintf(text, sizeof text, format, args);
+  PrintLine("", format, args);
   va_end(args);
-  std::fprintf(stderr, "%s\n", text);
 }
 
 std::unique_ptr<Progress> JobProgress::Start(const std::string& label, size_t total,

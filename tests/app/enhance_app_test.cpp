@@ -12,6 +12,7 @@
 #include "app/channel_job.h"
 #include "app/enhance.h"
 #include "core/error.h"
+#include "app/app_test_util.h"
 #include "test_util.h"
 #include "texture/bake_plan.h"
 
@@ -153,15 +154,7 @@ TEST(EnhanceApp, ObscurancesNeedNoViews) {
 // written.
 void ExpectFieldError(const app::EnhanceOptions& o, const std::string& field,
                       const std::string& needle) {
-  try {
-    app::RunEnhance(o, app::JobProgress(true));
-    ADD_FAILURE() << "no error for " << field;
-  } catch (const FieldError& e) {
-    EXPECT_EQ(e.field(), field) << e.what();
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(fs::exists(o.out)) << o.out;
+  test::ExpectFieldError([&] { app::RunEnhance(o, app::JobProgress(true)); }, o.out, field, needle);
 }
 
 TEST(EnhanceApp, BadOptionsNameTheirFieldAndWriteNothing) {

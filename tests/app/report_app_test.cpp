@@ -12,6 +12,7 @@
 #include "app/enhance.h"
 #include "app/report.h"
 #include "core/error.h"
+#include "app/app_test_util.h"
 #include "test_util.h"
 #include "texture/hillshade.h"
 
@@ -100,15 +101,7 @@ TEST_F(ReportApp, DecimatesOverTheBudget) {
 
 void ExpectFieldError(const app::ReportOptions& o, const std::string& field,
                       const std::string& needle) {
-  try {
-    app::RunReport(o, app::JobProgress(true));
-    ADD_FAILURE() << "no error for " << field;
-  } catch (const FieldError& e) {
-    EXPECT_EQ(e.field(), field) << e.what();
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(fs::exists(o.out)) << o.out;
+  test::ExpectFieldError([&] { app::RunReport(o, app::JobProgress(true)); }, o.out, field, needle);
 }
 
 TEST_F(ReportApp, BadOptionsNameTheirFieldAndWriteNothing) {

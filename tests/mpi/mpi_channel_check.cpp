@@ -7,9 +7,10 @@
 //     1e-12 of each measure's largest value. Prints "equal: ok" on rank 0; exit 1 on a difference.
 //   mpi_channel_check fail MODE RANK
 //     ChannelOptions::fault_hook throws on rank RANK at the first view it renders (MODE: owners,
-//     rows or sums; the other ranks take 20 ms more per view, so that RANK gets one). The rank that fails gets the exception out of the computation and aborts the
-//     job as the CLI does (mpi::AbortJob: "terrainfo: rank R: error: MESSAGE", MPI_Abort); a rank
-//     whose computation returned prints "rank R: the channel completed".
+//     rows or sums; the other ranks take 20 ms more per view, so that RANK gets one). The rank that
+//     fails gets the exception out of the computation and aborts the job as the CLI does
+//     (mpi::AbortJob: "terrainfo: rank R: error: MESSAGE", MPI_Abort); a rank whose computation
+//     returned prints "rank R: the channel completed".
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -91,8 +92,8 @@ bool Close(const std::vector<double>& ref, const std::vector<double>& got, doubl
 void CompareMeasures(const ChannelResult& ref, const ChannelResult& got, bool exact,
                      const std::string& what) {
   const PolygonalMeasures &a = ref.polygonal, &b = got.polygonal;
-  const std::vector<std::pair<const char*, std::pair<const std::vector<double>*,
-                                                     const std::vector<double>*>>>
+  const std::vector<
+      std::pair<const char*, std::pair<const std::vector<double>*, const std::vector<double>*>>>
       columns = {{"p", {&a.p, &b.p}},
                  {"i1", {&a.i1, &b.i1}},
                  {"i2", {&a.i2, &b.i2}},
@@ -141,8 +142,8 @@ int Equal() {
     const ChannelResult ref = local->Run(cams, mesh.NumTriangles(), engine, options, &ref_sink);
     for (const char* mode : {"owners", "rows", "sums"}) {
       for (const size_t budget : {size_t{1} << 30, size_t{0}}) {  // store, or re-render
-        const std::string what = std::string(area) + ", " + mode +
-                                 (budget == 0 ? ", re-rendered" : ", from the store");
+        const std::string what =
+            std::string(area) + ", " + mode + (budget == 0 ? ", re-rendered" : ", from the store");
         const std::unique_ptr<ChannelRunner> runner =
             mpi::MakeChannelRunner(mpi::ParseAccumulation(mode));
         Check(runner->distributed() && runner->leader() == root, what + ": runner");
