@@ -1,6 +1,5 @@
 // The enhance job's source (app/enhance_steps.h): the measure from a channel folder or from the
 // channel job run first, or obscurances by ray casting.
-#include <cstdio>
 #include <filesystem>
 #include <optional>
 
@@ -93,10 +92,8 @@ json ComputeObscurances(const EnhanceOptions& o, const Mesh& mesh, std::vector<d
                      {"max_distance_m", r.max_distance_m},
                      {"rays_cast", r.rays_cast},
                      {"seconds", clock.Seconds()}};
-  if (!progress.quiet()) {
-    std::fprintf(stderr, "enhance: obscurances of %zu triangles (%d rays each) in %.1f s\n",
+  progress.Print("enhance: obscurances of %zu triangles (%d rays each) in %.1f s",
                  mesh.NumTriangles(), oo.rays, clock.Seconds());
-  }
   return info;
 }
 

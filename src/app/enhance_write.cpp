@@ -1,6 +1,5 @@
 // The enhance job's files (app/enhance_steps.h): the bakes planned, the textures and the
 // orthophoto enhanced, the models exported and summary.json.
-#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <utility>
@@ -79,8 +78,7 @@ json WriteTextures(OutputDir& out, Model& model, const GreyField& field, const B
     WritePng(out.File(b.plan.output).string(), result);
     entry["seconds"] = clock.Seconds();
     textures.push_back(entry);
-    if (!progress.quiet())
-      std::fprintf(stderr, "enhance: %s -> %s (%d x %d) in %.1f s\n", b.plan.source.c_str(),
+    progress.Print("enhance: %s -> %s (%d x %d) in %.1f s", b.plan.source.c_str(),
                    b.plan.output.c_str(), b.image->width, b.image->height, clock.Seconds());
     b.image.reset();
   }
@@ -133,16 +131,15 @@ void WriteExports(OutputDir& out, const TexturedMesh& exported, const std::strin
 }
 
 void WriteEnhanceSummary(OutputDir& out, json& summary, bool channel_folder) {
+  if (!channel_folder) {
+    summary = WriteSummary(out, std::move(summary));
+    return;
+  }
+  // As WriteSummary, with the channel job's folder listed as one entry, last.
   std::vector<std::string> outputs = {"summary.json"};
   for (const std::string& f : out.Files()) {
     if (f != "summary.json" && f != "channel") outputs.push_back(f);
   }
-  if (!channel_folder) {
-    WriteSummary(out, summary);
-    summary["outputs"] = outputs;  // as WriteSummary lists them
-    return;
-  }
-  // As WriteSummary, with the channel job's folder listed as one entry, last.
   outputs.push_back("channel/");
   summary["outputs"] = outputs;
   WriteTextFile(out.File("summary.json").string(),

@@ -2,7 +2,6 @@
 // back, and the obscurances of the viewer's mesh.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -217,9 +216,7 @@ std::optional<DemResult> ReadChannelDem(const json& summary, size_t triangles,
   if (!summary.contains("input") || !summary["input"].contains("dem")) return std::nullopt;
   const std::string path = summary["input"]["dem"].get<std::string>();
   if (!fs::exists(path)) {
-    if (!progress.quiet())
-      std::fprintf(stderr, "terrainfo report: warning: %s: DEM no longer there; no rasters\n",
-                   path.c_str());
+    progress.Print("terrainfo report: warning: %s: DEM no longer there; no rasters", path.c_str());
     return std::nullopt;
   }
   DemResult dem = ImportDem(path);
@@ -261,11 +258,8 @@ std::optional<Obscurances> ComputeReportObscurance(const ReportOptions& a, const
         return hit && hit->t <= t_max ? std::optional<double>(hit->t) : std::nullopt;
       });
   const double seconds = clock.Seconds();
-  if (!progress.quiet()) {
-    std::fprintf(stderr,
-                 "terrainfo report: obscurances of %zu triangles (%d rays each) in %.1f s\n",
+  progress.Print("terrainfo report: obscurances of %zu triangles (%d rays each) in %.1f s",
                  mesh.NumTriangles(), oo.rays, seconds);
-  }
   return Obscurances{std::move(r.obscurance),
                      {{"rays_per_triangle", oo.rays},
                       {"max_distance_fraction", oo.max_distance_fraction},

@@ -2,7 +2,6 @@
 // rasters, the copied renders and the viewer's textures.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 
 #include "app/report_steps.h"
@@ -94,8 +93,7 @@ std::optional<BaseColours> ReadBaseColours(const ReportOptions& a, const json& c
   if (input.contains("mesh") && input["mesh"].is_string()) {
     const std::string path = input["mesh"].get<std::string>();
     if (!fs::exists(path)) {
-      if (!progress.quiet())
-        std::fprintf(stderr, "terrainfo report: warning: %s: model no longer there; no texture\n",
+      progress.Print("terrainfo report: warning: %s: model no longer there; no texture",
                      path.c_str());
       return std::nullopt;
     }
@@ -153,9 +151,7 @@ std::optional<BaseColours> ReadBaseColours(const ReportOptions& a, const json& c
   if (ortho.empty()) return std::nullopt;
   if (!fs::exists(ortho)) {
     if (a.texture.empty()) {  // named by a run, not by the user: warn and show the tint
-      if (!progress.quiet())
-        std::fprintf(stderr,
-                     "terrainfo report: warning: %s: orthophoto no longer there; no texture\n",
+      progress.Print("terrainfo report: warning: %s: orthophoto no longer there; no texture",
                      ortho.c_str());
       return std::nullopt;
     }

@@ -89,8 +89,8 @@ class Cursor {
 std::vector<uint8_t> ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in)
-    ThrowInput(path,
-               "cannot open the channel file (write it with terrainfo channel --keep-channel)");
+    ThrowInput(path, "cannot open the channel file (write it with terrainfo channel " +
+                         OptionName("keep_channel") + ")");
   const std::streamoff size = in.tellg();
   std::vector<uint8_t> data(static_cast<size_t>(size > 0 ? size : 0));
   in.seekg(0);
@@ -109,7 +109,7 @@ ChannelFileHeader ReadHeader(const std::string& path, Cursor& c) {
   if (version != kChannelFileVersion) {
     ThrowInput(path, "channel file version " + std::to_string(version) +
                          "; this terrainfo reads version " + std::to_string(kChannelFileVersion) +
-                         " (rewrite it with terrainfo channel --keep-channel)");
+                         " (rewrite it with terrainfo channel " + OptionName("keep_channel") + ")");
   }
   ChannelFileHeader h;
   h.num_triangles = c.Raw<uint64_t>("the header");

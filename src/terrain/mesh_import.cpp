@@ -195,19 +195,19 @@ bool AcceptReference(RawMesh& raw, const FileRef& ref, const MeshImportOptions& 
     const std::string msg = where + ": " + what + " resolves to " + ref.path.string() +
                             ", outside the model's folder " + model_dir.string();
     if (!options.allow_outside_textures) {
-      throw InputError(msg +
-                       "; copy it into that folder, or pass --allow-outside-textures to "
-                       "use it");
+      throw InputError(msg + "; copy it into that folder, or pass " +
+                       OptionName("allow_outside_textures") + " to use it");
     }
-    raw.Warning(msg + "; used because of --allow-outside-textures");
+    raw.Warning(msg + "; used because of " + OptionName("allow_outside_textures"));
   }
   if (!ref.found) {
     const std::string msg =
         where + ": " + what + ": " + kind + " " + ref.path.string() + " not found";
     if (!options.allow_missing_textures) {
-      throw InputError(msg + "; pass --allow-missing-textures to go on without it");
+      throw InputError(msg + "; pass " + OptionName("allow_missing_textures") +
+                       " to go on without it");
     }
-    raw.Warning(msg + "; going on without it (--allow-missing-textures)");
+    raw.Warning(msg + "; going on without it (" + OptionName("allow_missing_textures") + ")");
     return false;
   }
   return true;
@@ -332,20 +332,22 @@ void Orient(RawMesh& raw, const std::vector<Vec3d>& local, const MeshImportOptio
   }
   out.orientation = report;
   if (report.inconsistent_edges > 0) {
-    raw.Warning(raw.path +
-                ": inconsistent face orientation: " + std::to_string(report.inconsistent_edges) +
-                " of " + std::to_string(report.shared_edges) +
-                " shared edges are used twice in the same direction" +
-                (options.repair ? " even after --repair (non-orientable or non-manifold parts)"
-                                : "; use --repair to orient it, or --cull none to count both "
-                                  "sides"));
+    raw.Warning(
+        raw.path + ": inconsistent face orientation: " + std::to_string(report.inconsistent_edges) +
+        " of " + std::to_string(report.shared_edges) +
+        " shared edges are used twice in the same direction" +
+        (options.repair
+             ? " even after " + OptionName("repair") + " (non-orientable or non-manifold parts)"
+             : "; use " + OptionName("repair") + " to orient it, or " + OptionName("cull") +
+                   " none to count both sides"));
   } else if (report.facing_away_fraction > 0.5 && !options.repair) {
     char share[32];
     std::snprintf(share, sizeof share, "%.1f%%", 100.0 * report.facing_away_fraction);
     raw.Warning(raw.path + ": " + share +
-                " of the surface faces away (open parts facing down, "
-                "closed parts inward); with cull 'back' the views see its back side: turn it up "
-                "(or outward) with the repair option, or use cull 'none'");
+                " of the surface faces away (open parts facing down, closed parts inward); with " +
+                OptionName("cull") + " back the views see its back side: use " +
+                OptionName("repair") + " to turn it up (or outward), or " + OptionName("cull") +
+                " none");
   }
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "core/rotation.h"
 #include "viewsets/pose_text.h"
 #include "viewsets/poses.h"
@@ -110,7 +111,8 @@ PoseSet ParseBundlerPoses(std::string_view bundle_out, const std::string& source
       Fail(list_source, entry.line, "image",
            "cannot tell the size of '" + entry.image +
                "' (Bundler files do not store it); expected a readable JPEG or PNG at that path "
-               "or --image-size WxH");
+               "or " +
+               OptionName("image_size") + " WxH");
     }
     Camera cam;
     cam.name = BaseName(entry.image);
