@@ -45,11 +45,6 @@ std::unique_ptr<Progress> JobProgress::Start(const std::string& label, size_t to
   return std::make_unique<Progress>(label, total, quiet_, unit);
 }
 
-int ResolveThreads(int requested) {
-  if (requested > 0) return requested;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
 json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json NewSummary(const std::string& command) {

@@ -9,6 +9,7 @@
 
 #include "core/output_dir.h"
 #include "core/progress.h"
+#include "core/tasks.h"
 
 namespace terrainfo::app {
 
@@ -43,8 +44,8 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-// Worker threads for `requested` (0 = every core the machine has, at least 1).
-int ResolveThreads(int requested);
+// Worker threads: core/tasks.h ResolveThreads (0 = every core the machine has, at least 1).
+using terrainfo::ResolveThreads;
 
 // JSON has no NaN: a missing (non-finite) value is null.
 nlohmann::json NumberOrNull(double v);

@@ -1,4 +1,5 @@
 #include "channel/channel.h"
+#include "core/tasks.h"
 
 #include <algorithm>
 #include <atomic>
@@ -17,12 +18,6 @@
 namespace terrainfo {
 
 namespace {
-
-int ResolveThreads(int requested) {
-  if (requested > 0) return requested;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw > 0 ? static_cast<int>(hw) : 1;
-}
 
 double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

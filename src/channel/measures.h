@@ -1,6 +1,6 @@
 #pragma once
-// The information measures of the visibility channel (docs/method.md §3–5), computed in one streaming
-// pass over the views with O(|Z|) memory, never a dense views×triangles matrix.
+// The information measures of the visibility channel (docs/method.md §3–5), computed in one
+// streaming pass over the views with O(|Z|) memory, never a dense views×triangles matrix.
 //
 // Pass 1 (PolygonalAccumulator): every view's row a_z(v) updates six per-triangle sums,
 //   S_z = Σ_v a,  L_z = Σ_v a·log a,  P_z = Σ_v a·log a_t(v),  Q_z = Σ_v a·H(Z|v),

@@ -107,9 +107,9 @@ class Rasterizer {
   // analytic mode — coverage, inv_depth, surface — but into buffer.own_items, leaving the items
   // as they are.
   void Cover(const Camera& camera, ItemBuffer& buffer);
-  // Analytic areas (docs/method.md §3) of the view just rendered into `buffer`: per triangle, its exact
-  // projected area in pixels clipped to the image, times its visible fraction — pixels won over
-  // pixel centres covered when it covers at least kCoveredMin centres, otherwise the share of
+  // Analytic areas (docs/method.md §3) of the view just rendered into `buffer`: per triangle, its
+  // exact projected area in pixels clipped to the image, times its visible fraction — pixels won
+  // over pixel centres covered when it covers at least kCoveredMin centres, otherwise the share of
   // three screen-space sample points that pass a depth test against the visible surface's plane.
   // `won` holds each triangle's pixel count, zero for every triangle not in buffer.covering; it
   // and buffer.coverage are reset to zero here, ready for the next view (and buffer.covering

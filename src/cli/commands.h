@@ -8,7 +8,7 @@
 
 #include "app/channel_job.h"
 #include "channel/channel.h"
-#include "cli/input.h"
+#include "cli/input_options.h"
 #include "cli/view_options.h"  // AddResolutionOption
 #include "viewsets/load_views.h"
 

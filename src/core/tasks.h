@@ -11,6 +11,14 @@
 
 namespace terrainfo {
 
+// Worker threads for `requested`: itself when positive, else every core the machine has (at least
+// one).
+inline int ResolveThreads(int requested) {
+  if (requested > 0) return requested;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
 class TaskGroup {
  public:
   using Task = std::function<void(TaskGroup&)>;

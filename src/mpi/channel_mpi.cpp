@@ -1,6 +1,7 @@
 // ComputeChannelDistributed: pass 1 by one of the strategies (accumulate_*.cpp), who rendered
 // which view, the polygonal measures, and pass 2 on every rank's own views.
 #include "mpi/channel_mpi.h"
+#include "core/tasks.h"
 
 #include <chrono>
 #include <memory>
@@ -19,15 +20,7 @@
 
 namespace terrainfo::mpi {
 
-namespace {
-
-int ResolveThreads(int requested) {
-  if (requested > 0) return requested;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw > 0 ? static_cast<int>(hw) : 1;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 ChannelResult ComputeChannelDistributed(const std::vector<Camera>& cameras, size_t num_triangles,
                                         const VisibilityEngine& engine,

@@ -92,9 +92,9 @@ struct BestViewsResult {
   std::string stop_reason;           // "n", "coverage", "no view sees an uncovered triangle"
 };
 
-// The docs/method.md §7 greedy. importance: I'k per triangle. allowed (optional, per view): only those
-// views may be selected. initially_covered (optional, per triangle): triangles already covered
-// (e.g. by a flown set) — they count towards coverage and weigh nothing.
+// The docs/method.md §7 greedy. importance: I'k per triangle. allowed (optional, per view): only
+// those views may be selected. initially_covered (optional, per triangle): triangles already
+// covered (e.g. by a flown set) — they count towards coverage and weigh nothing.
 BestViewsResult SelectBestViews(const SparseChannel& channel, const ChannelTriangleStats& stats,
                                 const std::vector<double>& importance,
                                 const BestViewsOptions& options,

@@ -1,5 +1,6 @@
 // UV-space rasterisation, seam padding and texel blending (texture/atlas_bake.h).
 #include "texture/atlas_bake.h"
+#include "core/tasks.h"
 
 #include <algorithm>
 #include <atomic>
@@ -113,11 +114,6 @@ uint64_t PadField(int width, int height, std::vector<float>& field,
 }
 
 }  // namespace
-
-int ResolveThreads(int threads) {
-  if (threads > 0) return threads;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
 
 void BakeOptions::Check() const {
   blend.Check();

@@ -49,7 +49,4 @@ BakeResult BakeAtlas(const Image8& texture, const std::vector<AtlasTriangle>& tr
 Image8 BlendImage(const Image8& texture, const std::vector<float>& grey, const BlendOptions& blend,
                   int threads);
 
-// Resolved thread count (0 = hardware threads, at least 1).
-int ResolveThreads(int threads);
-
 }  // namespace terrainfo

@@ -1,5 +1,6 @@
 // Monte-Carlo obscurances per triangle (texture/obscurance.h, docs/method.md §8).
 #include "texture/obscurance.h"
+#include "core/tasks.h"
 
 #include <algorithm>
 #include <atomic>
@@ -94,9 +95,7 @@ ObscuranceResult ComputeObscurance(const Mesh& mesh, const ObscuranceOptions& o,
   const double lift = 1e-6 * std::max(radius, 1e-9);
   const size_t n = mesh.NumTriangles();
   r.obscurance.assign(n, 0.0);
-  const int workers = o.threads > 0
-                          ? o.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers = ResolveThreads(o.threads);
   std::atomic<size_t> next{0};
   constexpr size_t kChunk = 256;
   auto run = [&] {

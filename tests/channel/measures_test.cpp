@@ -1,4 +1,5 @@
-// Measures of the visibility channel: hand-computed values and the identities of docs/method.md §4–5.
+// Measures of the visibility channel: hand-computed values and the identities of docs/method.md
+// §4–5.
 #include "channel/measures.h"
 
 #include <gtest/gtest.h>

@@ -126,7 +126,7 @@ TEST_F(TexturedObj, CountsUvsAndMaterials) {
 TEST_F(TexturedObj, MissingTextureIsAnErrorUnlessAllowed) {
   fs::remove(dir_.path() / "tex" / "moss.jpg");
   ExpectInputError(Path(),
-                   {"model.mtl:10", "map_Kd", "moss.jpg", "not found", "--allow-missing-textures"});
+                   {"model.mtl:10", "map_Kd", "moss.jpg", "not found", "allow_missing_textures"});
   MeshImportOptions allow;
   allow.allow_missing_textures = true;
   const ImportedMesh m = ImportMesh(Path(), allow);
@@ -139,7 +139,7 @@ TEST_F(TexturedObj, MissingTextureIsAnErrorUnlessAllowed) {
 TEST_F(TexturedObj, MissingMtlIsAnErrorUnlessAllowed) {
   fs::remove(dir_.path() / "model.mtl");
   ExpectInputError(Path(),
-                   {"model.obj:2", "mtllib 'model.mtl'", "not found", "--allow-missing-textures"});
+                   {"model.obj:2", "mtllib 'model.mtl'", "not found", "allow_missing_textures"});
   MeshImportOptions allow;
   allow.allow_missing_textures = true;
   const ImportedMesh m = ImportMesh(Path(), allow);
@@ -154,7 +154,7 @@ TEST_F(TexturedObj, TextureOutsideTheModelFolderIsRefusedUnlessAllowed) {
   const std::string outside = "../" + dir_.path().filename().string() + "-secret.png";
   WriteText(dir_.path() / "model.mtl", "newmtl rock\nmap_Kd " + outside + "\nnewmtl moss\n");
   const std::string msg = ExpectInputError(Path(), {"model.mtl:2", "outside the model's folder",
-                                                    "-secret.png", "--allow-outside-textures"});
+                                                    "-secret.png", "allow_outside_textures"});
   MeshImportOptions allow;
   allow.allow_outside_textures = true;
   const ImportedMesh m = ImportMesh(Path(), allow);
@@ -524,8 +524,8 @@ TEST(Orientation, InconsistentIsDetectedAndRepaired) {
   EXPECT_EQ(m.orientation.shared_edges, 3u);
   EXPECT_EQ(m.orientation.Status(), "inconsistent");
   ASSERT_FALSE(m.warnings.empty());
-  EXPECT_NE(m.warnings.back().find("--cull none"), std::string::npos);
-  EXPECT_NE(m.warnings.back().find("--repair"), std::string::npos);
+  EXPECT_NE(m.warnings.back().find("cull none"), std::string::npos);  // fields, not flags
+  EXPECT_NE(m.warnings.back().find("use repair"), std::string::npos);
 
   MeshImportOptions repair;
   repair.repair = true;
@@ -548,8 +548,9 @@ TEST(Orientation, RepairTurnsADownwardSurfaceUpAndAClosedOneOutward) {
   EXPECT_DOUBLE_EQ(d.orientation.facing_away_fraction, 1.0);
   ASSERT_FALSE(d.warnings.empty());
   EXPECT_NE(d.warnings.back().find("faces away"), std::string::npos);
-  // The advice names the options (repair, cull), not command-line flags.
-  EXPECT_NE(d.warnings.back().find("repair option"), std::string::npos) << d.warnings.back();
+  // The advice names the options by field (repair, cull), not command-line flags.
+  EXPECT_NE(d.warnings.back().find("use repair"), std::string::npos) << d.warnings.back();
+  EXPECT_NE(d.warnings.back().find("cull none"), std::string::npos) << d.warnings.back();
   EXPECT_EQ(d.warnings.back().find("--"), std::string::npos) << d.warnings.back();
   MeshImportOptions repair;
   repair.repair = true;
