@@ -16,7 +16,7 @@ add_library(terrainfo_viewsets
   raycast.cpp
   load_views.cpp
   footprints.cpp)
-target_include_directories(terrainfo_viewsets PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(terrainfo_viewsets PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(terrainfo_viewsets PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(terrainfo_viewsets
   PUBLIC terrainfo_core nlohmann_json::nlohmann_json  # footprints.h

@@ -10,7 +10,7 @@ add_library(terrainfo_texture
   grey_field.cpp
   bake_plan.cpp
   field_agreement.cpp)
-target_include_directories(terrainfo_texture PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(terrainfo_texture PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(terrainfo_texture
   PUBLIC terrainfo_core Threads::Threads
   PRIVATE PkgConfig::OIIO terrainfo_warnings)

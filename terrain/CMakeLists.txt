@@ -11,7 +11,7 @@ add_library(terrainfo_terrain
   export_obj.cpp
   export_gltf.cpp
   orthophoto.cpp)
-target_include_directories(terrainfo_terrain PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(terrainfo_terrain PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(terrainfo_terrain
   PUBLIC terrainfo_core
   PRIVATE GDAL::GDAL ${GeographicLib_LIBRARIES} VTK::IOXML VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc
