@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "core/rotation.h"
-#include "core/text.h"
+#include "src/core/rotation.h"
+#include "src/core/text.h"
 #include "terrain/dem.h"
 #include "viewsets/georef.h"
 #include "viewsets/orientation.h"

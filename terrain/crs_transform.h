@@ -4,7 +4,7 @@
 #include <functional>
 #include <string>
 
-#include "core/geometry.h"
+#include "src/core/geometry.h"
 
 namespace terrainfo {
 

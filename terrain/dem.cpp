@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
-#include "core/progress.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/progress.h"
+#include "src/core/text.h"
 #include "terrain/gdal_scope.h"
 
 namespace terrainfo {

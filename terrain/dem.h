@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <string>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

@@ -17,8 +17,8 @@
 #include <memory>
 #include <type_traits>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 #include "terrain/gdal_scope.h"
 
 namespace terrainfo {

@@ -12,8 +12,8 @@
 #include <map>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 #include "terrain/export_textured.h"
 
 namespace terrainfo {

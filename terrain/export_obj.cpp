@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 #include "terrain/export_textured.h"
 
 namespace terrainfo {

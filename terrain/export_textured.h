@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 #include "terrain/export.h"
 
 namespace terrainfo {

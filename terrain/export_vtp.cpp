@@ -15,7 +15,7 @@
 
 #include <cstdio>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "terrain/export.h"
 
 namespace terrainfo {

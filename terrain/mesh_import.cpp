@@ -15,9 +15,9 @@
 #include <fstream>
 #include <limits>
 
-#include "core/error.h"
-#include "core/progress.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/progress.h"
+#include "src/core/text.h"
 #include "terrain/mesh_import_internal.h"
 
 namespace terrainfo {

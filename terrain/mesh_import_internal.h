@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/geometry.h"
+#include "src/core/geometry.h"
 #include "terrain/mesh_import.h"
 
 namespace terrainfo::mesh_import {

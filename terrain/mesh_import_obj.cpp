@@ -17,8 +17,8 @@
 #include <string_view>
 #include <vector>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 #include "terrain/mesh_import_internal.h"
 
 namespace terrainfo::mesh_import {

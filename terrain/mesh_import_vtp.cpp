@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "terrain/mesh_import_internal.h"
 
 namespace terrainfo::mesh_import {

@@ -10,9 +10,9 @@
 #include <cmath>
 #include <limits>
 
-#include "core/error.h"
-#include "core/memory_budget.h"
-#include "core/progress.h"
+#include "src/core/error.h"
+#include "src/core/memory_budget.h"
+#include "src/core/progress.h"
 #include "terrain/gdal_scope.h"
 
 namespace terrainfo {

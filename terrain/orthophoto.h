@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "core/image.h"
-#include "core/mesh.h"
+#include "src/core/image.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

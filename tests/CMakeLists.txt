@@ -15,14 +15,14 @@ endif()
 function(terrainfo_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main terrainfo_warnings)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "TERRAINFO_CLI=$<TARGET_FILE:terrainfo>;${TERRAINFO_TEST_ENV}")
 endfunction()
 
 add_library(terrainfo_testutil STATIC test_util.cpp)
-target_include_directories(terrainfo_testutil PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(terrainfo_testutil PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(terrainfo_testutil PUBLIC terrainfo_core GTest::gtest PRIVATE GDAL::GDAL terrainfo_warnings)
 
 terrainfo_test(core_test core/mesh_test.cpp core/camera_test.cpp core/text_test.cpp core/output_dir_test.cpp core/output_commit_test.cpp core/tasks_test.cpp
@@ -132,7 +132,7 @@ if(TERRAINFO_MPI)
   # The distributed channel in process (tests/mpi/mpi_channel_check.cpp): equality for 1, 2, 3
   # ranks, and failures injected through ChannelOptions::fault_hook.
   add_executable(mpi_channel_check mpi/mpi_channel_check.cpp)
-  target_link_libraries(mpi_channel_check PRIVATE terrainfo_mpi terrainfo_testutil terrainfo_warnings)
+  target_link_libraries(mpi_channel_check PRIVATE terrainfo_app terrainfo_mpi terrainfo_testutil terrainfo_warnings)
   add_test(NAME mpi_channel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_channel_test.sh
     $<TARGET_FILE:mpi_channel_check> ${MPIEXEC_EXECUTABLE})
   set_tests_properties(mpi_channel PROPERTIES TIMEOUT 900)

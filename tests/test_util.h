@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo::test {
 

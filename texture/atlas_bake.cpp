@@ -1,13 +1,13 @@
 // UV-space rasterisation, seam padding and texel blending (texture/atlas_bake.h).
 #include "texture/atlas_bake.h"
-#include "core/tasks.h"
+#include "src/core/tasks.h"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <thread>
 
-#include "core/error.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 namespace {

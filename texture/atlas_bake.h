@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/image.h"
+#include "src/core/image.h"
 #include "texture/blend.h"
 
 namespace terrainfo {

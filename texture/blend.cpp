@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo {
 namespace {

@@ -22,7 +22,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/image.h"
+#include "src/core/image.h"
 
 namespace terrainfo {
 

@@ -3,7 +3,7 @@
 #include <future>
 #include <stdexcept>
 
-#include "core/stats.h"
+#include "src/core/stats.h"
 #include "texture/shading.h"
 
 namespace terrainfo {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 #include "texture/atlas_bake.h"
 #include "texture/blend.h"
 

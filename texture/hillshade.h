@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

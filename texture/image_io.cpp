@@ -19,8 +19,8 @@
 #include <memory>
 #include <vector>
 
-#include "core/error.h"
-#include "core/memory_budget.h"
+#include "src/core/error.h"
+#include "src/core/memory_budget.h"
 
 namespace terrainfo {
 

@@ -2,7 +2,7 @@
 // Texture images in and out (OpenImageIO): 8-bit sRGB-coded pixels in core Image8.
 #include <string>
 
-#include "core/image.h"
+#include "src/core/image.h"
 
 namespace terrainfo {
 

@@ -1,6 +1,6 @@
 // Monte-Carlo obscurances per triangle (texture/obscurance.h, docs/method.md §8).
 #include "texture/obscurance.h"
-#include "core/tasks.h"
+#include "src/core/tasks.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,8 +9,8 @@
 #include <numbers>
 #include <thread>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo {
 namespace {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo {
 namespace {

@@ -10,8 +10,8 @@
 #include <limits>
 #include <system_error>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo {
 namespace {

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "core/error.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 namespace {

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "viewsets/viewsets.h"
 
 namespace terrainfo {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 
-#include "core/text.h"
+#include "src/core/text.h"
 #include "viewsets/georef.h"
 #include "viewsets/load_views.h"
 

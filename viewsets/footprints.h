@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/mesh.h"
+#include "src/core/camera.h"
+#include "src/core/mesh.h"
 #include "viewsets/raycast.h"
 
 namespace terrainfo {

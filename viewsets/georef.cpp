@@ -5,8 +5,8 @@
 #include <cctype>
 #include <optional>
 
-#include "core/error.h"
-#include "core/rotation.h"
+#include "src/core/error.h"
+#include "src/core/rotation.h"
 #include "viewsets/orientation.h"
 
 namespace terrainfo {

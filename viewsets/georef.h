@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/mesh.h"
+#include "src/core/camera.h"
+#include "src/core/mesh.h"
 #include "viewsets/poses.h"
 
 namespace terrainfo {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/mesh.h"
+#include "src/core/camera.h"
+#include "src/core/mesh.h"
 #include "viewsets/georef.h"
 #include "viewsets/poses.h"
 #include "viewsets/raycast.h"

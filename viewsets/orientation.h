@@ -1,7 +1,7 @@
 #pragma once
 // Camera orientations of the pose formats, as cam_from_world (camera x right, y down, z forward)
 // in a local east-north-up world frame (x east, y north, z up). Angles in degrees.
-#include "core/rotation.h"
+#include "src/core/rotation.h"
 
 namespace terrainfo {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/rotation.h"
+#include "src/core/error.h"
+#include "src/core/rotation.h"
 #include "viewsets/pose_text.h"
 #include "viewsets/poses.h"
 

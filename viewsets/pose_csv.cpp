@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/rotation.h"
-#include "core/text.h"
+#include "src/core/rotation.h"
+#include "src/core/text.h"
 #include "viewsets/orientation.h"
 #include "viewsets/pose_text.h"
 #include "viewsets/poses.h"

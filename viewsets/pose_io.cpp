@@ -5,7 +5,7 @@
 #include <map>
 #include <sstream>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "viewsets/pose_text.h"
 #include "viewsets/poses.h"
 

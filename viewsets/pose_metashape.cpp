@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/rotation.h"
+#include "src/core/rotation.h"
 #include "viewsets/pose_text.h"
 #include "viewsets/poses.h"
 #include "viewsets/xml_dom.h"

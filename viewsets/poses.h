@@ -19,7 +19,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/camera.h"
+#include "src/core/camera.h"
 
 namespace terrainfo {
 

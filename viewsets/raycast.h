@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

@@ -11,8 +11,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo {
 namespace {

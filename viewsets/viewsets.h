@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/geometry.h"
-#include "core/mesh.h"
+#include "src/core/camera.h"
+#include "src/core/geometry.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

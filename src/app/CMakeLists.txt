@@ -21,7 +21,7 @@ add_library(terrainfo_app
   render_scene.cpp
   views.cpp
   bestviews.cpp)
-target_include_directories(terrainfo_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(terrainfo_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(terrainfo_app PUBLIC TERRAINFO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(terrainfo_app
   PUBLIC terrainfo_core terrainfo_terrain terrainfo_viewsets terrainfo_channel terrainfo_engines

@@ -1,4 +1,4 @@
-#include "app/bestviews.h"
+#include "src/app/bestviews.h"
 
 #include <algorithm>
 #include <cctype>
@@ -8,16 +8,16 @@
 #include <optional>
 #include <utility>
 
-#include "app/outputs.h"
-#include "app/view_loading.h"
-#include "channel/channel.h"
-#include "channel/rasterizer.h"
-#include "core/error.h"
-#include "core/output_dir.h"
-#include "core/progress.h"
-#include "core/text.h"
-#include "render/renderer.h"
-#include "select/merged_views.h"
+#include "src/app/outputs.h"
+#include "src/app/view_loading.h"
+#include "src/channel/channel.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/error.h"
+#include "src/core/output_dir.h"
+#include "src/core/progress.h"
+#include "src/core/text.h"
+#include "src/render/renderer.h"
+#include "src/select/merged_views.h"
 #include "terrain/export.h"
 #include "texture/image_io.h"
 #include "texture/png_plot.h"

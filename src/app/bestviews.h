@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "app/input.h"
-#include "app/job.h"
-#include "channel/channel_file.h"
-#include "select/best_views.h"
+#include "src/app/input.h"
+#include "src/app/job.h"
+#include "src/channel/channel_file.h"
+#include "src/select/best_views.h"
 
 namespace terrainfo::app {
 

@@ -1,11 +1,11 @@
 // The bestviews selection across MPI ranks behind app::BestviewsDistribution (docs/mpi.md).
-#include "app/bestviews_mpi.h"
+#include "src/app/bestviews_mpi.h"
 
 #include <utility>
 
-#include "core/error.h"
-#include "mpi/best_views_mpi.h"
-#include "mpi/session.h"
+#include "src/core/error.h"
+#include "src/mpi/best_views_mpi.h"
+#include "src/mpi/session.h"
 
 namespace terrainfo::app {
 

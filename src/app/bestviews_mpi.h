@@ -4,7 +4,7 @@
 // null) in every other build.
 #include <memory>
 
-#include "app/bestviews.h"
+#include "src/app/bestviews.h"
 
 namespace terrainfo::app {
 

@@ -1,5 +1,5 @@
 // A build without MPI: bestviews always runs in this process.
-#include "app/bestviews_mpi.h"
+#include "src/app/bestviews_mpi.h"
 
 namespace terrainfo::app {
 

@@ -1,4 +1,4 @@
-#include "app/channel_folder.h"
+#include "src/app/channel_folder.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <string_view>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 #include "terrain/orthophoto.h"
 
 namespace terrainfo::app {

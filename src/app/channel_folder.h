@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/input.h"
+#include "src/app/input.h"
 
 namespace terrainfo::app {
 

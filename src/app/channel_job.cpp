@@ -1,6 +1,6 @@
 // The channel job (app/channel_job.h): inputs checked, views loaded, the channel computed (here or
 // across processes), its files written in parallel and the folder committed.
-#include "app/channel_job.h"
+#include "src/app/channel_job.h"
 
 #include <unistd.h>
 
@@ -12,15 +12,15 @@
 #include <fstream>
 #include <thread>
 
-#include "app/channel_folder.h"
-#include "app/keep_channel.h"
-#include "app/outputs.h"
-#include "channel/channel_file.h"
-#include "channel/agreement.h"
-#include "core/error.h"
-#include "core/memory_budget.h"
-#include "core/tasks.h"
-#include "core/text.h"
+#include "src/app/channel_folder.h"
+#include "src/app/keep_channel.h"
+#include "src/app/outputs.h"
+#include "src/channel/channel_file.h"
+#include "src/channel/agreement.h"
+#include "src/core/error.h"
+#include "src/core/memory_budget.h"
+#include "src/core/tasks.h"
+#include "src/core/text.h"
 #include "terrain/export.h"
 #include "texture/shading.h"
 #include "viewsets/poses.h"
@@ -295,6 +295,7 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   const ViewSourceOptions view_options = MakeViewSourceOptions(args.ViewLoad());
   ChannelOptions channel_options =
       MakeChannelOptions(args.threads, args.alpha, args.quiet, args.store_mb);
+  channel_options.fault_hook = args.fault_hook;
   // The automatic store budget (a quarter of the RAM) is shared by the processes of a node.
   if (args.store_mb == -1) {
     channel_options.store_budget_bytes /= static_cast<size_t>(runner->processes_on_node());

@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "app/input.h"
-#include "app/job.h"
-#include "app/view_loading.h"
-#include "channel/channel.h"
-#include "channel/channel_runner.h"
-#include "channel/rasterizer.h"
-#include "core/output_dir.h"
-#include "engines/engine_select.h"
+#include "src/app/input.h"
+#include "src/app/job.h"
+#include "src/app/view_loading.h"
+#include "src/channel/channel.h"
+#include "src/channel/channel_runner.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/output_dir.h"
+#include "src/engines/engine_select.h"
 
 namespace terrainfo::app {
 
@@ -43,6 +43,8 @@ struct ChannelJobOptions {
   // every process runs the job and the leader alone speaks and writes; the output folder is then
   // created once every rank has finished both passes, so that a failing rank leaves nothing.
   std::shared_ptr<ChannelRunner> runner;
+  // For tests: ChannelOptions::fault_hook of the computation (a failure injected at a view).
+  std::function<void(int rank, size_t view)> fault_hook;
 
   ViewLoadOptions ViewLoad() const { return {views, resolution_px, distance_factor, image_size}; }
 };

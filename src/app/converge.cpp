@@ -1,20 +1,20 @@
-#include "app/converge.h"
+#include "src/app/converge.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "app/channel_job.h"
-#include "app/converge_outputs.h"
-#include "app/outputs.h"
-#include "app/view_loading.h"
-#include "channel/channel.h"
-#include "channel/rasterizer.h"
-#include "core/error.h"
-#include "core/output_dir.h"
-#include "core/text.h"
-#include "engines/engine_select.h"
+#include "src/app/channel_job.h"
+#include "src/app/converge_outputs.h"
+#include "src/app/outputs.h"
+#include "src/app/view_loading.h"
+#include "src/channel/channel.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/error.h"
+#include "src/core/output_dir.h"
+#include "src/core/text.h"
+#include "src/engines/engine_select.h"
 #include "texture/field_agreement.h"
 #include "viewsets/load_views.h"
 #include "viewsets/poses.h"

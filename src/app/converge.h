@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app/input.h"
-#include "app/job.h"
+#include "src/app/input.h"
+#include "src/app/job.h"
 
 namespace terrainfo::app {
 

@@ -1,8 +1,8 @@
-#include "app/converge_outputs.h"
+#include "src/app/converge_outputs.h"
 
 #include <filesystem>
 
-#include "core/text.h"
+#include "src/core/text.h"
 #include "texture/svg_plot.h"
 
 namespace terrainfo::app {

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "app/converge.h"
-#include "app/input.h"
+#include "src/app/converge.h"
+#include "src/app/input.h"
 
 namespace terrainfo::app {
 

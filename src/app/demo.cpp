@@ -1,10 +1,10 @@
-#include "app/demo.h"
+#include "src/app/demo.h"
 
 #include <filesystem>
 
-#include "core/error.h"
-#include "core/install_paths.h"
-#include "core/output_dir.h"
+#include "src/core/error.h"
+#include "src/core/install_paths.h"
+#include "src/core/output_dir.h"
 
 namespace terrainfo::app {
 

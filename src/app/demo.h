@@ -4,10 +4,10 @@
 // not at all (docs/cli.md).
 #include <string>
 
-#include "app/channel_job.h"
-#include "app/enhance.h"
-#include "app/job.h"
-#include "app/report.h"
+#include "src/app/channel_job.h"
+#include "src/app/enhance.h"
+#include "src/app/job.h"
+#include "src/app/report.h"
 
 namespace terrainfo::app {
 

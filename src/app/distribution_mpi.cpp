@@ -1,7 +1,7 @@
 // An MPI build (-DTERRAINFO_MPI=ON): the channel across the ranks when mpirun started this
 // process (src/mpi/channel_runner_mpi.h, docs/mpi.md), else in this process.
-#include "app/channel_job.h"
-#include "mpi/channel_runner_mpi.h"
+#include "src/app/channel_job.h"
+#include "src/mpi/channel_runner_mpi.h"
 
 namespace terrainfo::app {
 

@@ -1,5 +1,5 @@
 // A build without MPI: the channel always runs in this process.
-#include "app/channel_job.h"
+#include "src/app/channel_job.h"
 
 namespace terrainfo::app {
 

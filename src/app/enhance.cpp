@@ -1,6 +1,6 @@
 // The enhance job (app/enhance.h): options checked, the measure read (or the channel run, or
 // obscurances cast), the grey field blended into every texture and the exports written.
-#include "app/enhance.h"
+#include "src/app/enhance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,9 @@
 #include <map>
 #include <optional>
 
-#include "app/enhance_steps.h"
-#include "core/error.h"
-#include "core/text.h"
+#include "src/app/enhance_steps.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 #include "texture/image_io.h"
 #include "texture/obscurance.h"
 

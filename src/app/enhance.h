@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app/channel_job.h"
-#include "app/job.h"
+#include "src/app/channel_job.h"
+#include "src/app/job.h"
 
 namespace terrainfo::app {
 

@@ -3,10 +3,10 @@
 #include <filesystem>
 #include <optional>
 
-#include "app/channel_folder.h"
-#include "app/enhance_steps.h"
-#include "app/outputs.h"
-#include "core/error.h"
+#include "src/app/channel_folder.h"
+#include "src/app/enhance_steps.h"
+#include "src/app/outputs.h"
+#include "src/core/error.h"
 #include "texture/obscurance.h"
 #include "viewsets/raycast.h"
 

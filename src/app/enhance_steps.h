@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "app/enhance.h"
-#include "app/input.h"
-#include "core/image.h"
-#include "core/output_dir.h"
+#include "src/app/enhance.h"
+#include "src/app/input.h"
+#include "src/core/image.h"
+#include "src/core/output_dir.h"
 #include "terrain/export_textured.h"
 #include "terrain/orthophoto.h"
 #include "texture/bake_plan.h"

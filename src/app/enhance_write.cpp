@@ -4,9 +4,9 @@
 #include <set>
 #include <utility>
 
-#include "app/enhance_steps.h"
-#include "app/outputs.h"
-#include "core/error.h"
+#include "src/app/enhance_steps.h"
+#include "src/app/outputs.h"
+#include "src/core/error.h"
 #include "terrain/export.h"
 #include "texture/atlas_bake.h"
 #include "texture/image_io.h"

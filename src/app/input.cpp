@@ -1,7 +1,7 @@
-#include "app/input.h"
+#include "src/app/input.h"
 
-#include "core/error.h"
-#include "core/output_dir.h"
+#include "src/core/error.h"
+#include "src/core/output_dir.h"
 #include "viewsets/poses.h"
 
 #include <chrono>

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 #include "terrain/dem.h"
 #include "terrain/mesh_import.h"
 

@@ -1,4 +1,4 @@
-#include "app/job.h"
+#include "src/app/job.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <set>
 #include <thread>
 
-#include "core/error.h"
-#include "core/text.h"
-#include "app/outputs.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
+#include "src/app/outputs.h"
 
 namespace terrainfo::app {
 

@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/output_dir.h"
-#include "core/progress.h"
-#include "core/tasks.h"
+#include "src/core/output_dir.h"
+#include "src/core/progress.h"
+#include "src/core/tasks.h"
 
 namespace terrainfo::app {
 

@@ -1,12 +1,12 @@
-#include "app/keep_channel.h"
+#include "src/app/keep_channel.h"
 
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "app/channel_job.h"
-#include "channel/channel_file.h"
+#include "src/app/channel_job.h"
+#include "src/channel/channel_file.h"
 
 namespace terrainfo::app {
 

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "channel/channel.h"
-#include "channel/channel_file.h"
-#include "channel/rasterizer.h"
-#include "app/input.h"
+#include "src/channel/channel.h"
+#include "src/channel/channel_file.h"
+#include "src/channel/rasterizer.h"
+#include "src/app/input.h"
 #include "viewsets/viewsets.h"
 
 namespace terrainfo::app {

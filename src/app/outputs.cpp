@@ -1,4 +1,4 @@
-#include "app/outputs.h"
+#include "src/app/outputs.h"
 
 #include <nlohmann/json.hpp>
 
@@ -10,8 +10,8 @@
 #include <memory>
 #include <string_view>
 
-#include "core/error.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo::app {
 

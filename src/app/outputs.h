@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "channel/channel.h"
-#include "core/camera.h"
-#include "core/mesh.h"
+#include "src/channel/channel.h"
+#include "src/core/camera.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo::app {
 

@@ -1,4 +1,4 @@
-#include "app/render.h"
+#include "src/app/render.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,12 +7,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "app/outputs.h"
-#include "app/render_scene.h"
-#include "core/error.h"
-#include "core/output_dir.h"
-#include "render/renderer.h"
-#include "render/scene_style.h"
+#include "src/app/outputs.h"
+#include "src/app/render_scene.h"
+#include "src/core/error.h"
+#include "src/core/output_dir.h"
+#include "src/render/renderer.h"
+#include "src/render/scene_style.h"
 #include "texture/image_io.h"
 #include "viewsets/viewsets.h"
 
@@ -148,9 +148,7 @@ RenderJobResult RunRender(const RenderJobOptions& a, const JobProgress& progress
   summary["view_sphere"] = a.view_sphere.empty() ? json() : json(a.view_sphere);
   summary["renders"] = renders;
   summary["notes"] = notes;
-  // summary.json lists no outputs (docs/render.md): written as is, not with WriteSummary.
-  WriteTextFile(out.File("summary.json").string(),
-                summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  WriteSummary(out, summary);
   out.Commit();
   result.out = out.destination().string();
   result.terrain = m->input.path;

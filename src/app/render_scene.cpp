@@ -1,4 +1,4 @@
-#include "app/render_scene.h"
+#include "src/app/render_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,11 @@
 #include <optional>
 #include <sstream>
 
-#include "app/channel_folder.h"
-#include "app/outputs.h"
-#include "core/error.h"
-#include "core/text.h"
-#include "render/scene_style.h"
+#include "src/app/channel_folder.h"
+#include "src/app/outputs.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
+#include "src/render/scene_style.h"
 #include "texture/image_io.h"
 #include "texture/shading.h"
 #include "viewsets/load_views.h"

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "app/input.h"
-#include "app/render.h"
-#include "core/camera.h"
-#include "core/image.h"
-#include "render/renderer.h"
+#include "src/app/input.h"
+#include "src/app/render.h"
+#include "src/core/camera.h"
+#include "src/core/image.h"
+#include "src/render/renderer.h"
 
 namespace terrainfo::app {
 

@@ -1,16 +1,16 @@
 // The report job (app/report.h): the run folders read back, the mesh decimated for the viewer,
 // its fields, colours and obscurances embedded in data.js beside the page and its libraries.
-#include "app/report.h"
+#include "src/app/report.h"
 
 #include <cmath>
 #include <filesystem>
 #include <optional>
 
-#include "app/input.h"
-#include "app/report_steps.h"
-#include "core/error.h"
-#include "core/progress.h"
-#include "report/decimate.h"
+#include "src/app/input.h"
+#include "src/app/report_steps.h"
+#include "src/core/error.h"
+#include "src/core/progress.h"
+#include "src/report/decimate.h"
 #include "terrain/mesh_import.h"
 
 namespace terrainfo::app {

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "app/job.h"
+#include "src/app/job.h"
 
 namespace terrainfo::app {
 

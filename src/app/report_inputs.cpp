@@ -6,9 +6,9 @@
 #include <limits>
 #include <sstream>
 
-#include "app/report_steps.h"
-#include "core/error.h"
-#include "core/text.h"
+#include "src/app/report_steps.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 #include "terrain/dem.h"
 #include "texture/obscurance.h"
 #include "viewsets/raycast.h"

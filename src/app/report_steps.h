@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "app/job.h"
-#include "app/outputs.h"
-#include "app/report.h"
-#include "core/image.h"
-#include "core/mesh.h"
-#include "core/output_dir.h"
-#include "report/base_colours.h"
-#include "report/report_files.h"
+#include "src/app/job.h"
+#include "src/app/outputs.h"
+#include "src/app/report.h"
+#include "src/core/image.h"
+#include "src/core/mesh.h"
+#include "src/core/output_dir.h"
+#include "src/report/base_colours.h"
+#include "src/report/report_files.h"
 #include "terrain/dem.h"
 
 namespace terrainfo::app::report_job {

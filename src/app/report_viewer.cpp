@@ -4,8 +4,8 @@
 #include <cmath>
 #include <map>
 
-#include "app/report_steps.h"
-#include "core/error.h"
+#include "src/app/report_steps.h"
+#include "src/core/error.h"
 #include "terrain/export.h"
 #include "terrain/mesh_import.h"
 #include "terrain/orthophoto.h"

@@ -1,12 +1,12 @@
-#include "app/view_loading.h"
+#include "src/app/view_loading.h"
 
 #include <algorithm>
 #include <array>
 #include <optional>
 
-#include "core/error.h"
-#include "core/progress.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/progress.h"
+#include "src/core/text.h"
 #include "terrain/crs_transform.h"
 #include "viewsets/poses.h"
 #include "viewsets/raycast.h"

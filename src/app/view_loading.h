@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/mesh.h"
+#include "src/core/camera.h"
+#include "src/core/mesh.h"
 #include "viewsets/load_views.h"
 #include "viewsets/viewsets.h"
 

@@ -1,14 +1,14 @@
-#include "app/views.h"
+#include "src/app/views.h"
 
 #include <algorithm>
 #include <memory>
 #include <optional>
 #include <vector>
 
-#include "app/outputs.h"
-#include "core/error.h"
-#include "core/output_dir.h"
-#include "core/progress.h"
+#include "src/app/outputs.h"
+#include "src/core/error.h"
+#include "src/core/output_dir.h"
+#include "src/core/progress.h"
 #include "viewsets/footprints.h"
 #include "viewsets/load_views.h"
 

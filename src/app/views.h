@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "app/input.h"
-#include "app/job.h"
-#include "app/view_loading.h"
+#include "src/app/input.h"
+#include "src/app/job.h"
+#include "src/app/view_loading.h"
 
 namespace terrainfo::app {
 

@@ -1,4 +1,4 @@
-#include "channel/agreement.h"
+#include "src/channel/agreement.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +16,7 @@ struct StudyPoint {
 // Lower envelope of the study's measurements (docs/convergence.md, `bash
 // tests/bench/convergence_study.sh`), per area mode, sorted by x: at each studied point the worst
 // terrain's Spearman for I1, I2, I3.
-#include "channel/agreement_table.inc"
+#include "src/channel/agreement_table.inc"
 
 std::optional<AgreementEstimate> Interpolate(std::span<const StudyPoint> table, double x) {
   if (table.empty() || !(x > 0)) return std::nullopt;

@@ -3,7 +3,7 @@
 // (docs/convergence.md) — not measured on the run's own mesh (`terrainfo converge` measures it).
 #include <optional>
 
-#include "channel/rasterizer.h"
+#include "src/channel/rasterizer.h"
 
 namespace terrainfo {
 

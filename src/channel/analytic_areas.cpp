@@ -7,10 +7,10 @@
 #include <cmath>
 #include <cstddef>
 
-#include "channel/analytic_avx512.h"
-#include "channel/area_code.h"
-#include "channel/raster_internal.h"
-#include "channel/rasterizer.h"
+#include "src/channel/analytic_avx512.h"
+#include "src/channel/area_code.h"
+#include "src/channel/raster_internal.h"
+#include "src/channel/rasterizer.h"
 
 namespace terrainfo {
 

@@ -1,7 +1,7 @@
 // The AVX-512 kernels of the analytic areas (analytic_avx512.h), and whether this build and CPU
 // have them (rasterizer.h). The only file compiled with -ffp-contract=off (src/channel/
 // CMakeLists.txt): the kernels must round as the scalar code in analytic_areas.cpp does.
-#include "channel/analytic_avx512.h"
+#include "src/channel/analytic_avx512.h"
 
 #if TERRAINFO_X86_VECTOR
 #include <immintrin.h>
@@ -9,8 +9,8 @@
 
 #include <cstdint>
 
-#include "channel/raster_internal.h"
-#include "channel/rasterizer.h"
+#include "src/channel/raster_internal.h"
+#include "src/channel/rasterizer.h"
 
 namespace terrainfo {
 

@@ -9,7 +9,7 @@
 // instruction to contract into; only the kernels' target("avx512f") functions do.
 #include <cstdint>
 
-#include "channel/rasterizer.h"
+#include "src/channel/rasterizer.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TERRAINFO_X86_VECTOR 1

@@ -2,8 +2,8 @@
 // engines that find the triangle at a centre another way (the Embree engine, docs/engines.md).
 #include <cstdint>
 
-#include "channel/raster_internal.h"
-#include "channel/rasterizer.h"
+#include "src/channel/raster_internal.h"
+#include "src/channel/rasterizer.h"
 
 namespace terrainfo {
 

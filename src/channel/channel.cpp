@@ -1,5 +1,5 @@
-#include "channel/channel.h"
-#include "core/tasks.h"
+#include "src/channel/channel.h"
+#include "src/core/tasks.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,11 +9,11 @@
 #include <string>
 #include <thread>
 
-#include "channel/parallel_for.h"
-#include "channel/sparse_store.h"
-#include "core/error.h"
-#include "core/text.h"
-#include "core/progress.h"
+#include "src/channel/parallel_for.h"
+#include "src/channel/sparse_store.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
+#include "src/core/progress.h"
 
 namespace terrainfo {
 

@@ -13,10 +13,10 @@
 #include <functional>
 #include <vector>
 
-#include "channel/engine.h"
-#include "channel/measures.h"
-#include "channel/ordered_views.h"  // ForEachViewOrdered
-#include "core/camera.h"
+#include "src/channel/engine.h"
+#include "src/channel/measures.h"
+#include "src/channel/ordered_views.h"  // ForEachViewOrdered
+#include "src/core/camera.h"
 
 namespace terrainfo {
 

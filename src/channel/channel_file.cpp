@@ -1,4 +1,4 @@
-#include "channel/channel_file.h"
+#include "src/channel/channel_file.h"
 
 #include <array>
 #include <cerrno>
@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string_view>
 
-#include "channel/area_code.h"
-#include "channel/row_encoding.h"
-#include "core/error.h"
+#include "src/channel/area_code.h"
+#include "src/channel/row_encoding.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "channel/engine.h"
-#include "core/mesh.h"
+#include "src/channel/engine.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

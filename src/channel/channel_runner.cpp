@@ -1,4 +1,4 @@
-#include "channel/channel_runner.h"
+#include "src/channel/channel_runner.h"
 
 namespace terrainfo {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "channel/channel.h"
+#include "src/channel/channel.h"
 
 namespace terrainfo {
 

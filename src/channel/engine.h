@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/camera.h"
+#include "src/core/camera.h"
 
 namespace terrainfo {
 

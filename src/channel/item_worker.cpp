@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "channel/rasterizer.h"
+#include "src/channel/rasterizer.h"
 
 namespace terrainfo {
 

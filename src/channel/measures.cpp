@@ -1,4 +1,4 @@
-#include "channel/measures.h"
+#include "src/channel/measures.h"
 
 #include <algorithm>
 #include <bit>
@@ -7,9 +7,9 @@
 #include <limits>
 #include <string>
 
-#include "channel/area_code.h"
-#include "core/error.h"
-#include "core/text.h"
+#include "src/channel/area_code.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo {
 

@@ -13,8 +13,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "channel/area_code.h"
-#include "channel/engine.h"
+#include "src/channel/area_code.h"
+#include "src/channel/engine.h"
 
 namespace terrainfo {
 

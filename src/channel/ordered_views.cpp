@@ -1,4 +1,4 @@
-#include "channel/ordered_views.h"
+#include "src/channel/ordered_views.h"
 
 #include <condition_variable>
 #include <exception>

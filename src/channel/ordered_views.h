@@ -8,8 +8,8 @@
 #include <optional>
 #include <vector>
 
-#include "channel/engine.h"
-#include "core/camera.h"
+#include "src/channel/engine.h"
+#include "src/core/camera.h"
 
 namespace terrainfo {
 

@@ -5,7 +5,7 @@
 #include <array>
 #include <cmath>
 
-#include "channel/rasterizer.h"
+#include "src/channel/rasterizer.h"
 
 namespace terrainfo {
 

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <utility>
 
-#include "channel/rasterizer.h"
-#include "core/camera.h"
-#include "core/geometry.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/camera.h"
+#include "src/core/geometry.h"
 
 namespace terrainfo::raster {
 

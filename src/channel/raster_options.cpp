@@ -3,9 +3,9 @@
 #include <cmath>
 #include <string>
 
-#include "channel/rasterizer.h"
-#include "core/error.h"
-#include "core/text.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo {
 

@@ -1,7 +1,7 @@
 // The rasterizer's core (rasterizer.h): the item buffer with its depth test — vertex projection,
 // the drawing of the visible clusters' triangles in exact fixed point, and the near-plane and
 // guard-band slow path. Clusters: raster_clusters.cpp; analytic areas: analytic_areas.cpp.
-#include "channel/rasterizer.h"
+#include "src/channel/rasterizer.h"
 
 #include <algorithm>
 #include <array>
@@ -9,8 +9,8 @@
 #include <string>
 #include <type_traits>
 
-#include "channel/raster_internal.h"
-#include "core/error.h"
+#include "src/channel/raster_internal.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 

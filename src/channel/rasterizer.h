@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "channel/engine.h"
-#include "core/camera.h"
-#include "core/mesh.h"
+#include "src/channel/engine.h"
+#include "src/core/camera.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 
@@ -151,7 +151,7 @@ class Rasterizer {
 
 }  // namespace terrainfo
 
-#include "channel/engine.h"
+#include "src/channel/engine.h"
 
 namespace terrainfo {
 

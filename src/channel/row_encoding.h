@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "channel/area_code.h"
-#include "channel/engine.h"
+#include "src/channel/area_code.h"
+#include "src/channel/engine.h"
 
 namespace terrainfo {
 

@@ -1,12 +1,12 @@
-#include "channel/sparse_store.h"
+#include "src/channel/sparse_store.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include "channel/area_code.h"
-#include "channel/row_encoding.h"
-#include "core/error.h"
+#include "src/channel/area_code.h"
+#include "src/channel/row_encoding.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 

@@ -19,7 +19,7 @@
 #include <memory>
 #include <vector>
 
-#include "channel/engine.h"
+#include "src/channel/engine.h"
 
 namespace terrainfo {
 

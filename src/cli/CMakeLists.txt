@@ -2,7 +2,7 @@ add_executable(terrainfo main.cpp field_flags.cpp results.cpp input_options.cpp 
   view_options.cpp cmd_bestviews.cpp cmd_enhance.cpp
   cmd_report.cpp
   cmd_render.cpp)
-target_include_directories(terrainfo PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(terrainfo PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(terrainfo PRIVATE terrainfo_app terrainfo_core terrainfo_terrain terrainfo_viewsets
   terrainfo_channel terrainfo_engines terrainfo_select terrainfo_texture terrainfo_report terrainfo_render CLI11::CLI11 nlohmann_json::nlohmann_json terrainfo_warnings)
 target_compile_definitions(terrainfo PRIVATE TERRAINFO_VERSION="${PROJECT_VERSION}")

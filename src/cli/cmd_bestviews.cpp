@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <memory>
 
-#include "app/bestviews.h"
-#include "cli/commands.h"
-#include "cli/input_options.h"
-#include "core/error.h"
-#include "app/bestviews_mpi.h"
+#include "src/app/bestviews.h"
+#include "src/cli/commands.h"
+#include "src/cli/input_options.h"
+#include "src/core/error.h"
+#include "src/app/bestviews_mpi.h"
 
 namespace terrainfo::cli {
 

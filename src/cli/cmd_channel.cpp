@@ -2,11 +2,11 @@
 #include <cstdio>
 #include <memory>
 
-#include "app/channel_job.h"
-#include "cli/commands.h"
-#include "cli/input_options.h"
-#include "cli/results.h"
-#include "core/error.h"
+#include "src/app/channel_job.h"
+#include "src/cli/commands.h"
+#include "src/cli/input_options.h"
+#include "src/cli/results.h"
+#include "src/core/error.h"
 
 namespace terrainfo::cli {
 

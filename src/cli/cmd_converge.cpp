@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "app/converge.h"
-#include "cli/commands.h"
-#include "cli/input_options.h"
-#include "core/error.h"
+#include "src/app/converge.h"
+#include "src/cli/commands.h"
+#include "src/cli/input_options.h"
+#include "src/core/error.h"
 
 namespace terrainfo::cli {
 

@@ -3,10 +3,10 @@
 #include <filesystem>
 #include <memory>
 
-#include "app/demo.h"
-#include "cli/commands.h"
-#include "cli/results.h"
-#include "core/error.h"
+#include "src/app/demo.h"
+#include "src/cli/commands.h"
+#include "src/cli/results.h"
+#include "src/core/error.h"
 
 namespace terrainfo::cli {
 

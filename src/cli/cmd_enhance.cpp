@@ -1,10 +1,10 @@
 // terrainfo enhance: the command line of app::RunEnhance (app/enhance.h, docs/enhance.md).
 #include <memory>
 
-#include "app/enhance.h"
-#include "cli/commands.h"
-#include "cli/results.h"
-#include "core/error.h"
+#include "src/app/enhance.h"
+#include "src/cli/commands.h"
+#include "src/cli/results.h"
+#include "src/core/error.h"
 
 namespace terrainfo::cli {
 

@@ -3,10 +3,10 @@
 // view-sphere images (docs/render.md).
 #include <memory>
 
-#include "app/render.h"
-#include "cli/commands.h"
-#include "cli/input_options.h"
-#include "core/error.h"
+#include "src/app/render.h"
+#include "src/cli/commands.h"
+#include "src/cli/input_options.h"
+#include "src/core/error.h"
 
 namespace terrainfo::cli {
 

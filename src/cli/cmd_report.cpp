@@ -1,10 +1,10 @@
 // terrainfo report: the command line of app::RunReport (app/report.h, docs/report.md).
 #include <memory>
 
-#include "app/report.h"
-#include "cli/commands.h"
-#include "cli/results.h"
-#include "core/error.h"
+#include "src/app/report.h"
+#include "src/cli/commands.h"
+#include "src/cli/results.h"
+#include "src/core/error.h"
 
 namespace terrainfo::cli {
 

@@ -3,11 +3,11 @@
 #include <cstdio>
 #include <memory>
 
-#include "app/views.h"
-#include "cli/commands.h"
-#include "cli/input_options.h"
-#include "cli/view_options.h"
-#include "core/error.h"
+#include "src/app/views.h"
+#include "src/cli/commands.h"
+#include "src/cli/input_options.h"
+#include "src/cli/view_options.h"
+#include "src/core/error.h"
 
 namespace terrainfo::cli {
 

@@ -6,10 +6,10 @@
 #include <functional>
 #include <string>
 
-#include "app/channel_job.h"
-#include "channel/channel.h"
-#include "cli/input_options.h"
-#include "cli/view_options.h"  // AddResolutionOption
+#include "src/app/channel_job.h"
+#include "src/channel/channel.h"
+#include "src/cli/input_options.h"
+#include "src/cli/view_options.h"  // AddResolutionOption
 #include "viewsets/load_views.h"
 
 namespace terrainfo::cli {

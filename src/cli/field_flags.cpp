@@ -1,4 +1,4 @@
-#include "cli/field_flags.h"
+#include "src/cli/field_flags.h"
 
 #include <algorithm>
 #include <map>

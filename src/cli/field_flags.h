@@ -2,7 +2,7 @@
 // How the CLI reports a library's FieldError: under the flag the user typed, not the field name.
 #include <string>
 
-#include "core/error.h"
+#include "src/core/error.h"
 
 namespace terrainfo::cli {
 

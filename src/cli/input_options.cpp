@@ -1,4 +1,4 @@
-#include "cli/input_options.h"
+#include "src/cli/input_options.h"
 
 namespace terrainfo::cli {
 

@@ -2,7 +2,7 @@
 // The command-line options of a job's terrain input: --dem or --mesh and the mesh import flags.
 #include <CLI/CLI.hpp>
 
-#include "app/input.h"
+#include "src/app/input.h"
 
 namespace terrainfo::cli {
 

@@ -6,15 +6,15 @@
 #include <functional>
 #include <string>
 
-#include "channel/rasterizer.h"
-#include "cli/commands.h"
-#include "cli/field_flags.h"
-#include "core/error.h"
-#include "core/progress.h"
-#include "engines/engine_select.h"
+#include "src/channel/rasterizer.h"
+#include "src/cli/commands.h"
+#include "src/cli/field_flags.h"
+#include "src/core/error.h"
+#include "src/core/progress.h"
+#include "src/engines/engine_select.h"
 #include "terrainfo_build_info.h"
 #ifdef TERRAINFO_WITH_MPI
-#include "mpi/session.h"
+#include "src/mpi/session.h"
 #endif
 
 namespace {

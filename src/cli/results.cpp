@@ -1,4 +1,4 @@
-#include "cli/results.h"
+#include "src/cli/results.h"
 
 #include <cstdio>
 

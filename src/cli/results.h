@@ -1,9 +1,9 @@
 #pragma once
 // The final lines the commands print about a job's result (stderr unless quiet; stdout for the
 // paths a user opens), shared by the commands and the demo that runs several jobs.
-#include "app/channel_job.h"
-#include "app/enhance.h"
-#include "app/report.h"
+#include "src/app/channel_job.h"
+#include "src/app/enhance.h"
+#include "src/app/report.h"
 
 namespace terrainfo::cli {
 

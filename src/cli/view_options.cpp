@@ -1,9 +1,9 @@
-#include "cli/view_options.h"
+#include "src/cli/view_options.h"
 
 #include <cerrno>
 #include <cstdlib>
 
-#include "app/view_loading.h"
+#include "src/app/view_loading.h"
 
 namespace terrainfo::cli {
 

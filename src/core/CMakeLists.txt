@@ -9,5 +9,5 @@ add_library(terrainfo_core
   rotation.cpp
   stats.cpp
   text.cpp)
-target_include_directories(terrainfo_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(terrainfo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(terrainfo_core PUBLIC Threads::Threads PRIVATE terrainfo_warnings)

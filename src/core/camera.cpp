@@ -1,4 +1,4 @@
-#include "core/camera.h"
+#include "src/core/camera.h"
 
 #include <cmath>
 #include <numbers>

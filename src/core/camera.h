@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "core/geometry.h"
+#include "src/core/geometry.h"
 
 namespace terrainfo {
 

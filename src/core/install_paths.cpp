@@ -1,4 +1,4 @@
-#include "core/install_paths.h"
+#include "src/core/install_paths.h"
 
 #include <cstdlib>
 #include <system_error>

@@ -2,7 +2,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

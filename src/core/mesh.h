@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry.h"
+#include "src/core/geometry.h"
 
 namespace terrainfo {
 

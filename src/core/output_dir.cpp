@@ -1,4 +1,4 @@
-#include "core/output_dir.h"
+#include "src/core/output_dir.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -19,8 +19,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "core/error.h"
-#include "core/progress.h"
+#include "src/core/error.h"
+#include "src/core/progress.h"
 
 namespace terrainfo {
 

@@ -1,4 +1,4 @@
-#include "core/rotation.h"
+#include "src/core/rotation.h"
 
 #include <algorithm>
 #include <cmath>

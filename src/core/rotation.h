@@ -4,7 +4,7 @@
 // coordinate axes. All angles in radians unless a name says _deg.
 #include <array>
 
-#include "core/geometry.h"
+#include "src/core/geometry.h"
 
 namespace terrainfo {
 

@@ -1,9 +1,9 @@
-#include "core/text.h"
+#include "src/core/text.h"
 
 #include <charconv>
 #include <cmath>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

@@ -1,4 +1,4 @@
-#include "engines/embree_engine.h"
+#include "src/engines/embree_engine.h"
 
 #include <embree3/rtcore.h>
 
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 

@@ -15,9 +15,9 @@
 #include <cstddef>
 #include <memory>
 
-#include "channel/engine.h"
-#include "channel/rasterizer.h"
-#include "core/mesh.h"
+#include "src/channel/engine.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

@@ -1,4 +1,4 @@
-#include "engines/engine_select.h"
+#include "src/engines/engine_select.h"
 
 #include <GL/osmesa.h>
 #include <embree3/rtcore.h>
@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "engines/embree_engine.h"
-#include "engines/osmesa_engine.h"
+#include "src/core/error.h"
+#include "src/engines/embree_engine.h"
+#include "src/engines/osmesa_engine.h"
 
 namespace terrainfo {
 

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "channel/engine.h"
-#include "channel/rasterizer.h"
-#include "core/camera.h"
-#include "core/mesh.h"
+#include "src/channel/engine.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/camera.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

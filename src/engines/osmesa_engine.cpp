@@ -1,4 +1,4 @@
-#include "engines/osmesa_engine.h"
+#include "src/engines/osmesa_engine.h"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "gl/gl_context.h"
+#include "src/core/error.h"
+#include "src/gl/gl_context.h"
 
 namespace terrainfo {
 

@@ -17,9 +17,9 @@
 #include <optional>
 #include <string>
 
-#include "channel/engine.h"
-#include "channel/rasterizer.h"
-#include "core/mesh.h"
+#include "src/channel/engine.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

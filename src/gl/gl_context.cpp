@@ -1,6 +1,6 @@
 // OpenGL through OSMesa, shared by the renderer and the OSMesa engine (gl_context.h).
 #define GL_GLEXT_PROTOTYPES 1
-#include "gl/gl_context.h"
+#include "src/gl/gl_context.h"
 
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -10,7 +10,7 @@
 #include <mutex>
 #include <string>
 
-#include "core/error.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 

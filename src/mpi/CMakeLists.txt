@@ -11,7 +11,7 @@ add_library(terrainfo_mpi
   channel_mpi.cpp
   channel_runner_mpi.cpp
   best_views_mpi.cpp)
-target_include_directories(terrainfo_mpi PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(terrainfo_mpi PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(terrainfo_mpi PUBLIC terrainfo_core terrainfo_channel terrainfo_select
   PRIVATE MPI::MPI_CXX terrainfo_warnings)
 target_compile_definitions(terrainfo_mpi PUBLIC TERRAINFO_WITH_MPI)

@@ -12,10 +12,10 @@
 #include <thread>
 #include <utility>
 
-#include "core/error.h"
-#include "core/progress.h"
-#include "mpi/mpi_common.h"
-#include "mpi/session.h"
+#include "src/core/error.h"
+#include "src/core/progress.h"
+#include "src/mpi/mpi_common.h"
+#include "src/mpi/session.h"
 
 namespace terrainfo::mpi {
 

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <utility>
 
-#include "core/progress.h"
-#include "mpi/mpi_common.h"
-#include "mpi/session.h"
+#include "src/core/progress.h"
+#include "src/mpi/mpi_common.h"
+#include "src/mpi/session.h"
 
 namespace terrainfo::mpi {
 

@@ -1,4 +1,4 @@
-#include "mpi/best_views_mpi.h"
+#include "src/mpi/best_views_mpi.h"
 
 #include <mpi.h>
 
@@ -8,8 +8,8 @@
 #include <limits>
 #include <memory>
 
-#include "core/error.h"
-#include "mpi/session.h"
+#include "src/core/error.h"
+#include "src/mpi/session.h"
 
 namespace terrainfo::mpi {
 

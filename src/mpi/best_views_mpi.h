@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "channel/channel_file.h"
-#include "select/best_views.h"
+#include "src/channel/channel_file.h"
+#include "src/select/best_views.h"
 
 namespace terrainfo::mpi {
 

@@ -1,7 +1,7 @@
 // ComputeChannelDistributed: pass 1 by one of the strategies (accumulate_*.cpp), who rendered
 // which view, the polygonal measures, and pass 2 on every rank's own views.
-#include "mpi/channel_mpi.h"
-#include "core/tasks.h"
+#include "src/mpi/channel_mpi.h"
+#include "src/core/tasks.h"
 
 #include <chrono>
 #include <memory>
@@ -11,12 +11,12 @@
 #include <utility>
 #include <vector>
 
-#include "channel/parallel_for.h"
-#include "channel/sparse_store.h"
-#include "core/error.h"
-#include "core/progress.h"
-#include "mpi/mpi_common.h"
-#include "mpi/session.h"
+#include "src/channel/parallel_for.h"
+#include "src/channel/sparse_store.h"
+#include "src/core/error.h"
+#include "src/core/progress.h"
+#include "src/mpi/mpi_common.h"
+#include "src/mpi/session.h"
 
 namespace terrainfo::mpi {
 

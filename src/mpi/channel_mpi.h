@@ -16,7 +16,7 @@
 #include <memory>
 #include <vector>
 
-#include "channel/channel.h"
+#include "src/channel/channel.h"
 
 namespace terrainfo::mpi {
 

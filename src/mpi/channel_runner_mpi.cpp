@@ -1,10 +1,10 @@
-#include "mpi/channel_runner_mpi.h"
+#include "src/mpi/channel_runner_mpi.h"
 
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
-#include "mpi/session.h"
+#include "src/core/error.h"
+#include "src/mpi/session.h"
 
 namespace terrainfo::mpi {
 

@@ -5,8 +5,8 @@
 #include <memory>
 #include <string>
 
-#include "channel/channel_runner.h"
-#include "mpi/channel_mpi.h"
+#include "src/channel/channel_runner.h"
+#include "src/mpi/channel_mpi.h"
 
 namespace terrainfo::mpi {
 

@@ -1,4 +1,4 @@
-#include "mpi/mpi_common.h"
+#include "src/mpi/mpi_common.h"
 
 #include <algorithm>
 #include <exception>
@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "channel/ordered_views.h"
-#include "core/error.h"
+#include "src/channel/ordered_views.h"
+#include "src/core/error.h"
 
 namespace terrainfo::mpi {
 

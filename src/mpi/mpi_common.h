@@ -13,11 +13,11 @@
 #include <mutex>
 #include <vector>
 
-#include "channel/engine.h"
-#include "channel/measures.h"
-#include "channel/sparse_store.h"
-#include "core/camera.h"
-#include "mpi/channel_mpi.h"
+#include "src/channel/engine.h"
+#include "src/channel/measures.h"
+#include "src/channel/sparse_store.h"
+#include "src/core/camera.h"
+#include "src/mpi/channel_mpi.h"
 
 namespace terrainfo::mpi {
 

@@ -5,10 +5,10 @@
 #include <memory>
 #include <utility>
 
-#include "channel/area_code.h"
-#include "core/error.h"
-#include "mpi/mpi_common.h"
-#include "mpi/session.h"
+#include "src/channel/area_code.h"
+#include "src/core/error.h"
+#include "src/mpi/mpi_common.h"
+#include "src/mpi/session.h"
 
 namespace terrainfo::mpi {
 

@@ -1,4 +1,4 @@
-#include "mpi/session.h"
+#include "src/mpi/session.h"
 
 #include <mpi.h>
 #include <sched.h>

@@ -3,8 +3,8 @@
 #include <array>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/geometry.h"
+#include "src/core/camera.h"
+#include "src/core/geometry.h"
 
 namespace terrainfo {
 

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "gl/gl_context.h"
-#include "render/render_internal.h"
-#include "render/renderer.h"
+#include "src/core/error.h"
+#include "src/gl/gl_context.h"
+#include "src/render/render_internal.h"
+#include "src/render/renderer.h"
 #include "texture/image_io.h"
 
 namespace terrainfo {

@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/image.h"
-#include "core/mesh.h"
+#include "src/core/camera.h"
+#include "src/core/image.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

@@ -1,4 +1,4 @@
-#include "render/scene_style.h"
+#include "src/render/scene_style.h"
 
 #include <algorithm>
 #include <cmath>

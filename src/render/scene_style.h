@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.h"
-#include "core/image.h"
-#include "render/renderer.h"
+#include "src/core/camera.h"
+#include "src/core/image.h"
+#include "src/render/renderer.h"
 
 namespace terrainfo {
 

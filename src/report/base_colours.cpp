@@ -1,4 +1,4 @@
-#include "report/base_colours.h"
+#include "src/report/base_colours.h"
 
 #include <algorithm>
 #include <cmath>

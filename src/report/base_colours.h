@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/image.h"
-#include "core/mesh.h"
+#include "src/core/image.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

@@ -1,4 +1,4 @@
-#include "report/decimate.h"
+#include "src/report/decimate.h"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "core/error.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 

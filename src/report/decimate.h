@@ -14,7 +14,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo {
 

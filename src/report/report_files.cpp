@@ -1,10 +1,10 @@
-#include "report/report_files.h"
+#include "src/report/report_files.h"
 
 #include <cstdlib>
 #include <cstring>
 
-#include "core/error.h"
-#include "core/install_paths.h"
+#include "src/core/error.h"
+#include "src/core/install_paths.h"
 
 namespace terrainfo::report {
 

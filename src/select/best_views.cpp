@@ -1,13 +1,13 @@
-#include "select/best_views.h"
+#include "src/select/best_views.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 
-#include "channel/measures.h"
-#include "core/error.h"
-#include "core/text.h"
+#include "src/channel/measures.h"
+#include "src/core/error.h"
+#include "src/core/text.h"
 
 namespace terrainfo {
 

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "channel/channel_file.h"
-#include "channel/measures.h"
-#include "core/error.h"
+#include "src/channel/channel_file.h"
+#include "src/channel/measures.h"
+#include "src/core/error.h"
 
 namespace terrainfo {
 

@@ -1,4 +1,4 @@
-#include "select/merged_views.h"
+#include "src/select/merged_views.h"
 
 #include <algorithm>
 #include <cmath>

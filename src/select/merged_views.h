@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "channel/channel_file.h"
-#include "core/geometry.h"
+#include "src/channel/channel_file.h"
+#include "src/core/geometry.h"
 
 namespace terrainfo {
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/error.h"
+#include "src/core/error.h"
 
 namespace terrainfo::test {
 

@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "app/bestviews.h"
-#include "app/channel_job.h"
-#include "channel/channel_file.h"
-#include "core/error.h"
-#include "select/best_views.h"
-#include "test_util.h"
+#include "src/app/bestviews.h"
+#include "src/app/channel_job.h"
+#include "src/channel/channel_file.h"
+#include "src/core/error.h"
+#include "src/select/best_views.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "app/channel_job.h"
-#include "core/error.h"
-#include "test_util.h"
+#include "src/app/channel_job.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "app/converge.h"
-#include "core/error.h"
-#include "test_util.h"
+#include "src/app/converge.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "app/render.h"
-#include "core/error.h"
-#include "render/renderer.h"
-#include "test_util.h"
+#include "src/app/render.h"
+#include "src/core/error.h"
+#include "src/render/renderer.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -8,12 +8,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "app/channel_job.h"
-#include "app/enhance.h"
-#include "app/report.h"
-#include "core/error.h"
-#include "app/app_test_util.h"
-#include "test_util.h"
+#include "src/app/channel_job.h"
+#include "src/app/enhance.h"
+#include "src/app/report.h"
+#include "src/core/error.h"
+#include "tests/app/app_test_util.h"
+#include "tests/test_util.h"
 #include "texture/hillshade.h"
 
 namespace terrainfo {

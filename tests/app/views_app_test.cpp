@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "app/views.h"
-#include "core/error.h"
-#include "test_util.h"
+#include "src/app/views.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

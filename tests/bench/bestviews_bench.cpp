@@ -12,13 +12,13 @@
 #include <filesystem>
 #include <random>
 
-#include "bench_util.h"
-#include "channel/area_code.h"
-#include "channel/channel.h"
-#include "channel/channel_file.h"
-#include "channel/rasterizer.h"
-#include "select/best_views.h"
-#include "test_util.h"
+#include "tests/bench/bench_util.h"
+#include "src/channel/area_code.h"
+#include "src/channel/channel.h"
+#include "src/channel/channel_file.h"
+#include "src/channel/rasterizer.h"
+#include "src/select/best_views.h"
+#include "tests/test_util.h"
 #include "viewsets/viewsets.h"
 
 namespace terrainfo {

@@ -8,10 +8,10 @@
 
 #include <cmath>
 
-#include "bench_util.h"
-#include "channel/channel.h"
-#include "channel/rasterizer.h"
-#include "test_util.h"
+#include "tests/bench/bench_util.h"
+#include "src/channel/channel.h"
+#include "src/channel/rasterizer.h"
+#include "tests/test_util.h"
 #include "viewsets/viewsets.h"
 
 namespace terrainfo {

@@ -13,11 +13,11 @@
 #include <map>
 #include <memory>
 
-#include "bench_util.h"
-#include "channel/channel.h"
-#include "channel/rasterizer.h"
-#include "engines/engine_select.h"
-#include "test_util.h"
+#include "tests/bench/bench_util.h"
+#include "src/channel/channel.h"
+#include "src/channel/rasterizer.h"
+#include "src/engines/engine_select.h"
+#include "tests/test_util.h"
 #include "viewsets/viewsets.h"
 
 namespace terrainfo {

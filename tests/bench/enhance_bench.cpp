@@ -6,7 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "test_util.h"
+#include "tests/test_util.h"
 #include "texture/atlas_bake.h"
 #include "texture/image_io.h"
 

@@ -3,8 +3,8 @@
 // mipmaps, draw and read-back.
 #include <benchmark/benchmark.h>
 
-#include "render/renderer.h"
-#include "test_util.h"
+#include "src/render/renderer.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

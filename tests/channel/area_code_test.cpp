@@ -1,6 +1,6 @@
 // 16-bit area codes of analytic areas: every code round-trips, quantisation picks the nearest code
 // value within 2^-11 relative, and the sparse store keeps coded rows in 2 bytes per area.
-#include "channel/area_code.h"
+#include "src/channel/area_code.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <initializer_list>
 #include <random>
 
-#include "channel/measures.h"
-#include "channel/sparse_store.h"
+#include "src/channel/measures.h"
+#include "src/channel/sparse_store.h"
 
 namespace terrainfo {
 namespace {

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <numbers>
 
-#include "channel/area_code.h"
-#include "channel/channel.h"
-#include "channel/measures.h"
-#include "channel/rasterizer.h"
-#include "channel/sparse_store.h"
-#include "core/error.h"
-#include "test_util.h"
+#include "src/channel/area_code.h"
+#include "src/channel/channel.h"
+#include "src/channel/measures.h"
+#include "src/channel/rasterizer.h"
+#include "src/channel/sparse_store.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -1,6 +1,6 @@
 // The channel driver on rendered terrains: identities, agreement with the dense definitions, and
 // bitwise-identical results for any thread count.
-#include "channel/channel.h"
+#include "src/channel/channel.h"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <cstring>
 #include <numbers>
 
-#include "channel/rasterizer.h"
-#include "dense_reference.h"
-#include "test_util.h"
+#include "src/channel/rasterizer.h"
+#include "tests/channel/dense_reference.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -1,6 +1,6 @@
 // Measures of the visibility channel: hand-computed values and the identities of docs/method.md
 // §4–5.
-#include "channel/measures.h"
+#include "src/channel/measures.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <random>
 #include <string>
 
-#include "core/error.h"
-#include "dense_reference.h"
+#include "src/core/error.h"
+#include "tests/channel/dense_reference.h"
 
 namespace terrainfo {
 namespace {

@@ -1,6 +1,6 @@
 // The ordered consumer (channel/ordered_views.h) with claims of its caller's choosing, the local
 // ChannelRunner (channel/channel_runner.h), ChannelOptions::fault_hook and the options' errors.
-#include "channel/ordered_views.h"
+#include "src/channel/ordered_views.h"
 
 #include <gtest/gtest.h>
 
@@ -15,11 +15,11 @@
 #include <thread>
 #include <vector>
 
-#include "channel/channel.h"
-#include "channel/channel_runner.h"
-#include "channel/rasterizer.h"
-#include "core/error.h"
-#include "test_util.h"
+#include "src/channel/channel.h"
+#include "src/channel/channel_runner.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -1,5 +1,5 @@
 // The rasterizer against hand-counted coverage and brute-force ray casting.
-#include "channel/rasterizer.h"
+#include "src/channel/rasterizer.h"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <numbers>
 #include <string>
 
-#include "core/error.h"
-#include "raycast_reference.h"
-#include "test_util.h"
+#include "src/core/error.h"
+#include "tests/channel/raycast_reference.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "channel/rasterizer.h"
-#include "core/camera.h"
-#include "core/mesh.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/camera.h"
+#include "src/core/mesh.h"
 
 namespace terrainfo::test {
 

@@ -1,7 +1,7 @@
 // The in-memory sparse channel store: exact round trips, budget overflow, the block index, and
 // pass 2 from the store (and sums added from it by blocks) giving the same bits as pass 2 by
 // re-rendering (and sums added as rows come).
-#include "channel/sparse_store.h"
+#include "src/channel/sparse_store.h"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include <cstring>
 #include <random>
 
-#include "channel/area_code.h"
-#include "channel/channel.h"
-#include "channel/rasterizer.h"
-#include "test_util.h"
+#include "src/channel/area_code.h"
+#include "src/channel/channel.h"
+#include "src/channel/rasterizer.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

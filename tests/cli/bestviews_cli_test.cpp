@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "test_config.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

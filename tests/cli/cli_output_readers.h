@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo::cli_test_util {
 

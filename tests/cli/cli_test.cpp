@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/cli_output_readers.h"
-#include "test_util.h"
+#include "tests/cli/cli_output_readers.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "test_config.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
-#include "core/output_dir.h"
+#include "src/core/output_dir.h"
 #include "test_config.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

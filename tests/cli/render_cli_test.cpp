@@ -2,13 +2,14 @@
 // and bad inputs (an unknown view name, a malformed --eye) that exit 3 and write nothing.
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <set>
 #include <vector>
 
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {
@@ -44,7 +45,11 @@ TEST_F(RenderCli, FreeCameraWritesAPngOfTheRequestedSize) {
   ASSERT_TRUE(in);
   EXPECT_EQ(in->spec().width, 160);
   EXPECT_EQ(in->spec().height, 120);
-  EXPECT_TRUE(fs::exists(tmp_.File("out/summary.json")));
+  const auto summary = nlohmann::json::parse(test::ReadFile(tmp_.File("out/summary.json")));
+  EXPECT_EQ(summary["outputs"], nlohmann::json::array({"summary.json", "render_free.png"}));
+  ASSERT_EQ(summary["renders"].size(), 1u);
+  EXPECT_EQ(summary["renders"][0]["file"], "render_free.png");
+  EXPECT_EQ(summary["renders"][0]["width"], 160);
 }
 
 // Distinct colours in an RGB(A) PNG (0 when it cannot be read).

@@ -1,5 +1,5 @@
 // Tests for core/camera.h: the x-right / y-down / z-forward frame, projection and ray round trips.
-#include "core/camera.h"
+#include "src/core/camera.h"
 
 #include <gtest/gtest.h>
 

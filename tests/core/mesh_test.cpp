@@ -1,5 +1,5 @@
 // Per-vertex values of per-triangle fields.
-#include "core/mesh.h"
+#include "src/core/mesh.h"
 
 #include <gtest/gtest.h>
 

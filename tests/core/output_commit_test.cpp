@@ -20,11 +20,11 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/output_dir.h"
-#include "core/progress.h"
+#include "src/core/error.h"
+#include "src/core/output_dir.h"
+#include "src/core/progress.h"
 #include "test_config.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

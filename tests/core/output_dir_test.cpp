@@ -1,5 +1,5 @@
 // Tests for core/output_dir.h: all-or-nothing output folders.
-#include "core/output_dir.h"
+#include "src/core/output_dir.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "test_util.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

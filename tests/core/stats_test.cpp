@@ -1,6 +1,6 @@
 // Tests for core/stats.h: Spearman rank correlation (average ranks for ties) and mean absolute
 // difference, over the pairs where both sides are finite.
-#include "core/stats.h"
+#include "src/core/stats.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/tasks.h"
+#include "src/core/tasks.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Tests for core/text.h: exact double round trips and strict, locale-independent parsing.
-#include "core/text.h"
+#include "src/core/text.h"
 
 #include <gtest/gtest.h>
 

@@ -29,7 +29,9 @@ followed by its metavars. The default cell is one of
     anything else       a description (e.g. "640 (generated sets), 1024 (photo sets)"):
                         --help must show no default, so that a literal default is never hidden
 
-and the number of metavars must match the option's value type: none for a flag, two for `x 2`,
+A row whose last cell begins "MPI builds only" documents an option of the MPI build: checked
+like any other when `terrainfo --version` says "MPI: yes", and it must then be absent from --help
+otherwise. The number of metavars must match the option's value type: none for a flag, two for `x 2`,
 `...` for a repeatable option, one otherwise. Every mismatch is reported with the command, the
 option and both sides; the exit code is 1 when there is any.
 """
@@ -40,6 +42,7 @@ import subprocess
 import sys
 
 COLUMN = 30  # CLI11's default column width for option names
+MPI_ONLY = "MPI builds only"  # a row whose meaning starts so is checked only in an MPI build
 
 
 def fail_usage():
@@ -165,8 +168,9 @@ def split_row(line):
 
 
 class DocOption:
-    def __init__(self, name, metavars, default_cell, line_no, row_names):
+    def __init__(self, name, metavars, default_cell, line_no, row_names, mpi_only=False):
         self.name = name
+        self.mpi_only = mpi_only
         self.metavars = metavars
         self.default_cell = default_cell
         self.line_no = line_no
@@ -210,10 +214,11 @@ def option_tables(section_lines, first_line_no):
                     cells = split_row(row)
                     parsed = parse_option_cell(cells[0])
                     names = [n for n, _ in parsed]
+                    mpi_only = cells[-1].startswith(MPI_ONLY)
                     for name, metavars in parsed:
                         opts.append(DocOption(name, metavars,
                                               cells[d] if d < len(cells) else "",
-                                              first_line_no + k, names))
+                                              first_line_no + k, names, mpi_only))
             i = j
         else:
             i += 1
@@ -262,9 +267,16 @@ def same_value(a, b):
     return na is not None and nb is not None and na == nb
 
 
-def check_command(cmd, help_opts, doc_opts, sections_opts, errors):
+def check_command(cmd, help_opts, doc_opts, sections_opts, errors, mpi_build):
     def err(msg):
         errors.append("terrainfo %s: %s" % (cmd, msg))
+
+    help_names = {n for h in help_opts for n in h.names}
+    for o in doc_opts:
+        if o.mpi_only and not mpi_build and o.name in help_names:
+            err("%s: docs/cli.md (line %d) says %s, but this build without MPI has it" % (
+                o.name, o.line_no, MPI_ONLY))
+    doc_opts = [o for o in doc_opts if mpi_build or not o.mpi_only]
 
     by_name = {}
     for o in doc_opts:
@@ -347,6 +359,9 @@ def main():
     errors = []
 
     top = run_help(binary, [])
+    version = subprocess.run([binary, "--version"], stdout=subprocess.PIPE,
+                             universal_newlines=True, timeout=60).stdout
+    mpi_build = re.search(r"^MPI: yes", version, re.M) is not None
     subs = parse_subcommands(top)
     if not subs:
         raise SystemExit("no subcommands found in `%s --help`" % binary)
@@ -389,7 +404,7 @@ def main():
             errors.append("terrainfo %s: the section ## `terrainfo %s` of docs/cli.md has no "
                           "option table (| option | default | meaning |)" % (s, s))
             continue
-        check_command(s, help_opts, sections_opts[s], sections_opts, errors)
+        check_command(s, help_opts, sections_opts[s], sections_opts, errors, mpi_build)
         checked += 1
         print("terrainfo %-9s %2d options in --help, %2d in docs/cli.md" % (
             s, len(help_opts), len({o.name for o in sections_opts[s]})))

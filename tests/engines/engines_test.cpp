@@ -11,15 +11,15 @@
 #include <numbers>
 #include <string>
 
-#include "channel/channel.h"
-#include "channel/measures.h"
-#include "channel/rasterizer.h"
-#include "core/error.h"
-#include "core/stats.h"
-#include "engines/embree_engine.h"
-#include "engines/engine_select.h"
-#include "engines/osmesa_engine.h"
-#include "test_util.h"
+#include "src/channel/channel.h"
+#include "src/channel/measures.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/error.h"
+#include "src/core/stats.h"
+#include "src/engines/embree_engine.h"
+#include "src/engines/engine_select.h"
+#include "src/engines/osmesa_engine.h"
+#include "tests/test_util.h"
 #include "viewsets/viewsets.h"
 
 namespace terrainfo {

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "texture/image_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "viewsets/poses.h"
 
 namespace {

@@ -11,6 +11,10 @@
 //     fails gets the exception out of the computation and aborts the job as the CLI does
 //     (mpi::AbortJob: "terrainfo: rank R: error: MESSAGE", MPI_Abort); a rank whose computation
 //     returned prints "rank R: the channel completed".
+//   mpi_channel_check job MODE RANK DIR
+//     the same failure in the whole `channel` job (app::RunChannel on a DEM each rank writes to
+//     DIR/dem_R.tif, the output folder DIR/out): the script then checks that DIR/out was never
+//     created (and no staging folder was left beside it).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,13 +29,15 @@
 #include <utility>
 #include <vector>
 
-#include "channel/channel.h"
-#include "channel/channel_runner.h"
-#include "channel/rasterizer.h"
-#include "core/error.h"
-#include "mpi/channel_runner_mpi.h"
-#include "mpi/session.h"
-#include "test_util.h"
+#include "src/app/channel_job.h"
+#include "src/app/job.h"
+#include "src/channel/channel.h"
+#include "src/channel/channel_runner.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/error.h"
+#include "src/mpi/channel_runner_mpi.h"
+#include "src/mpi/session.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {
@@ -222,6 +228,38 @@ int Fail(const std::string& mode, int failing_rank) {
   return 0;
 }
 
+int FailJob(const std::string& mode, int failing_rank, const std::string& dir) {
+  const int rank = mpi::Rank();
+  const int n = 40;
+  std::vector<float> z(static_cast<size_t>(n) * n);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) z[static_cast<size_t>(r * n + c)] = float(std::sin(0.3 * c) * r);
+  }
+  const std::string dem = dir + "/dem_" + std::to_string(rank) + ".tif";
+  test::WriteRaster(dem, n, n, z, {500000.0, 1.0, 0.0, 5200000.0, 0.0, -1.0}, 32633);
+  app::ChannelJobOptions options;
+  options.input.dem = dem;
+  options.views = "hemisphere:42";
+  options.resolution_px = 64;
+  options.threads = 2;
+  options.quiet = true;
+  options.out = dir + "/out";
+  options.fault_hook = [failing_rank](int r, size_t v) {
+    if (r == failing_rank) {
+      throw Error("view " + std::to_string(v) + ": failure injected for the test");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  };
+  try {
+    options.runner = app::ThisProcessChannelRunner(mode);
+    app::RunChannel(options, app::JobProgress(true));
+  } catch (const std::exception& e) {
+    mpi::AbortJob(e.what(), kExitFailure);
+  }
+  std::printf("rank %d: the channel completed\n", rank);
+  return 0;
+}
+
 }  // namespace
 }  // namespace terrainfo
 
@@ -234,6 +272,8 @@ int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "";
   if (what == "equal" && argc == 2) return terrainfo::Equal();
   if (what == "fail" && argc == 4) return terrainfo::Fail(argv[2], std::atoi(argv[3]));
-  std::fprintf(stderr, "usage: mpi_channel_check equal | fail owners|rows|sums RANK\n");
+  if (what == "job" && argc == 5) return terrainfo::FailJob(argv[2], std::atoi(argv[3]), argv[4]);
+  std::fprintf(stderr,
+               "usage: mpi_channel_check equal | fail owners|rows|sums RANK | job MODE RANK DIR\n");
   return 2;
 }

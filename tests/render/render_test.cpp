@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "channel/rasterizer.h"
-#include "core/error.h"
-#include "render/render_internal.h"
-#include "render/renderer.h"
-#include "test_util.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/error.h"
+#include "src/render/render_internal.h"
+#include "src/render/renderer.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

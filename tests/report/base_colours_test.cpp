@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "report/base_colours.h"
+#include "src/report/base_colours.h"
 
 namespace terrainfo {
 namespace {

@@ -1,14 +1,14 @@
 // Decimation for the report's viewer (src/report/decimate.h): budget kept, values preserved on
 // average, small meshes untouched, deterministic.
-#include "report/decimate.h"
+#include "src/report/decimate.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "core/error.h"
-#include "test_util.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "report/report_files.h"
-#include "test_util.h"
+#include "src/report/report_files.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

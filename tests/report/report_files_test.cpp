@@ -1,12 +1,12 @@
 // Embedded data of the report (src/report/report_files.h): base64 by RFC 4648's test vectors,
 // buffers read back bit for bit.
-#include "report/report_files.h"
+#include "src/report/report_files.h"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 
-#include "core/error.h"
+#include "src/core/error.h"
 
 namespace terrainfo::report {
 namespace {

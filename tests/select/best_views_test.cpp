@@ -8,8 +8,8 @@
 #include <random>
 #include <string>
 
-#include "core/error.h"
-#include "select/best_views.h"
+#include "src/core/error.h"
+#include "src/select/best_views.h"
 
 namespace terrainfo {
 namespace {

@@ -6,9 +6,9 @@
 #include <sstream>
 #include <random>
 
-#include "channel/channel_file.h"
-#include "core/error.h"
-#include "test_util.h"
+#include "src/channel/channel_file.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "select/merged_views.h"
+#include "src/select/merged_views.h"
 
 namespace terrainfo {
 namespace {

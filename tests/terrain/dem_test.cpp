@@ -13,9 +13,9 @@
 #include <map>
 #include <numbers>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "test_config.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "terrain/export_textured.h"
 #include "terrain/mesh_import.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

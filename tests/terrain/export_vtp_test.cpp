@@ -12,9 +12,9 @@
 
 #include <cmath>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "terrain/export.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -5,10 +5,10 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "terrain/dem.h"
 #include "terrain/orthophoto.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

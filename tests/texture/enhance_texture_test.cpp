@@ -5,12 +5,12 @@
 
 #include <cmath>
 
-#include "core/error.h"
+#include "src/core/error.h"
 #include "texture/atlas_bake.h"
 #include "texture/blend.h"
 #include "texture/obscurance.h"
 #include "viewsets/raycast.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace terrainfo {
 namespace {

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/image.h"
+#include "src/core/error.h"
+#include "src/core/image.h"
 #include "test_config.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 #include "texture/image_io.h"
 
 namespace terrainfo {

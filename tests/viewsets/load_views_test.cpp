@@ -8,8 +8,8 @@
 #include <limits>
 #include <random>
 
-#include "core/error.h"
-#include "test_util.h"
+#include "src/core/error.h"
+#include "tests/test_util.h"
 #include "viewsets/orientation.h"
 
 namespace terrainfo {

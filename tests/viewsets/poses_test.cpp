@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/rotation.h"
-#include "core/text.h"
+#include "src/core/error.h"
+#include "src/core/rotation.h"
+#include "src/core/text.h"
 #include "viewsets/georef.h"
 #include "viewsets/orientation.h"
 #include "viewsets/poses.h"
