@@ -41,6 +41,7 @@ if(TERRAINFO_CLANG_TIDY)
 endif()
 
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of the channel file
 find_package(GDAL CONFIG QUIET)
 if(NOT GDAL_FOUND)
   find_package(GDAL REQUIRED)

@@ -24,6 +24,7 @@ PACKAGES=(
   libembree-dev                   # the Embree ray-casting engine (docs/engines.md)
   libcli11-dev nlohmann-json3-dev # arguments, JSON
   libexpat1-dev                   # Metashape camera XML
+  zlib1g-dev                      # CRC-32 of the channel file
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   assimp-testmodels               # real OBJ/MTL/PLY models the mesh-import tests read (BSD-3)
   help2man file                   # the man page (from --help); cpack -G DEB's dependency scan

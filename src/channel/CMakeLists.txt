@@ -14,7 +14,7 @@ add_library(terrainfo_channel
   channel.cpp
   channel_runner.cpp)
 target_include_directories(terrainfo_channel PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(terrainfo_channel PUBLIC terrainfo_core PRIVATE terrainfo_warnings)
+target_link_libraries(terrainfo_channel PUBLIC terrainfo_core PRIVATE ZLIB::ZLIB terrainfo_warnings)
 # The analytic areas' AVX-512 kernels must round as the scalar code they mirror
 # (analytic_areas.cpp): no fused multiply-adds in them. Only their target("avx512f") functions have
 # FMA instructions to contract into (the other files are built for the x86-64 baseline), so this is

@@ -1,15 +1,21 @@
 #include "src/channel/channel_file.h"
 
-#include <array>
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string_view>
+#include <thread>
+
+#include <zlib.h>
 
 #include "src/channel/area_code.h"
 #include "src/channel/row_encoding.h"
 #include "src/core/error.h"
+#include "src/core/memory_budget.h"
+#include "src/core/tasks.h"
 
 namespace terrainfo {
 
@@ -18,15 +24,6 @@ namespace {
 constexpr char kMagic[8] = {'T', 'F', 'C', 'H', 'A', 'N', 'N', 'L'};
 constexpr char kEndMagic[8] = {'T', 'F', 'C', 'H', 'E', 'N', 'D', '.'};
 
-std::array<uint32_t, 256> MakeCrcTable() {
-  std::array<uint32_t, 256> t{};
-  for (uint32_t n = 0; n < 256; ++n) {
-    uint32_t c = n;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[n] = c;
-  }
-  return t;
-}
 
 void PutVarint(std::vector<uint8_t>& out, uint64_t v) {
   while (v >= 0x80) {
@@ -46,27 +43,35 @@ void PutRaw(std::vector<uint8_t>& out, T value) {  // little-endian hosts (check
 // A bounds-checked cursor over the file's bytes; every failure names the file and the place.
 class Cursor {
  public:
-  Cursor(const std::string& path, const std::vector<uint8_t>& data) : path_(path), data_(data) {}
+  Cursor(const std::string& path, const uint8_t* data, size_t size)
+      : path_(path), data_(data), size_(size) {}
   size_t pos() const { return pos_; }
-  size_t left() const { return data_.size() - pos_; }
-  const uint8_t* at(size_t p) const { return data_.data() + p; }
+  size_t left() const { return size_ - pos_; }
+  const uint8_t* at(size_t p) const { return data_ + p; }
   void Need(size_t n, const std::string& where) const {
     if (left() < n) {
       ThrowInput(path_, "truncated: the file ends inside " + where + " (" +
-                            std::to_string(data_.size()) +
-                            " bytes; written by an interrupted run?)");
+                            std::to_string(size_) + " bytes; written by an interrupted run?)");
     }
   }
   template <class T>
   T Raw(const std::string& where) {
     Need(sizeof(T), where);
     T v;
-    std::memcpy(&v, data_.data() + pos_, sizeof(T));
+    std::memcpy(&v, data_ + pos_, sizeof(T));
     pos_ += sizeof(T);
     return v;
   }
   uint64_t Varint(const std::string& where) {
     uint64_t v = 0;
+    if (left() >= 10) {  // room for the longest varint: no bounds check per byte
+      for (int shift = 0; shift < 64; shift += 7) {
+        const uint8_t b = data_[pos_++];
+        v |= static_cast<uint64_t>(b & 0x7F) << shift;
+        if (!(b & 0x80)) return v;
+      }
+      ThrowInput(path_, "corrupt: an over-long number in " + where);
+    }
     for (int shift = 0; shift < 64; shift += 7) {
       Need(1, where);
       const uint8_t b = data_[pos_++];
@@ -82,7 +87,8 @@ class Cursor {
 
  private:
   const std::string& path_;
-  const std::vector<uint8_t>& data_;
+  const uint8_t* data_;
+  size_t size_;
   size_t pos_ = 0;
 };
 
@@ -92,7 +98,8 @@ std::vector<uint8_t> ReadAll(const std::string& path) {
     ThrowInput(path, "cannot open the channel file (write it with terrainfo channel " +
                          OptionName("keep_channel") + ")");
   const std::streamoff size = in.tellg();
-  std::vector<uint8_t> data(static_cast<size_t>(size > 0 ? size : 0));
+  std::vector<uint8_t> data;
+  ResizeOnHugePages(data, static_cast<size_t>(size > 0 ? size : 0));
   in.seekg(0);
   if (!data.empty() && !in.read(reinterpret_cast<char*>(data.data()), size)) {
     throw IoError(path + ": read failed");
@@ -127,61 +134,124 @@ ChannelFileHeader ReadHeader(const std::string& path, Cursor& c) {
   return h;
 }
 
-// Decodes one row's payload into the channel; returns false when the payload does not parse to
-// exactly its length.
-void ReadRow(const std::string& path, Cursor& c, size_t v, SparseChannel& ch) {
-  const std::string where = "the row of view " + std::to_string(v);
-  const size_t start = c.pos();
-  const uint64_t count = c.Varint(where);
-  const uint8_t encoding = c.Raw<uint8_t>(where);
-  const double total = c.Raw<double>(where);
-  const double unit = c.Raw<double>(where);
+// A row as its fixed fields describe it; its bytes [start, end) are checksummed by crc.
+struct RowHead {
+  uint64_t count = 0;
+  uint8_t encoding = 0;
+  double total = 0, unit = 0;
+  size_t start = 0, payload_start = 0, end = 0;
+  uint32_t crc = 0;
+};
+
+std::string RowPlace(size_t v) { return "the row of view " + std::to_string(v); }
+
+// Reads a row's fixed fields and steps over it. The checksum is verified here only when the fields
+// are impossible (so that a damaged row is reported as damaged), else by DecodeRow.
+RowHead ReadRowHead(const std::string& path, Cursor& c, size_t v) {
+  const std::string where = RowPlace(v);
+  RowHead h;
+  h.start = c.pos();
+  h.count = c.Varint(where);
+  h.encoding = c.Raw<uint8_t>(where);
+  h.total = c.Raw<double>(where);
+  h.unit = c.Raw<double>(where);
   const uint64_t payload = c.Varint(where);
   c.Need(payload, where);
-  const size_t payload_start = c.pos();
+  h.payload_start = c.pos();
   c.Skip(payload, where);
-  const size_t end = c.pos();
-  const uint32_t crc = c.Raw<uint32_t>(where);
-  if (Crc32(c.at(start), end - start) != crc)
-    ThrowInput(path, "corrupt: checksum mismatch in " + where);
-  if (encoding > kRowAreaCode || count > payload)
+  h.end = c.pos();
+  h.crc = c.Raw<uint32_t>(where);
+  if (h.encoding > kRowAreaCode || h.count > payload) {
+    if (Crc32(c.at(h.start), h.end - h.start) != h.crc)
+      ThrowInput(path, "corrupt: checksum mismatch in " + where);
     ThrowInput(path, "corrupt: bad encoding in " + where);
+  }
+  return h;
+}
+
+// Verifies a row's checksum and decodes its count ids and areas into ids[] and areas[].
+void DecodeRow(const std::string& path, const uint8_t* file, const RowHead& h, size_t v,
+               uint64_t num_triangles, uint32_t* ids, double* areas) {
+  if (Crc32(file + h.start, h.end - h.start) != h.crc)
+    ThrowInput(path, "corrupt: checksum mismatch in " + RowPlace(v));
   // The payload's bytes are checksummed: parse it with its own bounds.
-  std::vector<uint8_t> bytes(c.at(payload_start), c.at(end));
-  Cursor p(path, bytes);
+  Cursor p(path, file + h.payload_start, h.end - h.payload_start);
+  const std::string where = RowPlace(v);
   int64_t previous = 0;
-  for (uint64_t k = 0; k < count; ++k) {
+  for (uint64_t k = 0; k < h.count; ++k) {
     previous += UnZigZag(p.Varint(where));
-    if (previous < 0 || static_cast<uint64_t>(previous) >= ch.num_triangles) {
+    if (previous < 0 || static_cast<uint64_t>(previous) >= num_triangles) {
       ThrowInput(path,
                  "corrupt: triangle id " + std::to_string(previous) + " out of range in " + where);
     }
-    ch.ids.push_back(static_cast<uint32_t>(previous));
+    ids[k] = static_cast<uint32_t>(previous);
   }
-  for (uint64_t k = 0; k < count; ++k) {
-    if (encoding == kRowMultiples) {
-      ch.areas.push_back(static_cast<double>(p.Varint(where)) * unit);
-    } else if (encoding == kRowFloat32) {
-      ch.areas.push_back(p.Raw<float>(where));
-    } else if (encoding == kRowAreaCode) {
-      ch.areas.push_back(CodeToArea(p.Raw<uint16_t>(where)));
+  for (uint64_t k = 0; k < h.count; ++k) {
+    if (h.encoding == kRowMultiples) {
+      areas[k] = static_cast<double>(p.Varint(where)) * h.unit;
+    } else if (h.encoding == kRowFloat32) {
+      areas[k] = p.Raw<float>(where);
+    } else if (h.encoding == kRowAreaCode) {
+      areas[k] = CodeToArea(p.Raw<uint16_t>(where));
     } else {
-      ch.areas.push_back(p.Raw<double>(where));
+      areas[k] = p.Raw<double>(where);
     }
   }
   if (p.left() != 0) ThrowInput(path, "corrupt: " + where + " has trailing bytes");
-  ch.totals.push_back(total);
+}
+
+// Decodes a row at the end of `ch`.
+void AppendRow(const std::string& path, const uint8_t* file, const RowHead& h, size_t v,
+               SparseChannel& ch) {
+  const size_t first = ch.ids.size();
+  ch.ids.resize(first + h.count);
+  ch.areas.resize(first + h.count);
+  DecodeRow(path, file, h, v, ch.num_triangles, ch.ids.data() + first, ch.areas.data() + first);
+  ch.totals.push_back(h.total);
   ch.row_begin.push_back(ch.ids.size());
+}
+
+// Decodes every row into `ch` (sized for them) on a few threads; a failure is that of the first
+// failing row, whatever the threads' timing.
+void DecodeRowsInParallel(const std::string& path, const uint8_t* file,
+                          const std::vector<RowHead>& heads, SparseChannel& ch) {
+  const size_t views = heads.size();
+  ch.row_begin.assign(views + 1, 0);
+  ch.totals.resize(views);
+  for (size_t v = 0; v < views; ++v) {
+    ch.row_begin[v + 1] = ch.row_begin[v] + heads[v].count;
+    ch.totals[v] = heads[v].total;
+  }
+  ResizeOnHugePages(ch.ids, ch.row_begin[views]);
+  ResizeOnHugePages(ch.areas, ch.row_begin[views]);
+  std::vector<std::exception_ptr> errors(views);
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t v; (v = next.fetch_add(1)) < views;) {
+      try {
+        DecodeRow(path, file, heads[v], v, ch.num_triangles, ch.ids.data() + ch.row_begin[v],
+                  ch.areas.data() + ch.row_begin[v]);
+      } catch (...) {
+        errors[v] = std::current_exception();
+      }
+    }
+  };
+  const int threads = static_cast<int>(std::min<size_t>(views, std::min(ResolveThreads(0), 8)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
 }
 
 }  // namespace
 
+// zlib's CRC-32 (polynomial 0xEDB88320, reflected, initial and final XOR ~0): the same sum as
+// the table-per-byte loop it replaced, several times faster.
 uint32_t Crc32(const void* data, size_t bytes, uint32_t crc) {
-  static const std::array<uint32_t, 256> table = MakeCrcTable();
-  const auto* p = static_cast<const uint8_t*>(data);
-  crc = ~crc;
-  for (size_t i = 0; i < bytes; ++i) crc = table[(crc ^ p[i]) & 0xFF] ^ (crc >> 8);
-  return ~crc;
+  return static_cast<uint32_t>(crc32_z(crc, static_cast<const Bytef*>(data), bytes));
 }
 
 uint64_t MeshFingerprint(const Mesh& mesh) {
@@ -304,39 +374,53 @@ ChannelFile ReadChannelFile(const std::string& path) { return ReadChannelFileRow
 ChannelFile ReadChannelFileRows(const std::string& path, const std::function<bool(size_t)>& keep,
                                 const ChannelRowVisitor& visit) {
   const std::vector<uint8_t> data = ReadAll(path);
-  Cursor c(path, data);
+  Cursor c(path, data.data(), data.size());
   ChannelFile file;
   file.file_bytes = data.size();
   file.header = ReadHeader(path, c);
   SparseChannel& ch = file.channel;
   ch.num_triangles = file.header.num_triangles;
-  // Reserve from the file size: a row costs at least 2 bytes per nonzero.
-  if (!keep) {
-    ch.ids.reserve(data.size() / 3);
-    ch.areas.reserve(data.size() / 3);
-  }
-  SparseChannel skipped;  // a row that is not kept, read (and verified) alone
-  skipped.num_triangles = ch.num_triangles;
-  ViewHits row;
+  // Every row's fixed fields first: the sizes, checked against the file's, before any allocation.
+  std::vector<RowHead> heads;
   uint64_t all_nonzeros = 0;
-  for (uint64_t v = 0; v < file.header.num_views; ++v) {
-    if (c.left() >= sizeof kEndMagic &&
-        std::memcmp(c.at(c.pos()), kEndMagic, sizeof kEndMagic) == 0) {
-      ThrowInput(path, "truncated: " + std::to_string(v) + " of " +
-                           std::to_string(file.header.num_views) + " view rows");
+  try {
+    for (uint64_t v = 0; v < file.header.num_views; ++v) {
+      if (c.left() >= sizeof kEndMagic &&
+          std::memcmp(c.at(c.pos()), kEndMagic, sizeof kEndMagic) == 0) {
+        ThrowInput(path, "truncated: " + std::to_string(v) + " of " +
+                             std::to_string(file.header.num_views) + " view rows");
+      }
+      heads.push_back(ReadRowHead(path, c, v));
+      all_nonzeros += heads.back().count;
     }
-    SparseChannel& into = !keep || keep(v) ? ch : skipped;
-    if (&into == &skipped) {
-      skipped.ids.clear();
-      skipped.areas.clear();
-      skipped.totals.clear();
-      skipped.row_begin.assign(1, 0);
+  } catch (const InputError&) {
+    // A damaged row misleads the reading of those after it: report the first row whose checksum
+    // fails, if one does, rather than what its damage made of the next ones.
+    for (size_t v = 0; v < heads.size(); ++v) {
+      if (Crc32(data.data() + heads[v].start, heads[v].end - heads[v].start) != heads[v].crc)
+        ThrowInput(path, "corrupt: checksum mismatch in " + RowPlace(v));
     }
-    ReadRow(path, c, v, into);
-    all_nonzeros += into.RowSize(into.NumViews() - 1);
-    if (visit) {
-      into.GetRow(into.NumViews() - 1, row);
-      visit(file.header, v, row);
+    throw;
+  }
+  if (!keep && !visit) {
+    DecodeRowsInParallel(path, data.data(), heads, ch);
+  } else {
+    SparseChannel skipped;  // a row that is not kept, read (and verified) alone
+    skipped.num_triangles = ch.num_triangles;
+    ViewHits row;
+    for (uint64_t v = 0; v < heads.size(); ++v) {
+      SparseChannel& into = !keep || keep(v) ? ch : skipped;
+      if (&into == &skipped) {
+        skipped.ids.clear();
+        skipped.areas.clear();
+        skipped.totals.clear();
+        skipped.row_begin.assign(1, 0);
+      }
+      AppendRow(path, data.data(), heads[v], v, into);
+      if (visit) {
+        into.GetRow(into.NumViews() - 1, row);
+        visit(file.header, v, row);
+      }
     }
   }
   c.Need(sizeof kEndMagic + 12, "the footer");
@@ -352,8 +436,10 @@ ChannelFile ReadChannelFileRows(const std::string& path, const std::function<boo
   }
   if (c.left() != 0)
     ThrowInput(path, "corrupt: " + std::to_string(c.left()) + " bytes after the footer");
-  ch.ids.shrink_to_fit();
-  ch.areas.shrink_to_fit();
+  if (keep) {
+    ch.ids.shrink_to_fit();
+    ch.areas.shrink_to_fit();
+  }
   return file;
 }
 

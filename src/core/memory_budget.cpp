@@ -1,7 +1,9 @@
 #include "src/core/memory_budget.h"
 
+#include <sys/mman.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
@@ -33,6 +35,13 @@ std::string MemoryBudgetText() {
   return "the memory budget of " + FormatBytes(static_cast<double>(MemoryBudgetBytes())) +
          (env && *env ? " (TERRAINFO_MAX_MEMORY_MB)"
                       : " (three quarters of the RAM; TERRAINFO_MAX_MEMORY_MB sets it)");
+}
+
+void AdviseHugePages(const void* p, size_t bytes) {
+  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
 }  // namespace terrainfo

@@ -4,6 +4,7 @@
 // machine's physical memory.
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace terrainfo {
 
@@ -12,5 +13,19 @@ size_t MemoryBudgetBytes();
 std::string FormatBytes(double bytes);
 // The budget stated for messages: "the memory budget of 18.0 GB (TERRAINFO_MAX_MEMORY_MB)".
 std::string MemoryBudgetText();
+
+// Asks the kernel to back the whole 2 MiB pages inside [p, p + bytes) with transparent huge pages
+// (madvise MADV_HUGEPAGE; nothing where the kernel does not offer them). For large arrays filled at
+// once: they then fault in 2 MiB at a time instead of 4 KiB, which on a virtual machine is most of
+// the cost of filling them.
+void AdviseHugePages(const void* p, size_t bytes);
+
+// v.resize(n), the new storage advised as above before it is first touched.
+template <class T>
+void ResizeOnHugePages(std::vector<T>& v, size_t n) {
+  v.reserve(n);
+  AdviseHugePages(v.data(), n * sizeof(T));
+  v.resize(n);
+}
 
 }  // namespace terrainfo

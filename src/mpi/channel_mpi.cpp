@@ -20,8 +20,6 @@
 
 namespace terrainfo::mpi {
 
-namespace {}  // namespace
-
 ChannelResult ComputeChannelDistributed(const std::vector<Camera>& cameras, size_t num_triangles,
                                         const VisibilityEngine& engine,
                                         const ChannelOptions& options, Accumulation accumulation,

@@ -7,6 +7,7 @@
 
 #include "src/channel/measures.h"
 #include "src/core/error.h"
+#include "src/core/memory_budget.h"
 #include "src/core/text.h"
 
 namespace terrainfo {
@@ -42,6 +43,8 @@ Transpose BuildTranspose(const SparseChannel& ch, const ChannelTriangleStats& s,
   std::vector<uint64_t> fill(t.begin.begin(), t.begin.end() - 1);
   t.view.reset(new uint32_t[ch.NumNonzeros()]);
   t.weight.reset(new double[ch.NumNonzeros()]);
+  AdviseHugePages(t.view.get(), ch.NumNonzeros() * sizeof(uint32_t));
+  AdviseHugePages(t.weight.get(), ch.NumNonzeros() * sizeof(double));
   const size_t nv = ch.NumViews();
   const auto put = [&](size_t v, uint64_t k) {
     const uint32_t z = ch.ids[k];
