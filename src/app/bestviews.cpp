@@ -455,6 +455,7 @@ BestViewsOptions BestviewsOptions::Selection() const {
   }
   o.max_views = static_cast<size_t>(max_views);
   o.coverage_target = coverage_target;
+  o.threads = threads;
   o.Check();
   return o;
 }

@@ -32,7 +32,7 @@ struct BestviewsOptions {
   bool chapter5 = false;   // also the greedy I1 and EI1 selections and the exploratory tours
   double tour_stop =
       -1;              // tours stop at this fraction of the first EI1; -1: 0.25 (I'2), 0.15 (I'3)
-  int threads = 0;     // threads rendering the candidates (0: every core)
+  int threads = 0;     // threads rendering the candidates and building the selection (0: all)
   InputOptions input;  // the terrain, when it is no longer where the channel file says
   bool quiet = false;  // for the front end's JobProgress
   std::string out;     // the output folder

@@ -1,13 +1,16 @@
 #include "src/select/best_views.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <thread>
 
 #include "src/channel/measures.h"
 #include "src/core/error.h"
 #include "src/core/memory_budget.h"
+#include "src/core/tasks.h"
 #include "src/core/text.h"
 
 namespace terrainfo {
@@ -16,6 +19,19 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kTieRelative = 1e-12;
+
+// f(i) for i in [0, n) on `threads` threads (this one among them), items claimed in order.
+template <class F>
+void ParallelForEach(size_t n, int threads, const F& f) {
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < n;) f(i);
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads && static_cast<size_t>(k) < n; ++k) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
+}
 
 // The transpose of the channel: per triangle, the views that see it and their weights
 // p(v|z) I'k(z) = a_z(v) I'k(z) / S_z.
@@ -35,7 +51,8 @@ inline double Weight(double area, double sum, double importance) { return area /
 // uncovered triangles and its count of them.
 Transpose BuildTranspose(const SparseChannel& ch, const ChannelTriangleStats& s,
                          const std::vector<double>& importance, const std::vector<uint8_t>& covered,
-                         std::vector<double>& score, std::vector<uint64_t>& uncovered) {
+                         int threads_requested, std::vector<double>& score,
+                         std::vector<uint64_t>& uncovered) {
   Transpose t;
   t.begin.assign(ch.num_triangles + 1, 0);
   for (uint32_t z : ch.ids) ++t.begin[z + 1];
@@ -64,20 +81,29 @@ Transpose BuildTranspose(const SparseChannel& ch, const ChannelTriangleStats& s,
       }
     }
   }
+  const int threads = ResolveThreads(threads_requested);
   if (ascending) {
+    // Blocks of triangles whose slots fit in cache; each block finds its part of every row by
+    // binary search, so that the blocks are independent and may run on several threads.
     constexpr size_t kBlockSlots = size_t{1} << 17;  // ~1.5 MB of view ids and weights
-    std::vector<uint64_t> cursor(ch.row_begin.begin(), ch.row_begin.end() - 1);
-    size_t z0 = 0;
-    while (z0 < ch.num_triangles) {
+    std::vector<size_t> block_start = {0};
+    while (block_start.back() < ch.num_triangles) {
+      const size_t z0 = block_start.back();
       size_t z1 = z0 + 1;
       while (z1 < ch.num_triangles && t.begin[z1 + 1] - t.begin[z0] <= kBlockSlots) ++z1;
-      for (size_t v = 0; v < nv; ++v) {
-        uint64_t k = cursor[v];
-        for (const uint64_t end = ch.row_begin[v + 1]; k < end && ch.ids[k] < z1; ++k) put(v, k);
-        cursor[v] = k;
-      }
-      z0 = z1;
+      block_start.push_back(z1);
     }
+    ParallelForEach(block_start.size() - 1, threads, [&](size_t b) {
+      const uint32_t z0 = static_cast<uint32_t>(block_start[b]);
+      const uint32_t z1 = static_cast<uint32_t>(block_start[b + 1]);
+      for (size_t v = 0; v < nv; ++v) {
+        const uint32_t* row = ch.ids.data() + ch.row_begin[v];
+        const uint32_t* row_end = ch.ids.data() + ch.row_begin[v + 1];
+        for (const uint32_t* k = std::lower_bound(row, row_end, z0); k < row_end && *k < z1; ++k) {
+          put(v, static_cast<uint64_t>(k - ch.ids.data()));
+        }
+      }
+    });
   } else {
     for (size_t v = 0; v < nv; ++v) {
       for (uint64_t k = ch.row_begin[v]; k < ch.row_begin[v + 1]; ++k) put(v, k);
@@ -85,7 +111,7 @@ Transpose BuildTranspose(const SparseChannel& ch, const ChannelTriangleStats& s,
   }
   score.assign(nv, 0.0);
   uncovered.assign(nv, 0);
-  for (size_t v = 0; v < nv; ++v) {
+  ParallelForEach(nv, threads, [&](size_t v) {  // each view's sum in stored order, on one thread
     double sum = 0;
     uint64_t open = 0;
     for (uint64_t k = ch.row_begin[v]; k < ch.row_begin[v + 1]; ++k) {
@@ -96,7 +122,7 @@ Transpose BuildTranspose(const SparseChannel& ch, const ChannelTriangleStats& s,
     }
     score[v] = sum;
     uncovered[v] = open;
-  }
+  });
   return t;
 }
 
@@ -252,7 +278,8 @@ BestViewsResult SelectBestViews(const SparseChannel& ch, const ChannelTriangleSt
   r.covered = initially_covered ? *initially_covered : std::vector<uint8_t>(nz, 0);
   std::vector<double> score;
   std::vector<uint64_t> uncovered;
-  const Transpose t = BuildTranspose(ch, s, importance, r.covered, score, uncovered);
+  const Transpose t =
+      BuildTranspose(ch, s, importance, r.covered, options.threads, score, uncovered);
   std::vector<uint8_t> selectable(nv, 1);
   if (allowed) selectable = *allowed;
   for (size_t z = 0; z < nz; ++z) {

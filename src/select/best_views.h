@@ -43,6 +43,8 @@ struct BestViewsOptions {
   size_t max_views = 10;              // N ≥ 1
   CoverageCriterion criterion;        // default quality:0.5
   double coverage_target = 0.9;       // in (0, 1]
+  int threads = 0;                    // threads building the transpose (0: every core); the
+                                      // selection does not depend on it
   void Check() const;                 // FieldError naming max_views, coverage_target or criterion
 };
 

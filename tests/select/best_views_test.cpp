@@ -290,6 +290,33 @@ TEST(BestViews, IncrementalEqualsRecomputationOnRandomChannels) {
   }
 }
 
+// Large enough for the transpose to be built in many blocks (one per ~131K slots), on several
+// threads: the selection is bitwise that of one thread.
+TEST(BestViews, ThreadsDoNotChangeTheSelection) {
+  std::mt19937_64 rng(11);
+  const SparseChannel ch = RandomChannel(rng, 120000, 24, false);
+  ASSERT_GT(ch.NumNonzeros(), 5u * (size_t{1} << 17));
+  const ChannelTriangleStats s = ComputeTriangleStats(ch);
+  const std::vector<double> imp = ScaledImportance(s, ViewScore::kVq1);
+  BestViewsOptions o = Opts("quality:0.5", 8, 1.0);
+  o.threads = 1;
+  const BestViewsResult one = SelectBestViews(ch, s, imp, o);
+  ASSERT_GE(one.steps.size(), 3u);
+  for (int threads : {2, 3, 8}) {
+    o.threads = threads;
+    const BestViewsResult r = SelectBestViews(ch, s, imp, o);
+    ASSERT_EQ(r.steps.size(), one.steps.size()) << threads;
+    for (size_t k = 0; k < r.steps.size(); ++k) {
+      EXPECT_EQ(r.steps[k].view, one.steps[k].view) << threads;
+      EXPECT_EQ(r.steps[k].gain, one.steps[k].gain) << threads;  // bitwise
+      EXPECT_EQ(r.steps[k].cumulative_gain, one.steps[k].cumulative_gain) << threads;
+      EXPECT_EQ(r.steps[k].coverage, one.steps[k].coverage) << threads;
+      EXPECT_EQ(r.steps[k].newly_covered, one.steps[k].newly_covered) << threads;
+    }
+    EXPECT_EQ(r.best_view, one.best_view) << threads;
+  }
+}
+
 TEST(BestViews, TiesGoToTheLowestViewDeterministically) {
   // Views 1 and 2 are identical, view 0 sees less: 1 wins over 2 every time.
   const SparseChannel ch =
