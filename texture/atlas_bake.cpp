@@ -3,32 +3,15 @@
 #include "src/core/tasks.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 #include "src/core/error.h"
+#include "src/core/parallel_for.h"
 
 namespace terrainfo {
 namespace {
 
 constexpr int kBandRows = 32;
-
-// Runs body(k) for k in [0, n) on `threads` workers taking items in turn (dynamic balance; the
-// result never depends on which worker ran an item).
-template <typename Body>
-void ParallelFor(size_t n, int threads, Body body) {
-  const int workers =
-      static_cast<int>(std::min<size_t>(static_cast<size_t>(threads), std::max<size_t>(n, 1)));
-  std::atomic<size_t> next{0};
-  auto run = [&] {
-    for (size_t k = next++; k < n; k = next++) body(k);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(run);
-  run();
-  for (std::thread& t : pool) t.join();
-}
 
 struct PixelTriangle {
   double x[3], y[3];  // texel-space corner positions (x = u·W, y = (1 − v)·H)

@@ -3,13 +3,12 @@
 #include "src/core/tasks.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <thread>
 
 #include "src/core/error.h"
+#include "src/core/parallel_for.h"
 #include "src/core/text.h"
 
 namespace terrainfo {
@@ -95,20 +94,12 @@ ObscuranceResult ComputeObscurance(const Mesh& mesh, const ObscuranceOptions& o,
   const double lift = 1e-6 * std::max(radius, 1e-9);
   const size_t n = mesh.NumTriangles();
   r.obscurance.assign(n, 0.0);
-  const int workers = ResolveThreads(o.threads);
-  std::atomic<size_t> next{0};
   constexpr size_t kChunk = 256;
-  auto run = [&] {
-    for (size_t first = next.fetch_add(kChunk); first < n; first = next.fetch_add(kChunk)) {
-      for (size_t z = first; z < std::min(n, first + kChunk); ++z) {
-        r.obscurance[z] = TriangleObscurance(mesh, z, o, r.max_distance_m, lift, cast);
-      }
+  ParallelFor((n + kChunk - 1) / kChunk, ResolveThreads(o.threads), [&](size_t chunk) {
+    for (size_t z = chunk * kChunk; z < std::min(n, (chunk + 1) * kChunk); ++z) {
+      r.obscurance[z] = TriangleObscurance(mesh, z, o, r.max_distance_m, lift, cast);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(run);
-  run();
-  for (std::thread& t : pool) t.join();
+  });
   r.rays_cast = static_cast<uint64_t>(n) * static_cast<uint64_t>(o.rays);
   return r;
 }

@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-#include "src/channel/parallel_for.h"
+#include "src/core/parallel_for.h"
 #include "src/channel/sparse_store.h"
 #include "src/core/error.h"
 #include "src/core/text.h"

@@ -1,13 +1,11 @@
 #include "src/channel/channel_file.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string_view>
-#include <thread>
 
 #include <zlib.h>
 
@@ -15,6 +13,7 @@
 #include "src/channel/row_encoding.h"
 #include "src/core/error.h"
 #include "src/core/memory_budget.h"
+#include "src/core/parallel_for.h"
 #include "src/core/tasks.h"
 
 namespace terrainfo {
@@ -225,22 +224,14 @@ void DecodeRowsInParallel(const std::string& path, const uint8_t* file,
   ResizeOnHugePages(ch.ids, ch.row_begin[views]);
   ResizeOnHugePages(ch.areas, ch.row_begin[views]);
   std::vector<std::exception_ptr> errors(views);
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t v; (v = next.fetch_add(1)) < views;) {
-      try {
-        DecodeRow(path, file, heads[v], v, ch.num_triangles, ch.ids.data() + ch.row_begin[v],
-                  ch.areas.data() + ch.row_begin[v]);
-      } catch (...) {
-        errors[v] = std::current_exception();
-      }
+  ParallelFor(views, std::min(ResolveThreads(0), 8), [&](size_t v) {
+    try {
+      DecodeRow(path, file, heads[v], v, ch.num_triangles, ch.ids.data() + ch.row_begin[v],
+                ch.areas.data() + ch.row_begin[v]);
+    } catch (...) {
+      errors[v] = std::current_exception();
     }
-  };
-  const int threads = static_cast<int>(std::min<size_t>(views, std::min(ResolveThreads(0), 8)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  });
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);
   }

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "src/channel/parallel_for.h"
+#include "src/core/parallel_for.h"
 #include "src/channel/sparse_store.h"
 #include "src/core/error.h"
 #include "src/core/progress.h"

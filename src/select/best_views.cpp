@@ -1,15 +1,14 @@
 #include "src/select/best_views.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <thread>
 
 #include "src/channel/measures.h"
 #include "src/core/error.h"
 #include "src/core/memory_budget.h"
+#include "src/core/parallel_for.h"
 #include "src/core/tasks.h"
 #include "src/core/text.h"
 
@@ -19,19 +18,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kTieRelative = 1e-12;
-
-// f(i) for i in [0, n) on `threads` threads (this one among them), items claimed in order.
-template <class F>
-void ParallelForEach(size_t n, int threads, const F& f) {
-  std::atomic<size_t> next{0};
-  const auto work = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < n;) f(i);
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads && static_cast<size_t>(k) < n; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& th : pool) th.join();
-}
 
 // The transpose of the channel: per triangle, the views that see it and their weights
 // p(v|z) I'k(z) = a_z(v) I'k(z) / S_z.
@@ -93,7 +79,7 @@ Transpose BuildTranspose(const SparseChannel& ch, const ChannelTriangleStats& s,
       while (z1 < ch.num_triangles && t.begin[z1 + 1] - t.begin[z0] <= kBlockSlots) ++z1;
       block_start.push_back(z1);
     }
-    ParallelForEach(block_start.size() - 1, threads, [&](size_t b) {
+    ParallelFor(block_start.size() - 1, threads, [&](size_t b) {
       const uint32_t z0 = static_cast<uint32_t>(block_start[b]);
       const uint32_t z1 = static_cast<uint32_t>(block_start[b + 1]);
       for (size_t v = 0; v < nv; ++v) {
@@ -111,7 +97,7 @@ Transpose BuildTranspose(const SparseChannel& ch, const ChannelTriangleStats& s,
   }
   score.assign(nv, 0.0);
   uncovered.assign(nv, 0);
-  ParallelForEach(nv, threads, [&](size_t v) {  // each view's sum in stored order, on one thread
+  ParallelFor(nv, threads, [&](size_t v) {  // each view's sum in stored order, on one thread
     double sum = 0;
     uint64_t open = 0;
     for (uint64_t k = ch.row_begin[v]; k < ch.row_begin[v + 1]; ++k) {

@@ -31,8 +31,9 @@ import json, os, sys
 d = sys.argv[1]
 r = json.load(open(os.path.join(d, "report.json")))
 size = sum(os.path.getsize(os.path.join(p, f)) for p, _, fs in os.walk(d) for f in fs)
-print("%s: report.json %s; folder %.0f MB, data.js %.0f MB, written in %.1f s" % (
-    d, json.dumps({k: r[k] for k in r if "triangles" in k}), size / 1e6,
+m = r["mesh"]
+print("%s: %d triangles, %d in the viewer; folder %.0f MB, data.js %.0f MB, written in %.1f s" % (
+    d, m["triangles"], m["viewer_triangles"], size / 1e6,
     os.path.getsize(os.path.join(d, "data.js")) / 1e6, float(sys.argv[3]) - float(sys.argv[2])))
 PY
   node tests/report/browser_test.mjs "$w/report" "$w/screenshot.png" | grep -E "page ready|FAIL"
