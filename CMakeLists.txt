@@ -78,6 +78,9 @@ if(TERRAINFO_MPI)
 endif()
 add_subdirectory(src/app)  # one job per subcommand, below the command line
 add_subdirectory(src/cli)
+# `make install` and cpack do not rebuild the tree first (a test runs cpack while others run the
+# binary); the build comes before, as docs/install.md says.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 include(cmake/install.cmake)  # install rules, the build tree's share/, man page, cpack -G DEB
 add_subdirectory(samples)  # the synthetic survey generator
 
