@@ -1,6 +1,7 @@
 add_library(terrainfo_terrain
   dem.cpp
   export.cpp
+  export_ply.cpp
   export_vtp.cpp
   crs_transform.cpp
   mesh_import.cpp

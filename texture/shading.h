@@ -1,5 +1,6 @@
 #pragma once
-// Scaling of information fields for display and the grey shading of docs/method.md §6, and image output.
+// Scaling of information fields for display and the grey shading of docs/method.md §6, and image
+// output.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
-// Smallest enclosing sphere of a mesh's vertices (the frame of every generated view set, docs/method.md
-// §2). CGAL stays inside this file: the public header speaks core types only.
+// Smallest enclosing sphere of a mesh's vertices (the frame of every generated view set,
+// docs/method.md §2). CGAL stays inside this file: the public header speaks core types only.
 #include <CGAL/Min_sphere_of_spheres_d.h>
 #include <CGAL/Min_sphere_of_spheres_d_traits_3.h>
 #include <CGAL/Simple_cartesian.h>

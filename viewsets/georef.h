@@ -1,6 +1,6 @@
 #pragma once
-// Camera poses into the mesh frame (docs/method.md §1, §9): from the pose file's frame (local, a CRS, or
-// WGS84 geocentric) to the terrain's world frame minus its origin shift.
+// Camera poses into the mesh frame (docs/method.md §1, §9): from the pose file's frame (local, a
+// CRS, or WGS84 geocentric) to the terrain's world frame minus its origin shift.
 //
 // Positions are mapped point by point. Rotations follow the map's local linearisation: each camera
 // axis a becomes J·a (J the map's Jacobian at the centre, central differences over ±1 m), then the

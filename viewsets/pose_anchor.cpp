@@ -1,7 +1,7 @@
-// The reference implementation's camera text (docs/method.md §9; docs/viewsets.md, "Anchor"): a header
-// line, then per view 16 comma-separated fields: name, the centre C, and one 3-D point on each of
-// the image-corner rays, clockwise from the upper left: UL, UR, LR, LL. The file has no pixel size;
-// views get `long_side_px` on their long side and the corner rays' aspect ratio.
+// The reference implementation's camera text (docs/method.md §9; docs/viewsets.md, "Anchor"): a
+// header line, then per view 16 comma-separated fields: name, the centre C, and one 3-D point on
+// each of the image-corner rays, clockwise from the upper left: UL, UR, LR, LL. The file has no
+// pixel size; views get `long_side_px` on their long side and the corner rays' aspect ratio.
 //
 // Recovering the pinhole: the top and bottom image edges are parallel to the camera's x axis, so x
 // is along the intersection of the planes (C, UL, UR) and (C, LL, LR); y likewise from the left and

@@ -23,7 +23,6 @@ namespace {
 constexpr char kMagic[8] = {'T', 'F', 'C', 'H', 'A', 'N', 'N', 'L'};
 constexpr char kEndMagic[8] = {'T', 'F', 'C', 'H', 'E', 'N', 'D', '.'};
 
-
 void PutVarint(std::vector<uint8_t>& out, uint64_t v) {
   while (v >= 0x80) {
     out.push_back(static_cast<uint8_t>(v | 0x80));
@@ -49,8 +48,8 @@ class Cursor {
   const uint8_t* at(size_t p) const { return data_ + p; }
   void Need(size_t n, const std::string& where) const {
     if (left() < n) {
-      ThrowInput(path_, "truncated: the file ends inside " + where + " (" +
-                            std::to_string(size_) + " bytes; written by an interrupted run?)");
+      ThrowInput(path_, "truncated: the file ends inside " + where + " (" + std::to_string(size_) +
+                            " bytes; written by an interrupted run?)");
     }
   }
   template <class T>

@@ -66,7 +66,8 @@ void AddBestviewsCommand(CLI::App& app, Action& action) {
       "--tour-stop", a->tour_stop,
       "Exploratory tour: stop when EI1 of the visited set falls to this fraction of the "
       "first view's (default 0.25 with I'2, 0.15 with I'3)");
-  cmd->add_option("--threads", a->threads, "Threads for rendering candidates and building the selection (0 = all cores)")
+  cmd->add_option("--threads", a->threads,
+                  "Threads for rendering candidates and building the selection (0 = all cores)")
       ->capture_default_str();
   AddInputOptions(*cmd, a->input);
   cmd->add_option("--out", a->out, "Output folder (created; files written only on success)")

@@ -1,7 +1,7 @@
 #pragma once
-// The canonical pinhole camera (docs/method.md §9). A world point X maps to pixel coordinates through
-// x = K·R·(X − C): camera x right, y down, z forward; pixel origin at the top-left corner of the
-// top-left pixel, so pixel (i, j) has its centre at (i + 0.5, j + 0.5).
+// The canonical pinhole camera (docs/method.md §9). A world point X maps to pixel coordinates
+// through x = K·R·(X − C): camera x right, y down, z forward; pixel origin at the top-left corner
+// of the top-left pixel, so pixel (i, j) has its centre at (i + 0.5, j + 0.5).
 #include <array>
 #include <optional>
 #include <string>

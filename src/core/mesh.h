@@ -32,8 +32,9 @@ struct Mesh {
   size_t NumVertices() const { return vertices.size(); }
 };
 
-// Per-vertex values of a per-triangle field for smooth display (docs/method.md §6): the area-weighted
-// mean over the vertex's incident triangles whose value is finite; NaN when there is none.
+// Per-vertex values of a per-triangle field for smooth display (docs/method.md §6): the
+// area-weighted mean over the vertex's incident triangles whose value is finite; NaN when there is
+// none.
 std::vector<double> VertexValues(const Mesh& mesh, const std::vector<double>& per_triangle);
 
 // The mesh of the triangles flagged in `keep` (one flag a triangle), in the same frame, with only

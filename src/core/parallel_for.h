@@ -31,8 +31,8 @@ void ParallelFor(size_t n, int threads, MakeState make_state, Body body) {
       next = n;
     }
   };
-  const size_t workers = std::min<size_t>(static_cast<size_t>(std::max(threads, 1)),
-                                          std::max<size_t>(n, 1));
+  const size_t workers =
+      std::min<size_t>(static_cast<size_t>(std::max(threads, 1)), std::max<size_t>(n, 1));
   std::vector<std::thread> pool;
   for (size_t t = 1; t < workers; ++t) pool.emplace_back(run);
   run();
@@ -44,7 +44,8 @@ void ParallelFor(size_t n, int threads, MakeState make_state, Body body) {
 template <class Body>
 void ParallelFor(size_t n, int threads, Body body) {
   struct None {};
-  ParallelFor(n, threads, [] { return None{}; }, [&](size_t k, None&) { body(k); });
+  ParallelFor(
+      n, threads, [] { return None{}; }, [&](size_t k, None&) { body(k); });
 }
 
 }  // namespace terrainfo

@@ -1,5 +1,6 @@
 // Benchmark of terrainfo bestviews (docs/bestviews.md):
-//  - BM_SelectBestViews: the docs/method.md §7 greedy selecting 50 views from a synthetic channel of
+//  - BM_SelectBestViews: the docs/method.md §7 greedy selecting 50 views from a synthetic channel
+//  of
 //    1M triangles and 642 views (each view sees a random window of the triangles; analytic
 //    area codes), the per-triangle statistics (S_z, m_z, I1–I3) timed separately;
 //  - BM_ReadVsRender: a rendered channel (synthetic terrain, hemisphere:42 at 640 px, analytic)

@@ -1,5 +1,5 @@
-// Area modes (docs/method.md §3, issue 3): analytic areas against exact geometry and high-resolution
-// pixel counts, supersampling in tiles, and the channel identities in every mode.
+// Area modes (docs/method.md §3, issue 3): analytic areas against exact geometry and
+// high-resolution pixel counts, supersampling in tiles, and the channel identities in every mode.
 #include <gtest/gtest.h>
 
 #include <cmath>

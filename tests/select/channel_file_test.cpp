@@ -145,7 +145,7 @@ TEST(ChannelFile, AnotherMeshIsRejected) {
 }
 
 TEST(ChannelFile, Crc32IsZlibs) {
-  EXPECT_EQ(Crc32("123456789", 9), 0xCBF43926u);  // the standard check value
+  EXPECT_EQ(Crc32("123456789", 9), 0xCBF43926u);                // the standard check value
   EXPECT_EQ(Crc32("6789", 4, Crc32("12345", 5)), 0xCBF43926u);  // continued from a running sum
 }
 
