@@ -31,7 +31,7 @@ PACKAGES=(
 )
 # Only for `setup.sh test`: the browser test of the HTML report (docs/report.md) drives Debian's
 # Chromium with playwright-core, which npm installs (Node and npm: below).
-TEST_PACKAGES=(chromium python3)  # python3: the documentation tests (tests/docs)
+TEST_PACKAGES=(chromium python3 python3-gdal)  # python3: the documentation tests (tests/docs); python3-gdal: GDAL's COG validator (tests/terrain/gis_outputs_test.cpp)
 # Node and npm only where there are none: a machine may have another Node distribution (NodeSource,
 # /usr/local) whose package conflicts with Debian's npm, so the test is `command -v`, not dpkg.
 command -v node >/dev/null || TEST_PACKAGES+=(nodejs)
@@ -60,12 +60,14 @@ install_deps() {  # install_deps [extra packages...]
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
-# For the tests only: playwright-core (the browser test's driver) and the pinned three.js and
+# For the tests only: playwright-core (the browser test's driver), gltf-validator (the Khronos glTF
+# validator enhance_cli_test runs on .glb files) and the pinned three.js and
 # Chart.js that the vendored copies in src/report/web/vendor are checked against, from the lockfile.
 # Reports never need npm: their libraries are vendored (src/report/web/vendor/README.md).
 test_web_deps() {
   [ -f src/report/web/node_modules/three/build/three.min.js ] &&
-    [ -d src/report/web/node_modules/playwright-core ] && return
+    [ -d src/report/web/node_modules/playwright-core ] &&
+    [ -d src/report/web/node_modules/gltf-validator ] && return
   (cd src/report/web && npm ci --no-audit --no-fund)
 }
 

@@ -1,7 +1,8 @@
 // Writes samples/helicopter_survey/: a SYNTHETIC oblique helicopter survey over the sample DEM
-// (samples/README.md). Three flight lines run along the Pine Mountain front (azimuth 55°) south
-// of it, each at its own height above the ground and camera tilt, with the camera looking
-// across the line towards the mountain (azimuth 325°), as outcrop surveys are flown. The same 60
+// (samples/README.md). Three flight lines run parallel to the Pine Mountain front (azimuth 55°)
+// north-west of the DEM's centre line (2, 4 and 6 km from it), each at its own height above the
+// ground and camera tilt, with the camera looking across the line to the north-west (azimuth
+// 325°, away from the centre line), oblique photos at a stand-off. The same 60
 // photos are written as
 //   poses.csv             generic CSV, WGS84 lat/lon/ellipsoidal h, yaw/pitch/roll (NED), mm focal
 //   colmap/*.txt          COLMAP text model (cameras.txt, images.txt, points3D.txt), in the
@@ -31,7 +32,7 @@ using namespace terrainfo;
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct Line {
-  double offset_m;   // across the line (towards azimuth 145°, away from the mountain)
+  double offset_m;   // across the line, along azimuth 145° (negative: north-west of the centre)
   double height_m;   // above the ground under the camera
   double pitch_deg;  // camera tilt (negative = down)
 };

@@ -1,6 +1,8 @@
 add_library(terrainfo_terrain
   dem.cpp
   export.cpp
+  cog.cpp
+  gis_sidecars.cpp
   export_ply.cpp
   export_vtp.cpp
   crs_transform.cpp

@@ -1,5 +1,5 @@
-// Per-triangle field exports on the DEM's own grid: GeoTIFF (GDAL). The PLY writer is in
-// export_ply.cpp. Contracts in terrain/export.h and docs/terrain.md.
+// Per-triangle field exports on the DEM's own grid: Cloud-Optimized GeoTIFF (GDAL). The PLY writer
+// is in export_ply.cpp. Contracts in terrain/export.h and docs/terrain.md.
 #include "terrain/export.h"
 
 #include <cpl_conv.h>
@@ -19,6 +19,7 @@
 
 #include "src/core/error.h"
 #include "src/core/text.h"
+#include "terrain/cog.h"
 #include "terrain/gdal_scope.h"
 
 namespace terrainfo {
@@ -62,53 +63,6 @@ std::vector<double> CellValues(const DemGrid& grid, const std::vector<double>& p
 
 // ---- GeoTIFF --------------------------------------------------------------------------------
 
-namespace {
-
-GDALDatasetUniquePtr CreateGeoTiff(const std::string& path, const DemGrid& grid,
-                                   gdal::ErrorScope& errors) {
-  gdal::EnsureRegistered();
-  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
-  if (!driver) ThrowIo(path, "GDAL has no GTiff driver");
-  CPLStringList create_options;
-  create_options.SetNameValue("COMPRESS", "DEFLATE");
-  create_options.SetNameValue("PREDICTOR", "3");  // floating-point predictor: better DEFLATE
-  create_options.SetNameValue("BIGTIFF", "IF_SAFER");
-  GDALDatasetUniquePtr ds(
-      driver->Create(path.c_str(), grid.width, grid.height, 1, GDT_Float32, create_options.List()));
-  if (!ds) ThrowIo(path, "cannot create GeoTIFF" + errors.Suffix());
-  return ds;
-}
-
-void SetGeoreferencing(const std::string& path, GDALDataset& ds, const DemGrid& grid,
-                       gdal::ErrorScope& errors) {
-  std::array<double, 6> gt = grid.geotransform;
-  if (ds.SetGeoTransform(gt.data()) != CE_None) {
-    ThrowIo(path, "cannot set the geotransform" + errors.Suffix());
-  }
-  if (!grid.crs_wkt.empty() && ds.SetProjection(grid.crs_wkt.c_str()) != CE_None) {
-    ThrowIo(path, "cannot set the CRS" + errors.Suffix());
-  }
-}
-
-// Rows go out one at a time as float, NaN replaced by the nodata value.
-void WriteRows(const std::string& path, GDALRasterBand& band, const DemGrid& grid,
-               const std::vector<double>& cells, double nodata, gdal::ErrorScope& errors) {
-  const size_t w = static_cast<size_t>(grid.width);
-  std::vector<float> row(w);
-  for (int r = 0; r < grid.height; ++r) {
-    const double* src = cells.data() + static_cast<size_t>(r) * w;
-    for (size_t c = 0; c < w; ++c) {
-      row[c] = static_cast<float>(std::isnan(src[c]) ? nodata : src[c]);
-    }
-    if (band.RasterIO(GF_Write, 0, r, grid.width, 1, row.data(), grid.width, 1, GDT_Float32, 0, 0,
-                      nullptr) != CE_None) {
-      ThrowIo(path, "cannot write row " + std::to_string(r) + errors.Suffix());
-    }
-  }
-}
-
-}  // namespace
-
 void WriteGeoTiff(const std::string& path, const DemGrid& grid, const std::vector<double>& cells,
                   double nodata, const std::string& description) {
   const size_t n = static_cast<size_t>(grid.width) * static_cast<size_t>(grid.height);
@@ -117,20 +71,26 @@ void WriteGeoTiff(const std::string& path, const DemGrid& grid, const std::vecto
                 std::to_string(grid.width) + " x " + std::to_string(grid.height) + " grid");
   }
   gdal::ErrorScope errors;
-  GDALDatasetUniquePtr ds = CreateGeoTiff(path, grid, errors);
+  // The whole raster in memory first (float, NaN replaced by the nodata value), then copied
+  // through the COG driver, which tiles it and builds the overviews.
+  std::vector<float> values(n);
+  for (size_t k = 0; k < n; ++k)
+    values[k] = static_cast<float>(std::isnan(cells[k]) ? nodata : cells[k]);
+  GDALDatasetUniquePtr mem;
   try {
-    SetGeoreferencing(path, *ds, grid, errors);
-    GDALRasterBand& band = *ds->GetRasterBand(1);
-    band.SetNoDataValue(nodata);
-    if (!description.empty()) band.SetDescription(description.c_str());
-    WriteRows(path, band, grid, cells, nodata, errors);
-    ds.reset();  // flushes and closes; GDAL reports write failures through the handler
-    if (errors.HadFailure()) ThrowIo(path, "cannot write GeoTIFF" + errors.Suffix());
-  } catch (...) {
-    ds.reset();
-    VSIUnlink(path.c_str());  // never leave a half-written raster behind
-    throw;
+    mem = MemRaster(grid.width, grid.height, 1, GDT_Float32, grid.geotransform.data(), grid.crs_wkt,
+                    errors);
+  } catch (const Error& e) {
+    ThrowIo(path, e.what());
   }
+  GDALRasterBand& band = *mem->GetRasterBand(1);
+  band.SetNoDataValue(nodata);
+  if (!description.empty()) band.SetDescription(description.c_str());
+  if (band.RasterIO(GF_Write, 0, 0, grid.width, grid.height, values.data(), grid.width, grid.height,
+                    GDT_Float32, 0, 0, nullptr) != CE_None) {
+    ThrowIo(path, "cannot fill the raster" + errors.Suffix());
+  }
+  WriteCog(*mem, path, errors);
 }
 
 }  // namespace terrainfo

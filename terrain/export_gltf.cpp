@@ -159,6 +159,8 @@ void WriteGlb(const std::string& path, const TexturedMesh& m, const std::string&
       }
       pbr["baseColorTexture"] = {{"index", it->second}};
     }
+    // Consistent with the texture: blended only where some texel is (partly) transparent.
+    material["alphaMode"] = textured && m.materials[mat].texture_alpha ? "BLEND" : "OPAQUE";
     material["pbrMetallicRoughness"] = pbr;
     materials.push_back(material);
     json attributes = {{"POSITION", b.Accessor(p.pos, 3, "VEC3", true)}};

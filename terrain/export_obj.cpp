@@ -70,7 +70,9 @@ bool TexturedMesh::Textured(size_t z) const {
   return t[0] != kNone && t[1] != kNone && t[2] != kNone;
 }
 
-void WriteObj(const std::string& obj_path, const std::string& mtl_path, const TexturedMesh& m) {
+void WriteObj(const std::string& obj_path, const std::string& mtl_path, const TexturedMesh& m,
+              MeshAxes axes) {
+  const bool y_up = axes == MeshAxes::kYUp;
   const Mesh& mesh = *m.mesh;
   const std::string mtl_name = std::filesystem::path(mtl_path).filename().string();
   {
@@ -87,12 +89,19 @@ void WriteObj(const std::string& obj_path, const std::string& mtl_path, const Te
   }
   OutFile obj(obj_path);
   std::string s = FrameComments(mesh.frame, "# ");
+  s += y_up ? "# axes y-up: v = (x, z, -y) of the frame (CRS = origin + (x, -z, y))\n"
+            : "# axes z-up: v = (x, y, z) of the frame (CRS = origin + (x, y, z))\n";
   if (!m.materials.empty()) s += "mtllib " + mtl_name + "\n";
   const bool colours = m.vertex_colors.size() == mesh.NumVertices() && !m.vertex_colors.empty();
   for (size_t k = 0; k < mesh.NumVertices(); ++k) {
     const Vec3f& v = mesh.vertices[k];
     s += "v ";
-    AppendFloat(s, v.x), s += ' ', AppendFloat(s, v.y), s += ' ', AppendFloat(s, v.z);
+    AppendFloat(s, v.x), s += ' ';
+    if (y_up) {
+      AppendFloat(s, v.z), s += ' ', AppendFloat(s, -v.y);
+    } else {
+      AppendFloat(s, v.y), s += ' ', AppendFloat(s, v.z);
+    }
     if (colours) {
       for (int c = 0; c < 3; ++c)
         s += ' ', AppendFloat(s, m.vertex_colors[k][static_cast<size_t>(c)] / 255.0);
@@ -136,6 +145,13 @@ void WriteColoredPly(const std::string& path, const TexturedMesh& m) {
       }
     }
   }
+  const FaceField* quality = nullptr;
+  for (const FaceField& f : m.vertex_fields) {
+    if (!m.quality.empty() && f.name == m.quality) quality = &f;
+  }
+  if (!m.quality.empty() && !quality) {
+    throw Error("WriteColoredPly: quality field " + m.quality + " is not a vertex field");
+  }
   const bool colours = !m.vertex_colors.empty() && m.vertex_colors.size() == nv;
   bool textured = false;
   for (size_t z = 0; z < nt && !textured; ++z) textured = m.Textured(z);
@@ -157,10 +173,11 @@ void WriteColoredPly(const std::string& path, const TexturedMesh& m) {
   h += "element vertex " + std::to_string(nv) +
        "\nproperty float x\nproperty float y\nproperty float z\n";
   if (colours) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  for (const FaceField& f : m.vertex_fields) h += "property float " + f.name + "\n";
+  for (const FaceField& f : m.vertex_fields) h += "property float " + PlyScalarName(f.name) + "\n";
+  if (quality) h += "property float quality\n";
   h += "element face " + std::to_string(nt) + "\nproperty list uchar uint vertex_indices\n";
   if (textured) h += "property list uchar float texcoord\nproperty int texnumber\n";
-  for (const FaceField& f : m.face_fields) h += "property float " + f.name + "\n";
+  for (const FaceField& f : m.face_fields) h += "property float " + PlyScalarName(f.name) + "\n";
   h += "end_header\n";
   OutFile out(path);
   out.Write(h);
@@ -173,6 +190,7 @@ void WriteColoredPly(const std::string& path, const TexturedMesh& m) {
     put(mesh.vertices[k].x), put(mesh.vertices[k].y), put(mesh.vertices[k].z);
     if (colours) b.append(reinterpret_cast<const char*>(m.vertex_colors[k].data()), 3);
     for (const FaceField& f : m.vertex_fields) put(static_cast<float>(f.values[k]));
+    if (quality) put(static_cast<float>(quality->values[k]));
     if (b.size() > (1u << 20)) out.Write(b), b.clear();
   }
   for (size_t z = 0; z < nt; ++z) {

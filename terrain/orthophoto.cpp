@@ -13,6 +13,7 @@
 #include "src/core/error.h"
 #include "src/core/memory_budget.h"
 #include "src/core/progress.h"
+#include "terrain/cog.h"
 #include "terrain/gdal_scope.h"
 
 namespace terrainfo {
@@ -267,6 +268,19 @@ DrapedTexture DrapeOrthophoto(const std::string& path, const DemGrid& grid,
   return d;
 }
 
+void FillWithoutData(Image8& image) {
+  constexpr unsigned kGrey = 128;
+  for (size_t k = 0; k < image.NumPixels(); ++k) {
+    uint8_t* p = image.pixels.data() + 4 * k;
+    const unsigned a = p[3];
+    if (a == 255) continue;
+    for (int c = 0; c < 3; ++c) {
+      p[c] = static_cast<uint8_t>((p[c] * a + kGrey * (255 - a) + 127) / 255);
+    }
+    p[3] = 255;
+  }
+}
+
 void DemUvs(const DemGrid& grid, size_t triangles, std::vector<std::array<float, 2>>& uvs,
             std::vector<std::array<uint32_t, 3>>& triangle_uvs) {
   const uint32_t W = static_cast<uint32_t>(grid.width), H = static_cast<uint32_t>(grid.height);
@@ -342,16 +356,14 @@ EnhancedOrtho WriteEnhancedOrthophoto(
   }
   r.enhanced_pixels = r.pixels - r.outside_pixels;
   blend(image, g);
-  GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
-  char** opts = CSLSetNameValue(nullptr, "COMPRESS", "DEFLATE");
-  opts = CSLSetNameValue(opts, "TILED", "YES");
-  if (nb >= 3) opts = CSLSetNameValue(opts, "PHOTOMETRIC", "RGB");
-  if (nb == 2 || nb == 4) opts = CSLSetNameValue(opts, "ALPHA", "YES");
-  GDALDatasetUniquePtr out(gtiff->Create(out_path.c_str(), ow, oh, nb, GDT_Byte, opts));
-  CSLDestroy(opts);
-  if (!out) throw IoError(out_path + ": cannot create GeoTIFF" + errors.Suffix());
-  out->SetGeoTransform(o.gt.data());
-  if (!o.wkt.empty()) out->SetProjection(o.wkt.c_str());
+  // A MEM copy with the orthophoto's georeferencing, nodata and colour interpretations, then the
+  // COG driver (tiles, DEFLATE, overviews; terrain/cog.h).
+  GDALDatasetUniquePtr out;
+  try {
+    out = MemRaster(ow, oh, nb, GDT_Byte, o.gt.data(), o.wkt, errors);
+  } catch (const Error& e) {
+    throw IoError(out_path + ": " + e.what());
+  }
   for (int b = 1; b <= nb; ++b) {
     GDALRasterBand* src_band = o.ds->GetRasterBand(b);
     GDALRasterBand* band = out->GetRasterBand(b);
@@ -360,13 +372,13 @@ EnhancedOrtho WriteEnhancedOrthophoto(
     if (has) band->SetNoDataValue(v);
     band->SetColorInterpretation(src_band->GetColorInterpretation());
   }
-  const CPLErr e = out->RasterIO(GF_Write, 0, 0, ow, oh, image.pixels.data(), ow, oh, GDT_Byte, nb,
-                                 nullptr, nb, static_cast<GSpacing>(ow) * nb, 1, nullptr);
-  out.reset();
-  if (e != CE_None || errors.HadFailure()) {
-    VSIUnlink(out_path.c_str());
-    throw IoError(out_path + ": cannot write GeoTIFF" + errors.Suffix());
+  if (nb == 2 || nb == 4) out->GetRasterBand(nb)->SetColorInterpretation(GCI_AlphaBand);
+  if (out->RasterIO(GF_Write, 0, 0, ow, oh, image.pixels.data(), ow, oh, GDT_Byte, nb, nullptr, nb,
+                    static_cast<GSpacing>(ow) * nb, 1, nullptr) != CE_None) {
+    throw IoError(out_path + ": cannot fill the enhanced orthophoto" + errors.Suffix());
   }
+  std::vector<uint8_t>().swap(image.pixels);  // the MEM copy holds them now
+  WriteCog(*out, out_path, errors);
   return r;
 }
 

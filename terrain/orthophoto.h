@@ -10,7 +10,7 @@
 //    rotation terms). When the CRS or the grid differs, GDAL's warper reprojects and resamples
 //    (bilinear for colours).
 //  - Partial overlap is allowed: where the orthophoto has no data the draped texture is transparent
-//    (alpha 0) and counted; no overlap at all is an InputError.
+//    (alpha 0) and counted (FillWithoutData makes it opaque); no overlap at all is an InputError.
 //  - The draped texture covers exactly the DEM's extent, north up, at about the orthophoto's own
 //    resolution (at most max_texture_side texels a side): DEM corner (col, row) has
 //    UV (col / W, 1 − row / H).
@@ -42,6 +42,12 @@ struct DrapedTexture {
 // unsupported pixel format, a CRS on one side only, a rotated grid, or no overlap.
 DrapedTexture DrapeOrthophoto(const std::string& path, const DemGrid& grid,
                               const OrthoOptions& options = {});
+
+// Makes a draped RGBA texture opaque for export: texels without data (alpha 0) become mid-grey
+// (128, 128, 128), those at the edge of the data (alpha between) their colour composited over
+// mid-grey, so that viewers which ignore alpha (glTF OPAQUE materials, MeshLab, Blender) show no
+// black where the orthophoto ends, and an enhancement still shades the terrain there.
+void FillWithoutData(Image8& image);
 
 // UVs of a DEM mesh (see the contract): one UV per grid corner, corner (c, r) at index
 // r·(W + 1) + c, and the corners of every triangle in the DemGrid's numbering.

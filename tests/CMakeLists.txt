@@ -29,11 +29,15 @@ terrainfo_test(core_test core/mesh_test.cpp core/camera_test.cpp core/text_test.
   core/stats_test.cpp
   LIBS terrainfo_core terrainfo_testutil)
 terrainfo_test(terrain_test terrain/dem_test.cpp terrain/export_test.cpp terrain/export_vtp_test.cpp
-  terrain/mesh_import_test.cpp
-  LIBS terrainfo_terrain terrainfo_testutil GDAL::GDAL VTK::IOXML VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc)
+  terrain/mesh_import_test.cpp terrain/gis_outputs_test.cpp
+  LIBS terrainfo_terrain terrainfo_testutil GDAL::GDAL VTK::IOXML VTK::IOPLY VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc)
+find_package(VTK REQUIRED COMPONENTS IOPLY)  # viewsets/footprints_test.cpp reads frusta.ply
 terrainfo_test(viewsets_test viewsets/viewsets_test.cpp viewsets/poses_test.cpp
-  viewsets/load_views_test.cpp
-  LIBS terrainfo_viewsets terrainfo_testutil)
+  viewsets/load_views_test.cpp viewsets/footprints_test.cpp viewsets/pose_formats_test.cpp
+  LIBS terrainfo_viewsets terrainfo_testutil GDAL::GDAL VTK::IOPLY VTK::CommonCore VTK::CommonDataModel)
+target_compile_definitions(viewsets_test PRIVATE TERRAINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # tests/data
+target_include_directories(viewsets_test PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(viewsets_test PRIVATE ${GeographicLib_LIBRARIES})  # pose_formats_test
 terrainfo_test(texture_test texture/shading_test.cpp texture/svg_plot_test.cpp texture/image_limits_test.cpp
   LIBS terrainfo_texture terrainfo_testutil PkgConfig::OIIO)
 terrainfo_test(channel_test channel/rasterizer_test.cpp channel/measures_test.cpp channel/channel_test.cpp
@@ -96,6 +100,12 @@ else()
   set_tests_properties(report_browser PROPERTIES FIXTURES_REQUIRED report_sample TIMEOUT 300)
 endif()
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${TERRAINFO_TEST_ENV}")
+# The Khronos glTF validator (devDependency gltf-validator, npm ci in src/report/web) run by
+# enhance_cli_test through tests/cli/validate_glb.js; a missing node or package fails that test
+# under TERRAINFO_REQUIRE_TEST_DEPS, else skips it.
+set_property(TEST enhance_cli_test APPEND PROPERTY ENVIRONMENT
+  "TERRAINFO_GLTF_VALIDATOR=${PROJECT_SOURCE_DIR}/src/report/web"
+  "TERRAINFO_NODE=${TERRAINFO_NODE}")
 
 # The install (docs/install.md): cmake --install into a prefix, the prefix moved, demo and report
 # run from there (the report then has its viewer, checked in the browser), and cpack -G DEB with its
@@ -119,6 +129,7 @@ add_dependencies(render_cli_test terrainfo)
 # The application jobs called in-process (src/app): options in, result and output folder out.
 terrainfo_test(app_test app/channel_app_test.cpp app/converge_app_test.cpp app/render_app_test.cpp
   app/enhance_app_test.cpp app/report_app_test.cpp app/views_app_test.cpp app/bestviews_app_test.cpp
+  app/csv_outputs_test.cpp
   LIBS terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json)
 target_link_libraries(app_test PRIVATE terrainfo_app)
 

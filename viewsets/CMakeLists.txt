@@ -7,6 +7,7 @@ add_library(terrainfo_viewsets
   pose_text.cpp
   pose_csv.cpp
   pose_colmap.cpp
+  pose_opensfm.cpp
   pose_metashape.cpp
   pose_bundler.cpp
   pose_anchor.cpp
@@ -20,7 +21,7 @@ target_include_directories(terrainfo_viewsets PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(terrainfo_viewsets PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(terrainfo_viewsets
   PUBLIC terrainfo_core nlohmann_json::nlohmann_json  # footprints.h
-  PRIVATE CGAL::CGAL EXPAT::EXPAT ${GeographicLib_LIBRARIES} terrainfo_warnings)
+  PRIVATE CGAL::CGAL EXPAT::EXPAT GDAL::GDAL ${GeographicLib_LIBRARIES} terrainfo_warnings)  # GDAL: footprints.cpp (OGR)
 # GCC 12 at -O2 flags CGAL's Min_sphere_of_spheres_d support set as maybe-uninitialized (a false
 # positive inside CGAL's inlined code); silence it for this one translation unit only.
 set_source_files_properties(bounding_sphere.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

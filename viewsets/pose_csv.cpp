@@ -1,6 +1,6 @@
 // Generic CSV camera poses (docs/viewsets.md, "CSV"): a header row names the columns; positions in
 // a projected CRS or geographic lat/lon/h; omega/phi/kappa or yaw/pitch/roll; focal in pixels or
-// mm.
+// mm. Spreadsheet exports too: a UTF-8 byte-order mark, RFC 4180 quoting, ';' as the separator.
 #include <cmath>
 #include <map>
 #include <optional>
@@ -61,11 +61,21 @@ struct Header {
   bool Has(const std::string& key) const { return column.count(key) != 0; }
 };
 
+// The separator of the header line: ',', ';' or tab, whichever occurs most often outside double
+// quotes (',' first on a tie); ',' when there is none.
 char DetectDelimiter(std::string_view header) {
-  for (char d : {',', ';', '\t'}) {
-    if (header.find(d) != std::string_view::npos) return d;
+  int count[3] = {0, 0, 0};
+  const char kDelims[3] = {',', ';', '\t'};
+  bool quoted = false;
+  for (char c : header) {
+    if (c == '"') quoted = !quoted;
+    for (int d = 0; d < 3 && !quoted; ++d) count[d] += c == kDelims[d] ? 1 : 0;
   }
-  return ',';
+  int best = 0;
+  for (int d = 1; d < 3; ++d) {
+    if (count[d] > count[best]) best = d;
+  }
+  return kDelims[best];
 }
 
 void RequireAll(const Header& h, const std::vector<std::string>& keys, const std::string& source,
@@ -86,7 +96,7 @@ Header ParseHeader(const Line& line, const std::string& source) {
   Header h;
   h.line = line.number;
   h.delimiter = DetectDelimiter(line.text);
-  const auto fields = poses::SplitDelimited(line.text, h.delimiter);
+  const auto fields = poses::SplitCsvRecord(line.text, h.delimiter, source, line.number);
   h.num_fields = fields.size();
   for (size_t i = 0; i < fields.size(); ++i) {
     const std::string name = poses::Lower(fields[i]);
@@ -135,14 +145,34 @@ std::optional<std::string> CrsComment(std::string_view text) {
   return std::string(poses::Trim(body.substr(1)));
 }
 
+// "123,45": a number written with a decimal comma (a spreadsheet in a comma-decimal locale).
+bool DecimalComma(std::string_view t) {
+  const size_t comma = t.find(',');
+  if (comma == std::string_view::npos || t.find(',', comma + 1) != std::string_view::npos) {
+    return false;
+  }
+  std::string dotted(t);
+  dotted[comma] = '.';
+  return comma > 0 && comma + 1 < t.size() && ParseDouble(dotted).has_value();
+}
+
 struct CsvRow {
   const Header& h;
-  const std::vector<std::string_view>& fields;
+  const std::vector<std::string>& fields;
   const std::string& source;
   int line;
-  double Get(const std::string& key) const {
-    return poses::Number(fields[h.column.at(key)], source, line, key);
+  const std::string& Text(const std::string& key) const {
+    const size_t col = h.column.at(key);
+    const std::string& t = fields[col];
+    if (DecimalComma(t)) {
+      std::string dotted = t;
+      dotted[dotted.find(',')] = '.';
+      Fail(source, line, key + " (column " + std::to_string(col + 1) + ")",
+           "'" + t + "' has a decimal comma; expected a decimal point (" + dotted + ")");
+    }
+    return t;
   }
+  double Get(const std::string& key) const { return poses::Number(Text(key), source, line, key); }
   std::optional<double> Optional(const std::string& key) const {
     if (!h.Has(key) || fields[h.column.at(key)].empty()) return std::nullopt;
     return Get(key);
@@ -155,10 +185,10 @@ struct CsvRow {
 };
 
 void ReadIntrinsics(const CsvRow& r, Camera& cam) {
-  cam.width = static_cast<int>(
-      poses::Integer(r.fields[r.h.column.at("width")], r.source, r.line, "width", 1, 1 << 20));
-  cam.height = static_cast<int>(
-      poses::Integer(r.fields[r.h.column.at("height")], r.source, r.line, "height", 1, 1 << 20));
+  cam.width =
+      static_cast<int>(poses::Integer(r.Text("width"), r.source, r.line, "width", 1, 1 << 20));
+  cam.height =
+      static_cast<int>(poses::Integer(r.Text("height"), r.source, r.line, "height", 1, 1 << 20));
   if (!r.h.focal_mm) {
     cam.fx = cam.fy = r.Positive("focal_px");
   } else {
@@ -205,7 +235,7 @@ PoseSet ParseCsvPoses(std::string_view text, const std::string& source) {
   set.format = "csv";
   std::optional<Header> header;
   std::string crs;
-  for (const Line& line : poses::SplitLines(text)) {
+  for (const Line& line : poses::SplitLines(poses::StripBom(text))) {
     const std::string_view t = poses::Trim(line.text);
     if (t.empty()) continue;
     if (t.front() == '#') {
@@ -216,7 +246,7 @@ PoseSet ParseCsvPoses(std::string_view text, const std::string& source) {
       header = ParseHeader(line, source);
       continue;
     }
-    const auto fields = poses::SplitDelimited(line.text, header->delimiter);
+    const auto fields = poses::SplitCsvRecord(line.text, header->delimiter, source, line.number);
     if (fields.size() != header->num_fields) {
       Fail(source, line.number, "row",
            std::to_string(fields.size()) + " fields; expected " +

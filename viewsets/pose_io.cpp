@@ -15,7 +15,9 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr uintmax_t kMaxFileBytes = uintmax_t{1} << 30;
-const char* kFormats = "csv, colmap, metashape, bundler or anchor";
+const char* kFormats = "csv, colmap, opensfm, metashape, bundler or anchor";
+constexpr const char* kFormatNames[] = {"csv",       "colmap",  "opensfm",
+                                        "metashape", "bundler", "anchor"};
 
 std::string ReadWhole(const fs::path& path) {
   std::error_code ec;
@@ -52,11 +54,55 @@ std::string SniffCsv(const std::string& text) {
   return "csv";
 }
 
+bool Exists(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+bool IsColmapModel(const fs::path& dir) {
+  return (Exists(dir / "cameras.txt") && Exists(dir / "images.txt")) ||
+         (Exists(dir / "cameras.bin") && Exists(dir / "images.bin"));
+}
+
+// The OpenSfM reconstruction in folder `dir`, or "": reconstruction.topocentric.json first (after
+// georeferencing, OpenDroneMap keeps the topocentric reconstruction under that name and puts a
+// copy in projected coordinates in reconstruction.json), then reconstruction.json.
+fs::path OpenSfmIn(const fs::path& dir) {
+  for (const char* name : {"reconstruction.topocentric.json", "reconstruction.json"}) {
+    if (Exists(dir / name)) return dir / name;
+  }
+  return {};
+}
+
+// What a project folder holds: the COLMAP model folder or the reconstruction to read, with its
+// format; refused naming what was looked for.
+std::pair<std::string, fs::path> ResolveFolder(const fs::path& dir) {
+  if (IsColmapModel(dir)) return {"colmap", dir};
+  if (IsColmapModel(dir / "sparse" / "0")) return {"colmap", dir / "sparse" / "0"};
+  for (const fs::path& d : {dir, dir / "opensfm"}) {
+    if (const fs::path f = OpenSfmIn(d); !f.empty()) return {"opensfm", f};
+  }
+  ThrowInput(dir.string(),
+             "no camera poses found; expected a COLMAP model (cameras.txt and images.txt, or "
+             "cameras.bin and images.bin, here or in sparse/0), an OpenSfM reconstruction.json "
+             "(or reconstruction.topocentric.json) or an OpenDroneMap project "
+             "(opensfm/reconstruction.json)");
+}
+
 std::string DetectFormat(const fs::path& path) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) return "colmap";
+  if (fs::is_directory(path, ec)) return ResolveFolder(path).first;
+  if (!fs::exists(path, ec)) {
+    ThrowInput(path.string(),
+               "no such file or folder; expected a camera pose file or a COLMAP or OpenDroneMap "
+               "project folder");
+  }
   const std::string ext = LowerExt(path), file = poses::Lower(path.filename().string());
-  if (file == "cameras.txt" || file == "images.txt") return "colmap";
+  if (file == "cameras.txt" || file == "images.txt" || file == "cameras.bin" ||
+      file == "images.bin") {
+    return "colmap";
+  }
+  if (ext == ".json" && file.rfind("reconstruction", 0) == 0) return "opensfm";
   if (ext == ".xml") return "metashape";
   if (ext == ".out") return "bundler";
   if (ext == ".csv" || ext == ".txt") return SniffCsv(ReadWhole(path));
@@ -65,16 +111,41 @@ std::string DetectFormat(const fs::path& path) {
                                 kFormats);
 }
 
+// A COLMAP model: the text form when its cameras.txt is there (or a .txt file was named), else the
+// binary form.
 PoseSet ReadColmap(const fs::path& path) {
   std::error_code ec;
-  const fs::path dir = fs::is_directory(path, ec) ? path : path.parent_path();
-  const fs::path cameras = dir / "cameras.txt", images = dir / "images.txt";
-  if (!fs::exists(cameras, ec) && fs::exists(dir / "cameras.bin", ec)) {
-    ThrowInput(dir.string(),
-               "a binary COLMAP model; expected the text model (colmap "
-               "model_converter --input_path M --output_path M --output_type TXT)");
+  fs::path dir = path;
+  bool binary = false;
+  if (fs::is_directory(path, ec)) {
+    if (!IsColmapModel(dir) && IsColmapModel(dir / "sparse" / "0")) dir = dir / "sparse" / "0";
+    binary = !Exists(dir / "cameras.txt") && Exists(dir / "cameras.bin");
+  } else {
+    dir = path.parent_path();
+    binary = LowerExt(path) == ".bin";
   }
+  if (binary) {
+    const fs::path cameras = dir / "cameras.bin", images = dir / "images.bin";
+    return ParseColmapBinaryPoses(ReadWhole(cameras), cameras.string(), ReadWhole(images),
+                                  images.string());
+  }
+  const fs::path cameras = dir / "cameras.txt", images = dir / "images.txt";
   return ParseColmapPoses(ReadWhole(cameras), cameras.string(), ReadWhole(images), images.string());
+}
+
+// OpenSfM's reconstruction.json (or a folder holding one, or an OpenDroneMap project); ODM's
+// reference_lla.json beside it is used when the reconstruction has no reference_lla.
+PoseSet ReadOpenSfm(const fs::path& path) {
+  std::error_code ec;
+  fs::path file = path;
+  if (fs::is_directory(path, ec)) {
+    file = OpenSfmIn(path);
+    if (file.empty()) file = OpenSfmIn(path / "opensfm");
+    if (file.empty()) file = path / "reconstruction.json";  // refused as missing
+  }
+  const fs::path reference = file.parent_path() / "reference_lla.json";
+  const std::string reference_text = Exists(reference) ? ReadWhole(reference) : "";
+  return ParseOpenSfmPoses(ReadWhole(file), file.string(), reference_text, reference.string());
 }
 
 PoseSet ReadBundler(const fs::path& path, const PoseReadOptions& o) {
@@ -121,7 +192,7 @@ bool IsPoseSpec(const std::string& spec) {
   const size_t colon = spec.find(':');
   if (colon != std::string::npos) {
     const std::string prefix = spec.substr(0, colon);
-    for (const char* f : {"csv", "colmap", "metashape", "bundler", "anchor"}) {
+    for (const char* f : kFormatNames) {
       if (prefix == f) return true;
     }
     if (prefix == "sphere" || prefix == "hemisphere" || prefix == "cap") return false;
@@ -137,7 +208,7 @@ PoseSet ReadPoses(const std::string& spec, const PoseReadOptions& options) {
   const size_t colon = spec.find(':');
   if (colon != std::string::npos) {
     const std::string prefix = spec.substr(0, colon);
-    for (const char* f : {"csv", "colmap", "metashape", "bundler", "anchor"}) {
+    for (const char* f : kFormatNames) {
       if (prefix == f) format = f, file = spec.substr(colon + 1);
     }
   }
@@ -145,6 +216,7 @@ PoseSet ReadPoses(const std::string& spec, const PoseReadOptions& options) {
   if (format.empty()) format = DetectFormat(file);
   if (format == "colmap") return ReadColmap(file);
   if (format == "bundler") return ReadBundler(file, options);
+  if (format == "opensfm") return ReadOpenSfm(file);
   const std::string text = ReadWhole(file);
   if (format == "metashape") return ParseMetashapePoses(text, file);
   if (format == "anchor") return ParseAnchorPoses(text, file, options.anchor_long_side_px);

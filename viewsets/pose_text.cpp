@@ -39,6 +39,55 @@ std::vector<std::string_view> SplitDelimited(std::string_view s, char delimiter)
   }
 }
 
+std::vector<std::string> SplitCsvRecord(std::string_view s, char delimiter,
+                                        const std::string& source, int line) {
+  std::vector<std::string> out;
+  size_t i = 0;
+  for (;;) {
+    while (i < s.size() && s[i] != delimiter && (s[i] == ' ' || s[i] == '\t')) ++i;
+    std::string field;
+    if (i < s.size() && s[i] == '"') {
+      const size_t open = i++;
+      for (;;) {
+        if (i >= s.size()) {
+          Fail(source, line, "field " + std::to_string(out.size() + 1),
+               "quote opened at character " + std::to_string(open + 1) +
+                   " is not closed; expected a closing \" on the same line");
+        }
+        if (s[i] == '"') {
+          if (i + 1 < s.size() && s[i + 1] == '"') {
+            field += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        field += s[i++];
+      }
+      while (i < s.size() && s[i] != delimiter && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r'))
+        ++i;
+      if (i < s.size() && s[i] != delimiter) {
+        Fail(source, line, "field " + std::to_string(out.size() + 1),
+             "text after the closing quote; expected the delimiter '" +
+                 std::string(delimiter == '\t' ? "tab" : std::string(1, delimiter)) + "'");
+      }
+    } else {
+      const size_t at = s.find(delimiter, i);
+      field = std::string(Trim(s.substr(i, at == std::string_view::npos ? at : at - i)));
+      i = at == std::string_view::npos ? s.size() : at;
+    }
+    out.push_back(std::move(field));
+    if (i >= s.size()) return out;
+    ++i;  // the delimiter
+  }
+}
+
+std::string_view StripBom(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  return text;
+}
+
 std::vector<std::string_view> SplitWhitespace(std::string_view s) {
   std::vector<std::string_view> out;
   size_t i = 0;

@@ -18,6 +18,14 @@ std::vector<Line> SplitLines(std::string_view text);
 std::string_view Trim(std::string_view s);
 // Fields separated by `delimiter`, each trimmed.
 std::vector<std::string_view> SplitDelimited(std::string_view s, char delimiter);
+// One CSV record (RFC 4180): fields separated by `delimiter`, a field in double quotes may hold
+// the delimiter and "" for a quote; unquoted fields are trimmed, quoted ones kept as written
+// inside the quotes. Fails naming the line for a quote left open or text after a closing quote
+// (a record cannot span lines).
+std::vector<std::string> SplitCsvRecord(std::string_view s, char delimiter,
+                                        const std::string& source, int line);
+// The text without a UTF-8 byte-order mark at its start.
+std::string_view StripBom(std::string_view text);
 // Fields separated by runs of spaces or tabs.
 std::vector<std::string_view> SplitWhitespace(std::string_view s);
 std::string Lower(std::string_view s);

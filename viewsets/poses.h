@@ -6,8 +6,12 @@
 // Formats (docs/viewsets.md has every convention and pitfall):
 //   csv        generic CSV with a header row: name, x/y/z in a CRS ("# crs: EPSG:n" comment) or
 //              lat/lon/h (WGS84, ellipsoidal), omega/phi/kappa or yaw/pitch/roll (NED), degrees;
-//              focal in pixels or millimetres with the sensor width
-//   colmap     COLMAP text model, cameras.txt + images.txt (quaternion and t are world→camera)
+//              focal in pixels or millimetres with the sensor width; spreadsheet exports too
+//              (UTF-8 byte-order mark, RFC 4180 quoting, ';' separator)
+//   colmap     COLMAP model, text (cameras.txt + images.txt) or binary (cameras.bin +
+//              images.bin); quaternion and t are world→camera
+//   opensfm    OpenSfM / OpenDroneMap reconstruction.json (angle-axis, world→camera; with a
+//              reference_lla the shots are topocentric ENU and come out WGS84 geocentric)
 //   metashape  Agisoft Metashape cameras XML (camera→chunk transforms, chunk transform, CRS)
 //   bundler    Bundler v0.3 bundle.out + list.txt (camera looks down −z, y up)
 //   anchor     the reference implementation's text: name, C, UL, UR, LR, LL (16 fields)
@@ -38,7 +42,7 @@ struct PoseFrame {
 
 struct PoseSet {
   std::string source;  // the file read (the main file of a two-file format)
-  std::string format;  // csv, colmap, metashape, bundler or anchor
+  std::string format;  // csv, colmap, opensfm, metashape, bundler or anchor
   PoseFrame frame;
   std::vector<Camera> cameras;     // file order; centres absolute in `frame` (no origin shift)
   std::vector<std::string> notes;  // what was skipped or ignored, one line each (for warnings)
@@ -58,14 +62,26 @@ struct PoseReadOptions {
 bool IsPoseSpec(const std::string& spec);
 
 // Reads "FILE" (format from the extension and content) or "FORMAT:FILE". A COLMAP model is given
-// as its folder, its cameras.txt or its images.txt. Throws InputError for an unreadable or
-// malformed file, an unknown format, duplicate or empty view names, or a file without cameras.
+// as its folder (text or binary; or a COLMAP project whose sparse/0 holds one), its cameras.* or
+// images.*; an OpenSfM reconstruction as its reconstruction.json, the folder holding it, or an
+// OpenDroneMap project (opensfm/reconstruction.json). A folder holding none of these is refused.
+// Throws InputError for an unreadable or malformed file, an unknown format, duplicate or empty
+// view names, or a file without cameras.
 PoseSet ReadPoses(const std::string& spec, const PoseReadOptions& options = {});
 
 // The parsers on text already read (tests, fuzzing); the source names appear in errors.
 PoseSet ParseCsvPoses(std::string_view text, const std::string& source);
 PoseSet ParseColmapPoses(std::string_view cameras_txt, const std::string& cameras_source,
                          std::string_view images_txt, const std::string& images_source);
+// The binary model (cameras.bin, images.bin; little-endian, COLMAP's layout): the same cameras as
+// the text model, the same models accepted and the same messages for the others.
+PoseSet ParseColmapBinaryPoses(std::string_view cameras_bin, const std::string& cameras_source,
+                               std::string_view images_bin, const std::string& images_source);
+// reference_lla_json: the content of OpenDroneMap's reference_lla.json, used when the
+// reconstruction has no reference_lla of its own ("" = none).
+PoseSet ParseOpenSfmPoses(std::string_view reconstruction_json, const std::string& source,
+                          std::string_view reference_lla_json = {},
+                          const std::string& reference_source = {});
 PoseSet ParseMetashapePoses(std::string_view xml, const std::string& source);
 // image_size(list entry) → (width, height) of that photo, or nullopt when unknown.
 using ImageSizeLookup = std::function<std::optional<std::array<int, 2>>(const std::string&)>;

@@ -19,6 +19,7 @@
 #include "src/render/renderer.h"
 #include "src/select/merged_views.h"
 #include "terrain/export.h"
+#include "terrain/gis_sidecars.h"
 #include "texture/image_io.h"
 #include "texture/png_plot.h"
 #include "texture/shading.h"
@@ -106,7 +107,7 @@ std::string StepsCsv(const std::vector<BestViewsStep>& steps,
     s += std::to_string(r + 1) + "," + std::to_string(st.view) + "," + names[st.view];
     for (double x : {st.gain, st.cumulative_gain, st.coverage}) {
       s += ",";
-      AppendDouble(s, x);
+      AppendCsvNumber(s, x);
     }
     s += "\n";
   }
@@ -181,13 +182,15 @@ void WriteMeshOutputs(OutputDir& out, const JobInput& input, const ChannelTriang
     seen[z] = stats.seen[z];
     imp[z] = stats.seen[z] ? importance[z] : kNaN;
   }
-  WritePly(out.File("assignment.ply").string(), mesh,
-           {{"best_view", view},
-            {"best_rank", rank},
-            {"quality", r.best_quality},
-            {"covered", covered},
-            {"seen", seen},
-            {"importance", imp}});
+  // The measures also per vertex (area-weighted means of the incident triangles, NaN ignored) for
+  // tools that show vertex fields only; the integer-like fields stay per face.
+  const std::vector<FaceField> faces = {
+      {"best_view", view},  {"best_rank", rank}, {"quality", r.best_quality},
+      {"covered", covered}, {"seen", seen},      {"importance", imp}};
+  const std::vector<FaceField> vertices = {{"quality", VertexValues(mesh, r.best_quality)},
+                                           {"importance", VertexValues(mesh, imp)}};
+  WritePly(out.File("assignment.ply").string(), mesh, faces, vertices, "quality");
+  WriteVtp(out.File("assignment.vtp").string(), mesh, faces, vertices);
   std::vector<uint8_t> uncovered(nz);
   for (size_t z = 0; z < nz; ++z) uncovered[z] = !r.covered[z];
   std::vector<size_t> kept;
@@ -198,14 +201,23 @@ void WriteMeshOutputs(OutputDir& out, const JobInput& input, const ChannelTriang
     sub_tri.push_back(static_cast<double>(z));
     sub_q.push_back(r.best_quality[z]);
   }
-  WritePly(out.File("uncovered.ply").string(), sub,
-           {{"triangle", sub_tri}, {"seen", sub_seen}, {"quality", sub_q}});
+  const std::vector<FaceField> sub_faces = {
+      {"triangle", sub_tri}, {"seen", sub_seen}, {"quality", sub_q}};
+  const std::vector<FaceField> sub_vertices = {{"quality", VertexValues(sub, sub_q)}};
+  WritePly(out.File("uncovered.ply").string(), sub, sub_faces, sub_vertices, "quality");
+  WriteVtp(out.File("uncovered.vtp").string(), sub, sub_faces, sub_vertices);
+  WriteFrameJson(out.File("frame.json").string(), mesh.frame,
+                 {{"assignment.ply", MeshAxes::kZUp},
+                  {"assignment.vtp", MeshAxes::kZUp},
+                  {"uncovered.ply", MeshAxes::kZUp},
+                  {"uncovered.vtp", MeshAxes::kZUp}});
   if (input.dem) {
     std::vector<double> cov(nz);
     for (size_t z = 0; z < nz; ++z) cov[z] = stats.seen[z] ? (r.covered[z] ? 1.0 : 0.0) : kNaN;
-    WriteGeoTiff(out.File("coverage.tif").string(), input.dem->grid,
-                 CellValues(input.dem->grid, cov), -9999.0,
-                 "covered by the selected views (1), seen but not covered (0)");
+    const std::vector<double> cells = CellValues(input.dem->grid, cov);
+    WriteGeoTiff(out.File("coverage.tif").string(), input.dem->grid, cells, -9999.0, "coverage");
+    WriteQgisStyle(out.File("coverage.qml").string(), FiniteRange(cells, true),
+                   "covered by the selected views (1), seen but not covered (0)");
   }
 }
 
@@ -220,7 +232,8 @@ void WriteSelectedFootprints(OutputDir& out, const LoadedChannel& c, const Mesh&
                               {"properties", StepProperties(k + 1, r.steps[k], cam.name)},
                               {"geometry", FootprintGeometry(cam, caster, mesh.frame)}});
   }
-  WriteTextFile(out.File("footprints.geojson").string(), fc.dump() + "\n");
+  const std::string geojson = out.File("footprints.geojson").string();  // listed first
+  WriteFeatureFiles(fc, mesh.frame, geojson, out.File("footprints.gpkg").string());
 }
 
 // render_RANK_NAME.png of each selected view (its camera from the channel file), shaded with the
@@ -269,9 +282,9 @@ void WriteChapter5(OutputDir& out, const LoadedChannel& c, const ChannelTriangle
       views.push_back(steps[r].view);
       s += std::to_string(r + 1) + "," + std::to_string(steps[r].view) + "," +
            c.names[steps[r].view] + ",";
-      AppendDouble(s, steps[r].information);
+      AppendCsvNumber(s, steps[r].information);
       s += ",";
-      AppendDouble(s, CoverageOf(stats, CoveredBy(ch, stats, views, o.criterion)));
+      AppendCsvNumber(s, CoverageOf(stats, CoveredBy(ch, stats, views, o.criterion)));
       s += "\n";
     }
     WriteTextFile(out.File(name).string(), s);
@@ -365,7 +378,7 @@ void RunCandidates(OutputDir& out, const LoadedChannel& c, const JobInput& input
     csv += std::to_string(k + 1) + "," + std::to_string(st.view - flown) + "," + cam.name;
     for (double x : {p.x, p.y, p.z, st.gain, st.cumulative_gain, st.coverage}) {
       csv += ",";
-      AppendDouble(csv, x);
+      AppendCsvNumber(csv, x);
     }
     csv += "\n";
     json props = StepProperties(k + 1, st, cam.name);
@@ -382,7 +395,8 @@ void RunCandidates(OutputDir& out, const LoadedChannel& c, const JobInput& input
                               {"geometry", FootprintGeometry(cam, caster, mesh.frame)}});
   }
   WriteTextFile(out.File("candidates.csv").string(), csv);
-  WriteTextFile(out.File("candidates.geojson").string(), fc.dump() + "\n");
+  const std::string geojson = out.File("candidates.geojson").string();  // listed first
+  WriteFeatureFiles(fc, mesh.frame, geojson, out.File("candidates.gpkg").string());
   json j = StepsJson(r);
   j["spec"] = cands.spec;
   j["candidate_views"] = cands.cameras.size();

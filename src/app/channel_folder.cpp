@@ -95,7 +95,7 @@ std::vector<double> ReadMeasureColumn(const fs::path& csv, const std::string& co
     const size_t end = line.find(',', start);
     const std::string_view field(line.data() + start,
                                  (end == std::string::npos ? line.size() : end) - start);
-    const auto v = field == "nan" ? std::optional<double>(NAN) : ParseDouble(field);
+    const auto v = ParseCsvNumber(field);  // empty (or an earlier version's nan): undefined
     if (!v)
       ThrowInput(csv.string() + ":" + std::to_string(line_no),
                  "'" + std::string(field) + "' is not a number");

@@ -20,8 +20,9 @@ nlohmann::json CheckDrapedTexture(const std::string& texture, const JobInput& in
 // options it was read with (InputError when it records none or the input is gone).
 InputOptions InputOfChannelFolder(const std::filesystem::path& dir, const nlohmann::json& summary);
 
-// One column of polygonal.csv ("i1", "i2", ...), NaN for unseen triangles; InputError for a missing
-// file or column, a bad number or a row count other than `triangles`.
+// One column of polygonal.csv ("i1", "i2", ...), NaN for unseen triangles (empty fields, or an
+// earlier version's nan); InputError for a missing file or column, a bad number or a row count
+// other than `triangles`.
 std::vector<double> ReadMeasureColumn(const std::filesystem::path& csv, const std::string& column,
                                       size_t triangles);
 

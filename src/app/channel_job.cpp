@@ -22,6 +22,7 @@
 #include "src/core/tasks.h"
 #include "src/core/text.h"
 #include "terrain/export.h"
+#include "terrain/gis_sidecars.h"
 #include "texture/shading.h"
 #include "viewsets/poses.h"
 
@@ -122,9 +123,11 @@ std::vector<std::string> AgreementWarnings(const AreaSpec& area, const ChannelRe
 // The paths of the run's files, asked of the output folder in the order summary.json lists them
 // (before channel.tfc, which the computation writes).
 struct ChannelFiles {
-  std::string polygonal_csv, viewpoints_csv, cameras_json, polygonal_ply, polygonal_vtp;
+  std::string polygonal_csv, viewpoints_csv, cameras_json, polygonal_ply, polygonal_vtp, frame_json;
   std::vector<std::string> rasters;  // i1.tif, i2.tif, i3.tif (DEM input)
+  std::vector<std::string> styles;   // i1.qml, i2.qml, i3.qml: their QGIS styles
   std::string grey_png;              // i2_grey.png (DEM input)
+  std::string grey_pgw, grey_aux;    // its world file and PAM .aux.xml (CRS)
 };
 
 ChannelFiles NameChannelFiles(OutputDir& out, bool dem) {
@@ -134,10 +137,15 @@ ChannelFiles NameChannelFiles(OutputDir& out, bool dem) {
   f.cameras_json = out.File("cameras.json").string();
   f.polygonal_ply = out.File("polygonal.ply").string();
   f.polygonal_vtp = out.File("polygonal.vtp").string();
+  f.frame_json = out.File("frame.json").string();
   if (dem) {
-    for (const char* name : {"i1", "i2", "i3"})
+    for (const char* name : {"i1", "i2", "i3"}) {
       f.rasters.push_back(out.File(std::string(name) + ".tif").string());
+      f.styles.push_back(out.File(std::string(name) + ".qml").string());
+    }
     f.grey_png = out.File("i2_grey.png").string();
+    f.grey_pgw = out.File("i2_grey.pgw").string();
+    f.grey_aux = out.File("i2_grey.png.aux.xml").string();
   }
   return f;
 }
@@ -153,22 +161,29 @@ void WriteChannelFiles(const ChannelFiles& files, const JobInput& input, const V
   std::atomic<int> vertex_fields_left{3};
   TaskGroup jobs;
   jobs.Add([&](TaskGroup&) { WritePolygonalCsv(files.polygonal_csv, m); });
+  jobs.Add([&](TaskGroup&) {
+    WriteFrameJson(files.frame_json, mesh.frame,
+                   {{"polygonal.ply", MeshAxes::kZUp}, {"polygonal.vtp", MeshAxes::kZUp}});
+  });
   for (size_t k = 0; k < 3; ++k) {
     jobs.Add([&, k](TaskGroup& group) {
       vertex_fields[k].values = VertexValues(mesh, face_fields[k].values);
       if (--vertex_fields_left > 0) return;
       group.Then(
           [&](TaskGroup&) { WriteVtp(files.polygonal_vtp, mesh, face_fields, vertex_fields); });
-      group.Then(
-          [&](TaskGroup&) { WritePly(files.polygonal_ply, mesh, face_fields, vertex_fields); });
+      group.Then([&](TaskGroup&) {
+        WritePly(files.polygonal_ply, mesh, face_fields, vertex_fields, "i2");
+      });
     });
   }
   if (input.dem) {  // the rasters lie on the DEM's grid: DEM input only
     const DemGrid& grid = input.dem->grid;
     for (size_t k = 0; k < 3; ++k) {
       jobs.Add([&, k](TaskGroup&) {
-        WriteGeoTiff(files.rasters[k], grid, CellValues(grid, face_fields[k].values), -9999.0,
-                     "polygonal information " + face_fields[k].name + " (bits)");
+        const std::vector<double> cells = CellValues(grid, face_fields[k].values);
+        WriteGeoTiff(files.rasters[k], grid, cells, -9999.0, face_fields[k].name);
+        WriteQgisStyle(files.styles[k], FiniteRange(cells, true),
+                       "polygonal information " + face_fields[k].name + " (bits)");
       });
     }
     jobs.Add([&](TaskGroup&) {
@@ -178,6 +193,8 @@ void WriteChannelFiles(const ChannelFiles& files, const JobInput& input, const V
       for (size_t k = 0; k < grey.size(); ++k)
         valid[k] = grid.first_triangle[k] != DemGrid::kNoCell;
       WriteGreyPng(files.grey_png, grid.width, grid.height, grey, valid);
+      WriteWorldFile(files.grey_pgw, grid);  // QGIS and GDAL place the PNG on the DEM's grid
+      WritePamAux(files.grey_aux, grid);
     });
   }
   jobs.Add([&](TaskGroup&) {

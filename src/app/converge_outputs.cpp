@@ -22,20 +22,20 @@ std::string ConvergeCsv(const std::vector<ConvergeRow>& rows) {
     s += ',';
     s += std::to_string(r.resolution);
     s += ',';
-    AppendDouble(s, r.ms_per_view);
+    AppendCsvNumber(s, r.ms_per_view);
     s += ',';
-    AppendDouble(s, r.pixels_per_visible_triangle);
+    AppendCsvNumber(s, r.pixels_per_visible_triangle);
     s += ',';
-    AppendDouble(s, r.mutual_information_bits);
+    AppendCsvNumber(s, r.mutual_information_bits);
     s += ',';
     s += std::to_string(r.seen_triangles);
     for (const double v : r.spearman) {
       s += ',';
-      AppendDouble(s, v);
+      AppendCsvNumber(s, v);
     }
     for (const double v : r.mad) {
       s += ',';
-      AppendDouble(s, v);
+      AppendCsvNumber(s, v);
     }
     s += '\n';
   }

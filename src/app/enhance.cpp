@@ -88,6 +88,7 @@ void EnhanceOptions::Check() const {
   OrthoOptions t;
   t.max_texture_side = texture_size;
   CheckAs([&t] { t.Check(); }, {{"max_texture_side", "texture_size"}});
+  if (obj_up != "z" && obj_up != "y") throw FieldError("obj_up", obj_up, "expected z or y");
   if (out.empty()) throw FieldError("out", "", "an output folder is required");
 }
 
@@ -125,6 +126,7 @@ EnhanceResult RunEnhance(const EnhanceOptions& o, const JobProgress& progress) {
     oo.max_texture_side = o.texture_size;
     oo.quiet = progress.quiet();
     drape = DrapeOrthophoto(src.texture, input.dem->grid, oo);
+    FillWithoutData(drape->image);  // opaque: the exports' materials are OPAQUE
   }
   json obscurance_json;
   if (obscurance) obscurance_json = enhance::ComputeObscurances(o, mesh, src.values, progress);
@@ -152,7 +154,8 @@ EnhanceResult RunEnhance(const EnhanceOptions& o, const JobProgress& progress) {
   }
   if (!out) out.emplace(o.out);
   // The files in summary.json's order: the exports, the textures, the orthophoto.
-  for (const char* f : {"enhanced.obj", "enhanced.mtl", "enhanced.ply", "enhanced.glb"})
+  for (const char* f :
+       {"enhanced.obj", "enhanced.mtl", "enhanced.ply", "enhanced.glb", "frame.json"})
     out->File(f);
   EnhanceResult result;
   for (const enhance::Bake& b : model.bakes) {
@@ -169,7 +172,8 @@ EnhanceResult RunEnhance(const EnhanceOptions& o, const JobProgress& progress) {
       src.texture.empty()
           ? json()
           : enhance::WriteOrthophoto(*out, src.texture, input, field, blend, threads, progress);
-  enhance::WriteExports(*out, model.exported, o.measure, src.values, field, model.textured);
+  enhance::WriteExports(*out, model.exported, o.measure, src.values, field, model.textured,
+                        o.obj_up == "y" ? MeshAxes::kYUp : MeshAxes::kZUp);
 
   json j = NewSummary("enhance");
   j["input"] = input.Json();
@@ -182,6 +186,7 @@ EnhanceResult RunEnhance(const EnhanceOptions& o, const JobProgress& progress) {
   j["opacity"] = o.opacity;
   j["interpolation"] = o.interpolation;
   j["clip_fraction"] = o.clip;
+  j["obj_up"] = o.obj_up;
   j["mean_grey"] = field.mean;
   j["triangles"] = mesh.NumTriangles();
   j["textured"] = model.textured;

@@ -1,8 +1,8 @@
 #pragma once
 // terrainfo enhance as a library call (docs/enhance.md): a polygonal measure (or obscurances)
 // blended into the model's own textures, baked into its atlas, and exported as enhanced.obj/.mtl,
-// enhanced.ply, enhanced.glb, the enhanced textures (PNG) and, for a DEM with an orthophoto,
-// orthophoto_enhanced.tif.
+// enhanced.ply, enhanced.glb, frame.json, the enhanced textures (PNG) and, for a DEM with an
+// orthophoto, orthophoto_enhanced.tif.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -33,10 +33,12 @@ struct EnhanceOptions {
   int obscurance_rays = 64;              // obscurance: rays per triangle
   double obscurance_distance = 0.25;     // obscurance: d_max as a fraction of the bounding radius
   int texture_size = 8192;               // largest side of the orthophoto texture draped on a DEM
-  std::string out;                       // the output folder (created; written only on success)
+  std::string obj_up =
+      "z";          // enhanced.obj's up axis: z (the CRS's axes) or y ((x, z, -y), as .glb)
+  std::string out;  // the output folder (created; written only on success)
 
   // FieldError naming the first wrong field (mode, measure, interpolation, power, clip, weight,
-  // opacity, the obscurance settings, texture_size, out).
+  // opacity, the obscurance settings, texture_size, obj_up, out).
   void Check() const;
 };
 

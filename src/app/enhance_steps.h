@@ -63,7 +63,8 @@ Model PlanModel(const JobInput& input, const std::string& texture,
                 std::optional<DrapedTexture>& drape);
 
 // Bakes (or equalises) every texture with triangles into OUT/OUTPUT (PNG), each image released
-// once written; returns summary.json "textures". The names must have been asked of `out` already.
+// once written, and flags the materials of a texture with transparent texels (texture_alpha);
+// returns summary.json "textures". The names must have been asked of `out` already.
 nlohmann::json WriteTextures(OutputDir& out, Model& model, const GreyField& field,
                              const BlendOptions& blend, int threads, const JobProgress& progress);
 // orthophoto_enhanced.tif: the orthophoto on its own grid blended with the field; returns
@@ -71,10 +72,12 @@ nlohmann::json WriteTextures(OutputDir& out, Model& model, const GreyField& fiel
 nlohmann::json WriteOrthophoto(OutputDir& out, const std::string& texture, const JobInput& input,
                                const GreyField& field, const BlendOptions& blend, int threads,
                                const JobProgress& progress);
-// enhanced.ply (vertex colours, the measure and the grey as fields), enhanced.obj/.mtl and
-// enhanced.glb (vertex colours only when nothing is textured: they would tint the texture).
+// enhanced.ply (the measure and the grey as scalar fields, the vertex grey also as "quality"),
+// enhanced.obj/.mtl (axes `obj_axes`), enhanced.glb (vertex colours in all three only when nothing
+// is textured: they would enhance the texture a second time) and frame.json.
 void WriteExports(OutputDir& out, const TexturedMesh& exported, const std::string& measure,
-                  const std::vector<double>& values, const GreyField& field, bool textured);
+                  const std::vector<double>& values, const GreyField& field, bool textured,
+                  MeshAxes obj_axes);
 // summary.json with "outputs" (set in `summary` too); `channel_folder`: the channel job's folder
 // channel/ is listed last as "channel/" (its files are that job's own).
 void WriteEnhanceSummary(OutputDir& out, nlohmann::json& summary, bool channel_folder);

@@ -52,7 +52,7 @@ Model PlanModel(const JobInput& input, const std::string& texture,
 
 json WriteTextures(OutputDir& out, Model& model, const GreyField& field, const BlendOptions& blend,
                    int threads, const JobProgress& progress) {
-  const TexturedMesh& tm = model.exported;
+  const TexturedMesh& tm = model.exported;  // its materials' texture_alpha set below
   json textures = json::array();
   for (Bake& b : model.bakes) {
     if (b.plan.triangles.empty()) continue;
@@ -74,6 +74,14 @@ json WriteTextures(OutputDir& out, Model& model, const GreyField& field, const B
       entry["covered_texels"] = r.covered_texels;
       entry["padded_texels"] = r.padded_texels;
       result = std::move(r.image);
+    }
+    bool alpha = false;
+    if (result.channels == 4 || result.channels == 2) {
+      const size_t n = result.NumPixels(), c = static_cast<size_t>(result.channels);
+      for (size_t k = 0; k < n && !alpha; ++k) alpha = result.pixels[k * c + c - 1] < 255;
+    }
+    for (ExportMaterial& mat : model.exported.materials) {
+      if (mat.texture_file == b.plan.output) mat.texture_alpha = alpha;
     }
     WritePng(out.File(b.plan.output).string(), result);
     entry["seconds"] = clock.Seconds();
@@ -117,17 +125,26 @@ json WriteOrthophoto(OutputDir& out, const std::string& texture, const JobInput&
 }
 
 void WriteExports(OutputDir& out, const TexturedMesh& exported, const std::string& measure,
-                  const std::vector<double>& values, const GreyField& field, bool textured) {
+                  const std::vector<double>& values, const GreyField& field, bool textured,
+                  MeshAxes obj_axes) {
   TexturedMesh tm = exported;
+  // A textured model carries its enhancement in the texture: vertex colours as well would enhance
+  // it twice in viewers that multiply both (MeshLab).
+  if (textured) tm.vertex_colors.clear();
   tm.face_fields = {{measure, values}, {"grey", field.face}};
   tm.vertex_fields = {{"grey", field.vertex}};
+  tm.quality = "grey";
   WriteColoredPly(out.File("enhanced.ply").string(), tm);
   TexturedMesh plain = std::move(tm);
-  if (textured) plain.vertex_colors.clear();
   plain.face_fields.clear();
   plain.vertex_fields.clear();
-  WriteObj(out.File("enhanced.obj").string(), out.File("enhanced.mtl").string(), plain);
+  plain.quality.clear();
+  WriteObj(out.File("enhanced.obj").string(), out.File("enhanced.mtl").string(), plain, obj_axes);
   WriteGlb(out.File("enhanced.glb").string(), plain, out.staging().string());
+  WriteFrameJson(out.File("frame.json").string(), exported.mesh->frame,
+                 {{"enhanced.obj", obj_axes},
+                  {"enhanced.ply", MeshAxes::kZUp},
+                  {"enhanced.glb", MeshAxes::kYUp}});
 }
 
 void WriteEnhanceSummary(OutputDir& out, json& summary, bool channel_folder) {

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <limits>
 #include <memory>
 #include <string_view>
 
@@ -56,7 +55,7 @@ class ChunkedFile {
 void AppendFields(std::string& out, std::initializer_list<double> values) {
   for (double v : values) {
     out += ',';
-    AppendDouble(out, v);
+    AppendCsvNumber(out, v);
   }
   out += '\n';
 }
@@ -144,11 +143,9 @@ PolygonalTable ReadPolygonalCsv(const std::string& path, size_t expected_triangl
       } else if (k == 1) {
         if (field != "0" && field != "1") throw bad("0 or 1");
         values[k] = field == "1";
-      } else if (field == "nan") {
-        values[k] = std::numeric_limits<double>::quiet_NaN();
       } else {
-        const auto x = ParseDouble(field);
-        if (!x) throw bad("a number or nan");
+        const auto x = ParseCsvNumber(field);  // empty (or an earlier version's nan): undefined
+        if (!x) throw bad("a number or the empty field");
         values[k] = *x;
       }
       rest.remove_prefix(std::min(rest.size(), comma + 1));

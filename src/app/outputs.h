@@ -14,16 +14,18 @@ namespace terrainfo::app {
 // a line break.
 void AppendCsvText(std::string& out, const std::string& text);
 
-// polygonal.csv: triangle,seen,p,i1,i2,i3,i1_tsallis,i2_tsallis (NaN for unseen triangles).
+// polygonal.csv: triangle,seen,p,i1,i2,i3,i1_tsallis,i2_tsallis (empty fields for unseen
+// triangles: CsvNumber, src/core/text.h).
 void WritePolygonalCsv(const std::string& path, const PolygonalMeasures& m);
 
 // viewpoints.csv: view,name,x,y,z,p,vmi,i2,i3,vq1,vq2,vq3; camera centres in world coordinates
-// (origin added back); NaN measures for views that saw nothing.
+// (origin added back); empty measure fields for views that saw nothing.
 void WriteViewpointsCsv(const std::string& path, const std::vector<Camera>& cameras,
                         const Frame& frame, const ViewpointMeasures& v);
 
-// polygonal.csv read back (as WritePolygonalCsv writes it), for `expected_triangles` triangles.
-// Throws InputError naming the file, the line and the field on any mismatch.
+// polygonal.csv read back (as WritePolygonalCsv writes it; an empty field, or the "nan" of earlier
+// versions, is NaN), for `expected_triangles` triangles. Throws InputError naming the file, the
+// line and the field on any mismatch.
 struct PolygonalTable {
   std::vector<uint8_t> seen;
   std::vector<double> p, i1, i2, i3, i1_tsallis, i2_tsallis;

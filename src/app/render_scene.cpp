@@ -69,13 +69,20 @@ std::unique_ptr<RenderModel> LoadRenderModel(const RenderJobOptions& o,
                                              std::vector<std::string>& notes) {
   auto m = std::make_unique<RenderModel>();
   if (!o.enhanced.empty()) {
-    ReadSummary(o.enhanced, "enhance");
+    const json enhance_summary = ReadSummary(o.enhanced, "enhance");
     const fs::path obj = fs::path(o.enhanced) / "enhanced.obj";
     if (!fs::exists(obj))
       ThrowInput(obj.string(), "not found; expected the enhanced.obj of terrainfo enhance");
     InputOptions in;
     in.mesh = obj.string();
     m->input = LoadInput(in);
+    // An OBJ written y-up (enhance --obj-up y) holds (x, z, -y): turned back to z-up.
+    if (enhance_summary.value("obj_up", "z") == "y") {
+      Mesh& mesh = m->input.meshed->mesh;
+      for (Vec3f& v : mesh.vertices) v = {v.x, -v.z, v.y};
+      const auto o3 = mesh.frame.origin;
+      mesh.frame.origin = {o3.x, -o3.z, o3.y};
+    }
   } else if (!o.channel.empty()) {
     m->summary = ReadSummary(o.channel, "channel");
     m->input = LoadInput(o.input.dem.empty() && o.input.mesh.empty()
@@ -116,7 +123,10 @@ std::vector<RenderMarker> ViewSphereMarkers(const fs::path& csv, const std::stri
       if (comma == std::string::npos)
         ThrowInput(csv.string() + ":" + std::to_string(no), "too few columns");
       const std::string field = line.substr(comma + 1, end - comma - 1);
-      f[static_cast<size_t>(9 - k)] = field == "nan" ? NAN : ParseDouble(field).value_or(NAN);
+      const auto v = ParseCsvNumber(field);  // empty (or an earlier version's nan): undefined
+      if (!v)
+        ThrowInput(csv.string() + ":" + std::to_string(no), "'" + field + "' is not a number");
+      f[static_cast<size_t>(9 - k)] = *v;
       end = comma;
     }
     pos.push_back(Vec3d{f[0], f[1], f[2]} - frame.origin);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "src/app/report_steps.h"
 #include "src/core/error.h"
@@ -32,9 +31,13 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& path, const std::s
   std::vector<std::vector<std::string>> rows;
   for (size_t n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string s; std::getline(ss, s, ',');) f.push_back(s);
+    std::vector<std::string> f;  // every field, the empty ones too (a trailing one included)
+    for (size_t b = 0;;) {
+      const size_t comma = line.find(',', b);
+      f.push_back(line.substr(b, comma == std::string::npos ? std::string::npos : comma - b));
+      if (comma == std::string::npos) break;
+      b = comma + 1;
+    }
     if (f.size() != columns) {
       throw InputError(path.string() + ":" + std::to_string(n) + ": expected " +
                        std::to_string(columns) + " fields");
@@ -45,8 +48,8 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& path, const std::s
 }
 
 double Number(const std::vector<std::string>& row, size_t k, const fs::path& path) {
-  if (const auto v = ParseDouble(row[k])) return *v;
-  if (row[k] == "nan" || row[k] == "NaN") return std::numeric_limits<double>::quiet_NaN();
+  // The empty field (or an earlier version's nan) is an undefined value.
+  if (const auto v = ParseCsvNumber(row[k])) return *v;
   throw InputError(path.string() + ": field '" + row[k] + "' is not a number");
 }
 

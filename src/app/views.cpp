@@ -98,7 +98,8 @@ ViewsResult RunViews(const ViewsOptions& o, const JobProgress& progress) {
       counter->Add();
     }
     counter->Finish();
-    WriteTextFile(out.File("footprints.geojson").string(), fc.dump() + "\n");
+    const std::string geojson = out.File("footprints.geojson").string();  // listed first
+    WriteFeatureFiles(fc, frame, geojson, out.File("footprints.gpkg").string());
   }
   json dropped = json::array();
   for (const DroppedView& d : loaded.dropped) {

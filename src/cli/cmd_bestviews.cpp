@@ -36,9 +36,9 @@ void AddBestviewsCommand(CLI::App& app, Action& action) {
       "terrainfo channel --keep-channel. Writes bestviews.csv (rank,view,name,gain,\n"
       "cumulative_gain,coverage), bestviews.svg/.png (gain and coverage against rank),\n"
       "assignment.ply (per face the best selected view and its quality), uncovered.ply, for a DEM\n"
-      "coverage.tif, for photo sets footprints.geojson; --chapter5 adds the I1/EI1 selections and\n"
-      "exploratory tours, --candidates plans further views, --compare A B plots two view sets in\n"
-      "one figure (docs/bestviews.md).");
+      "coverage.tif (a COG, with coverage.qml), for photo sets footprints.geojson/.gpkg;\n"
+      "--chapter5 adds the I1/EI1 selections and exploratory tours, --candidates plans further\n"
+      "views, --compare A B plots two view sets in one figure (docs/bestviews.md).");
   cmd->add_option("--channel", a->channel,
                   "Folder written by channel --keep-channel (or its channel.tfc)");
   cmd->add_option("--compare", a->compare, "Two such folders: both curves in one figure")

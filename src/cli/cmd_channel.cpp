@@ -20,8 +20,8 @@ int RunChannelJob(const ChannelArgs& args) {
 void AddChannelOptions(CLI::App& cmd, ChannelArgs& a) {
   cmd.add_option("--views", a.views,
                  "View set: sphere:N, hemisphere:N or cap:N:EL0:EL1:AZ0:AZ1 (N = 12, 42, 162, 642, "
-                 "2562, ...), or camera poses [FORMAT:]FILE (csv, colmap, metashape, bundler, "
-                 "anchor; docs/viewsets.md)")
+                 "2562, ...), camera poses [FORMAT:]FILE (csv, colmap, opensfm, metashape, "
+                 "bundler, anchor) or a COLMAP/OpenDroneMap project folder (docs/viewsets.md)")
       ->capture_default_str();
   AddResolutionOption(cmd, a.resolution_px,
                       "Image side in pixels: generated sets square (default 640); photo sets at "

@@ -15,7 +15,8 @@ void AddEnhanceCommand(CLI::App& app, Action& action) {
       "Blend a polygonal measure (or obscurances) into the model's own textures (docs/method.md "
       "§6),\n"
       "bake it into its texture atlas and export enhanced.obj/.mtl, enhanced.ply, enhanced.glb,\n"
-      "the new textures (PNG) and, for a DEM with --texture, orthophoto_enhanced.tif\n"
+      "frame.json (their georeference), the new textures (PNG) and, for a DEM with --texture,\n"
+      "orthophoto_enhanced.tif "
       "(docs/enhance.md). Reads a channel folder (--channel DIR) or runs the channel itself.");
   CLI::Option* channel =
       cmd->add_option("--channel", args->channel,
@@ -53,6 +54,10 @@ void AddEnhanceCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--texture-size", args->texture_size,
                   "Largest side of the orthophoto texture draped on a DEM, texels")
+      ->capture_default_str();
+  cmd->add_option("--obj-up", args->obj_up,
+                  "Up axis of enhanced.obj: z (the CRS's axes, as the PLY) or y ((x, z, -y), as "
+                  "the GLB; Blender's OBJ import then shows the terrain lying flat)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder (created; files written only on success)")
       ->required();

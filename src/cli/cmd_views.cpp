@@ -16,14 +16,18 @@ void AddViewsCommand(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "views",
       "Export a view set for checking: a generated set (sphere:N, hemisphere:N, cap:...) or\n"
-      "camera poses read from a file (CSV, COLMAP text model, Metashape XML, Bundler .out,\n"
-      "anchor text; FORMAT:FILE forces the format). Writes cameras.json (world coordinates,\n"
-      "origin added back), frusta.ply (edges) and, with --dem or --mesh, footprints.geojson\n"
-      "(the photos' outlines on the terrain, in its CRS) and drops the cameras that cannot see\n"
-      "the terrain, by name (docs/cli.md, docs/viewsets.md).");
-  cmd->add_option("--views", a->views,
-                  "View set: sphere:N, hemisphere:N, cap:N:EL0:EL1:AZ0:AZ1, or a pose file "
-                  "[FORMAT:]FILE with FORMAT csv, colmap, metashape, bundler or anchor")
+      "camera poses read from a file (CSV, COLMAP text or binary model, OpenSfM/OpenDroneMap\n"
+      "reconstruction.json, Metashape XML, Bundler .out, anchor text, or a COLMAP/ODM project\n"
+      "folder; FORMAT:FILE forces the format). Writes cameras.json (world coordinates,\n"
+      "origin added back), frusta.ply (faces and edges) and, with --dem or --mesh,\n"
+      "footprints.geojson and footprints.gpkg (the photos' outlines on the terrain, in its CRS)\n"
+      "and drops the cameras that cannot see the terrain, by name (docs/cli.md, "
+      "docs/viewsets.md).");
+  cmd->add_option(
+         "--views", a->views,
+         "View set: sphere:N, hemisphere:N, cap:N:EL0:EL1:AZ0:AZ1, or a pose file "
+         "[FORMAT:]FILE with FORMAT csv, colmap, opensfm, metashape, bundler or anchor, or a "
+         "COLMAP or OpenDroneMap project folder")
       ->required();
   AddInputOptions(*cmd, a->input);
   AddResolutionOption(*cmd, a->resolution_px,

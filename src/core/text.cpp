@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "src/core/mesh.h"
 
@@ -23,6 +24,16 @@ std::string FormatDouble(double value) {
   return s;
 }
 
+void AppendCsvNumber(std::string& out, double value) {
+  if (std::isfinite(value)) AppendDouble(out, value);
+}
+
+std::string CsvNumber(double value) {
+  std::string s;
+  AppendCsvNumber(s, value);
+  return s;
+}
+
 // from_chars takes no '+'; one leading '+' is allowed here, but not a second sign after it.
 static bool StripPlus(std::string_view& text) {
   if (text.empty() || text.front() != '+') return true;
@@ -38,6 +49,11 @@ std::optional<double> ParseDouble(std::string_view text) {
     return std::nullopt;
   }
   return v;
+}
+
+std::optional<double> ParseCsvNumber(std::string_view text) {
+  if (text.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return ParseDouble(text);
 }
 
 std::optional<long long> ParseInt(std::string_view text) {

@@ -82,11 +82,11 @@ TEST_F(BestviewsApp, SelectsAndWritesTheFolderItsSummaryLists) {
   EXPECT_LE(r.coverage, 1.0);
   json summary = ReadJson(Out() / "summary.json");
   std::vector<std::string> listed = summary.at("outputs").get<std::vector<std::string>>();
-  ASSERT_GE(listed.size(), 7u);
-  EXPECT_EQ(
-      std::vector<std::string>(listed.begin(), listed.begin() + 7),
-      (std::vector<std::string>{"summary.json", "bestviews.csv", "bestviews.svg", "bestviews.png",
-                                "assignment.ply", "uncovered.ply", "coverage.tif"}));
+  ASSERT_GE(listed.size(), 10u);
+  EXPECT_EQ(std::vector<std::string>(listed.begin(), listed.begin() + 10),
+            (std::vector<std::string>{
+                "summary.json", "bestviews.csv", "bestviews.svg", "bestviews.png", "assignment.ply",
+                "assignment.vtp", "uncovered.ply", "uncovered.vtp", "frame.json", "coverage.tif"}));
   std::sort(listed.begin(), listed.end());
   EXPECT_EQ(listed, test::ListFiles(Out()));
   EXPECT_FALSE(fs::exists(Out() / "footprints.geojson"));  // a generated set: no photos

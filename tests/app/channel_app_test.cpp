@@ -63,8 +63,9 @@ TEST(ChannelApp, WritesTheFolderItsSummaryLists) {
   EXPECT_EQ(listed.front(), "summary.json");
   std::sort(listed.begin(), listed.end());
   EXPECT_EQ(listed, test::ListFiles(dir.path() / "out"));
-  EXPECT_EQ(listed.size(), 10u);  // polygonal.{csv,ply,vtp}, viewpoints.csv, cameras.json,
-                                  // i1-i3.tif, i2_grey.png, summary.json
+  EXPECT_EQ(listed.size(), 16u);  // polygonal.{csv,ply,vtp}, frame.json, viewpoints.csv,
+                                  // cameras.json, i1-i3.{tif,qml}, i2_grey.{png,pgw,png.aux.xml},
+                                  // summary.json
 }
 
 TEST(ChannelApp, KeepChannelListsTheChannelFileLast) {
@@ -73,7 +74,7 @@ TEST(ChannelApp, KeepChannelListsTheChannelFileLast) {
   o.keep_channel = true;
   const app::ChannelJobResult r = app::RunChannel(o, app::JobProgress(true));
   const std::vector<std::string> listed = r.summary["outputs"].get<std::vector<std::string>>();
-  ASSERT_EQ(listed.size(), 11u);
+  ASSERT_EQ(listed.size(), 17u);
   EXPECT_EQ(listed.back(), "channel.tfc");
   EXPECT_GT(r.summary["channel_file"]["bytes"].get<size_t>(), 0u);
 }

@@ -104,7 +104,7 @@ TEST(EnhanceApp, ChannelFolderWithItsDrapedOrthophoto) {
   // Today's order: the exports, the textures, the orthophoto.
   EXPECT_EQ(summary["outputs"],
             json({"summary.json", "enhanced.obj", "enhanced.mtl", "enhanced.ply", "enhanced.glb",
-                  "texture_enhanced.png", "orthophoto_enhanced.tif"}));
+                  "frame.json", "texture_enhanced.png", "orthophoto_enhanced.tif"}));
   ExpectListedAreWritten(summary, dir.path() / "en");
 }
 
@@ -127,7 +127,7 @@ TEST(EnhanceApp, RunsTheChannelJobFirstIntoItsChannelFolder) {
   EXPECT_TRUE(fs::exists(dir.path() / "en" / "channel" / "polygonal.csv"));
   EXPECT_EQ(r.summary["channel"]["folder"], "channel");
   EXPECT_EQ(r.summary["outputs"], json({"summary.json", "enhanced.obj", "enhanced.mtl",
-                                        "enhanced.ply", "enhanced.glb", "channel/"}));
+                                        "enhanced.ply", "enhanced.glb", "frame.json", "channel/"}));
   EXPECT_EQ(ReadJson(dir.path() / "en" / "summary.json"), r.summary);
   ExpectListedAreWritten(r.summary, dir.path() / "en");
 }

@@ -59,11 +59,11 @@ TEST(ViewsApp, PhotosOnATerrainExportCamerasFrustaAndFootprints) {
   EXPECT_EQ(r.dropped, 2u);  // under.jpg and sky.jpg, by name
   EXPECT_TRUE(r.footprints);
   EXPECT_EQ(test::ListFiles(f.Out()),
-            (std::vector<std::string>{"cameras.json", "footprints.geojson", "frusta.ply",
-                                      "summary.json"}));
+            (std::vector<std::string>{"cameras.json", "footprints.geojson", "footprints.gpkg",
+                                      "frusta.ply", "summary.json"}));
   json summary = ReadJson(f.Out() / "summary.json");
-  EXPECT_EQ(summary.at("outputs"),
-            (json{"summary.json", "cameras.json", "frusta.ply", "footprints.geojson"}));
+  EXPECT_EQ(summary.at("outputs"), (json{"summary.json", "cameras.json", "frusta.ply",
+                                         "footprints.geojson", "footprints.gpkg"}));
   summary.erase("outputs");
   EXPECT_EQ(summary, r.summary);
   EXPECT_EQ(summary.at("command"), "views");

@@ -7,6 +7,10 @@ used only inside its own range). The reference row of each study (named in the s
 beside its converge.csv) is left out."""
 import csv, json, math, os, sys
 
+def number(field):
+    """A number field of converge.csv: empty (or an earlier version's nan) when undefined."""
+    return float(field) if field else math.nan
+
 def curves(paths):
     by_mode = {'pixels': [], 'analytic': []}
     for path in paths:
@@ -20,7 +24,7 @@ def curves(paths):
             # by the image side (their visibility sampling): the predictors that ranked the
             # study's terrains consistently.
             key = 'pixels_per_visible_triangle' if mode == 'pixels' else 'resolution'
-            pts = sorted((float(r[key]), [float(r['spearman_i%d' % k]) for k in (1, 2, 3)])
+            pts = sorted((number(r[key]), [number(r['spearman_i%d' % k]) for k in (1, 2, 3)])
                          for r in rows if r['area'] == mode)
             if pts:
                 by_mode[mode].append(pts)

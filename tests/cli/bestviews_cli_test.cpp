@@ -6,7 +6,10 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -136,12 +139,77 @@ TEST_F(BestviewsCli, OutputsAndAnIndependentReaderAgree) {
     EXPECT_LT(std::stod(csv[csv.size() - 2].substr(csv[csv.size() - 2].rfind(',') + 1)), 0.97);
   }
   EXPECT_EQ(s["candidates"]["candidate_views"].get<int>() > 0, true);
-  // assignment.ply: a PLY with the per-face fields, one face per triangle.
+  // assignment.ply: the per-face fields named as CloudCompare names scalar fields, one face per
+  // triangle; quality and importance also per vertex (area-weighted means of the incident faces,
+  // NaN ignored) with the vertex quality again as MeshLab's "quality"; the integer-like fields
+  // per face only.
   const std::string ply = Read(out + "/assignment.ply");
   EXPECT_EQ(ply.rfind("ply\n", 0), 0u);
-  EXPECT_NE(ply.find("property float best_view"), std::string::npos);
-  EXPECT_NE(ply.find("property float quality"), std::string::npos);
-  EXPECT_NE(ply.find("element face " + std::to_string(s["triangles"].get<size_t>())),
+  const size_t nt = s["triangles"].get<size_t>();
+  const size_t vpos = ply.find("element vertex "), fpos = ply.find("element face ");
+  ASSERT_NE(vpos, std::string::npos);
+  ASSERT_NE(fpos, std::string::npos);
+  const size_t nv = std::stoul(ply.substr(vpos + 15));
+  EXPECT_NE(ply.find("property float z\nproperty float scalar_quality\nproperty float "
+                     "scalar_importance\nproperty float quality\nelement face " +
+                     std::to_string(nt) + "\n"),
+            std::string::npos);
+  EXPECT_NE(ply.find("vertex_indices\nproperty float scalar_best_view\nproperty float "
+                     "scalar_best_rank\nproperty float scalar_quality\nproperty float "
+                     "scalar_covered\nproperty float scalar_seen\nproperty float "
+                     "scalar_importance\nend_header\n"),
+            std::string::npos);
+  const size_t body = ply.find("end_header\n") + 11;
+  ASSERT_EQ(ply.size(), body + nv * 24 + nt * (13 + 24));
+  auto f32 = [&ply](size_t at) {
+    float v;
+    std::memcpy(&v, ply.data() + at, 4);
+    return v;
+  };
+  std::vector<std::array<float, 3>> xyz(nv);
+  std::vector<float> vq(nv), vquality(nv);
+  for (size_t v = 0; v < nv; ++v) {
+    const size_t at = body + 24 * v;
+    xyz[v] = {f32(at), f32(at + 4), f32(at + 8)};
+    vq[v] = f32(at + 12);
+    vquality[v] = f32(at + 20);
+  }
+  std::vector<double> sum(nv, 0.0), weight(nv, 0.0);
+  for (size_t t = 0; t < nt; ++t) {
+    const size_t at = body + 24 * nv + 37 * t;
+    uint32_t idx[3];
+    std::memcpy(idx, ply.data() + at + 1, 12);
+    const float q = f32(at + 13 + 8);  // scalar_quality
+    if (!std::isfinite(q)) continue;
+    const auto &a = xyz[idx[0]], &b = xyz[idx[1]], &c = xyz[idx[2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double area = 0.5 * std::hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                                         u[0] * w[1] - u[1] * w[0]);
+    for (uint32_t k : idx) sum[k] += area * q, weight[k] += area;
+  }
+  size_t finite = 0;
+  for (size_t v = 0; v < nv; ++v) {
+    EXPECT_TRUE(vquality[v] == vq[v] || (std::isnan(vquality[v]) && std::isnan(vq[v]))) << v;
+    if (weight[v] == 0) {
+      EXPECT_TRUE(std::isnan(vq[v])) << v;
+      continue;
+    }
+    ++finite;
+    EXPECT_NEAR(vq[v], sum[v] / weight[v], 1e-5 * std::max(1.0, std::abs(sum[v] / weight[v]))) << v;
+  }
+  EXPECT_GT(finite, 0u);
+  // The same fields as VTK XML PolyData (cell and point data), and the georeference.
+  for (const char* vtp : {"/assignment.vtp", "/uncovered.vtp"}) {
+    const std::string x = Read(out + vtp);
+    EXPECT_NE(x.find("<CellData"), std::string::npos) << vtp;
+    EXPECT_NE(x.find("Name=\"quality\""), std::string::npos) << vtp;
+  }
+  EXPECT_NE(Read(out + "/assignment.vtp").find("Name=\"best_view\""), std::string::npos);
+  const auto frame = nlohmann::json::parse(Read(out + "/frame.json"));
+  EXPECT_EQ(frame["axes"]["assignment.ply"], "z-up");
+  EXPECT_EQ(frame["origin"].size(), 3u);
+  EXPECT_NE(Read(out + "/uncovered.ply").find("property float scalar_triangle\n"),
             std::string::npos);
   // coverage.tif opens in GDAL on the DEM's grid.
   GDALAllRegister();

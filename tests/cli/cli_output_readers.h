@@ -34,14 +34,19 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr float kInputNodata = -9999.0f;
 constexpr double kOutputNodata = -9999.0;
 
-const std::vector<std::string> kOutputs = {
-    "cameras.json",  "i1.tif",        "i2.tif",        "i2_grey.png",  "i3.tif",
-    "polygonal.csv", "polygonal.ply", "polygonal.vtp", "summary.json", "viewpoints.csv"};
+const std::vector<std::string> kOutputs = {"cameras.json",  "frame.json",    "i1.qml",
+                                           "i1.tif",        "i2.qml",        "i2.tif",
+                                           "i2_grey.pgw",   "i2_grey.png",   "i2_grey.png.aux.xml",
+                                           "i3.qml",        "i3.tif",        "polygonal.csv",
+                                           "polygonal.ply", "polygonal.vtp", "summary.json",
+                                           "viewpoints.csv"};
 
 // ---- Small readers ----------------------------------------------------------------------------
 
-// Whole-field parse in the C locale (from_chars knows "nan" and "inf").
+// Whole-field parse in the C locale (from_chars knows "nan" and "inf"); the empty field, an
+// undefined value of the CSV outputs, is NaN.
 double ParseNumber(const std::string& s) {
+  if (s.empty()) return kNaN;
   double v = 0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
@@ -52,9 +57,9 @@ double ParseNumber(const std::string& s) {
 }
 
 // True when `s` is exactly what "%.17g" (C locale) prints for its value, i.e. 17 significant
-// digits without trailing zeros; "nan" for NaN.
+// digits without trailing zeros; the empty field for NaN.
 bool Is17Digits(const std::string& s, double v) {
-  if (std::isnan(v)) return s == "nan";
+  if (std::isnan(v)) return s.empty();
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return s == buf;

@@ -40,7 +40,8 @@ using namespace cli_test_util;
   EXPECT_LE(Rel((a), (b)), (tol)) << #a " = " << static_cast<double>(a) << ", " #b " = " \
                                   << static_cast<double>(b)
 
-// polygonal.csv: format, NaN convention, Σp = 1, Σ p·Ik = I(V;Z), H(Z) and the Tsallis identities.
+// polygonal.csv: format, empty fields where undefined, Σp = 1, Σ p·Ik = I(V;Z), H(Z) and the
+// Tsallis identities.
 void CheckPolygonalCsv(const Csv& csv, const json& summary, bool check_digits) {
   EXPECT_EQ(csv.header, "triangle,seen,p,i1,i2,i3,i1_tsallis,i2_tsallis");
   ASSERT_EQ(csv.rows.size(), summary.at("triangles").get<size_t>());
@@ -58,8 +59,8 @@ void CheckPolygonalCsv(const Csv& csv, const json& summary, bool check_digits) {
         EXPECT_TRUE(Is17Digits(row[2 + k], v[k])) << "'" << row[2 + k] << "'";
       }
     }
-    if (row[1] == "0") {
-      for (double x : v) EXPECT_TRUE(std::isnan(x)) << "unseen triangle " << z;
+    if (row[1] == "0") {  // an unseen triangle: every measure field empty
+      for (size_t k = 0; k < 6; ++k) EXPECT_EQ(row[2 + k], "") << "unseen triangle " << z;
       continue;
     }
     ++seen;
@@ -118,8 +119,8 @@ void CheckViewpointsCsv(const Csv& csv, const json& summary, bool hemisphere) {
       EXPECT_GE(x[2], c[2] - 1e-6 * radius) << "hemisphere view below the centre";
     }
     const double p = x[3];
-    if (std::isnan(p)) {  // a view that saw nothing: all its measures are NaN
-      for (size_t k = 4; k < x.size(); ++k) EXPECT_TRUE(std::isnan(x[k]));
+    if (std::isnan(p)) {  // a view that saw nothing: all its measure fields are empty
+      for (size_t k = 3; k < x.size(); ++k) EXPECT_EQ(row[k + 2], "");
       continue;
     }
     for (size_t k = 4; k < x.size(); ++k) EXPECT_TRUE(std::isfinite(x[k]));
@@ -216,7 +217,10 @@ void CheckPly(const fs::path& out, const Dem& dem, const Csv& csv, const json& s
               bool projected) {
   const Ply ply = ReadPly(out / "polygonal.ply");
   EXPECT_EQ(ply.faces, summary.at("triangles").get<size_t>());
-  EXPECT_EQ(ply.face_properties, (std::vector<std::string>{"i1", "i2", "i3"}));
+  // CloudCompare's naming (scalar_*), and MeshLab's vertex quality = the vertex I2.
+  EXPECT_EQ(ply.face_properties, (std::vector<std::string>{"scalar_i1", "scalar_i2", "scalar_i3"}));
+  EXPECT_EQ(ply.vertex_properties, (std::vector<std::string>{"x", "y", "z", "scalar_i1",
+                                                             "scalar_i2", "scalar_i3", "quality"}));
   const std::string origin_text = ply.Comment("origin");
   std::stringstream os(origin_text);
   std::array<std::string, 3> o_txt;
@@ -236,7 +240,7 @@ void CheckPly(const fs::path& out, const Dem& dem, const Csv& csv, const json& s
   }
   for (const char* name : {"i1", "i2", "i3"}) {
     const std::vector<double> want = csv.Numbers(name);
-    const std::vector<float>& got = ply.fields.at(name);
+    const std::vector<float>& got = ply.fields.at(std::string("scalar_") + name);
     ASSERT_EQ(got.size(), want.size());
     for (size_t z = 0; z < want.size(); ++z) {
       if (std::isnan(want[z])) {
@@ -250,6 +254,14 @@ void CheckPly(const fs::path& out, const Dem& dem, const Csv& csv, const json& s
   // the finite values of the incident faces, NaN where there is none.
   for (const auto& [name, got] : ply.vertex_fields) {
     SCOPED_TRACE("vertex field " + name);
+    if (name == "quality") {
+      const std::vector<float>& i2 = ply.vertex_fields.at("scalar_i2");
+      ASSERT_EQ(got.size(), i2.size());
+      for (size_t v = 0; v < got.size(); ++v) {
+        EXPECT_TRUE(got[v] == i2[v] || (std::isnan(got[v]) && std::isnan(i2[v]))) << v;
+      }
+      continue;
+    }
     const auto face = ply.fields.find(name);
     ASSERT_NE(face, ply.fields.end()) << "vertex field without a face field";
     std::vector<double> sum(ply.vertices, 0.0), weight(ply.vertices, 0.0);
@@ -474,7 +486,7 @@ TEST(CliChannel, GeographicDemUsesLocalEnuAndKeepsGeoreferencing) {
   CheckPolygonalCsv(poly, s, true);
   const Csv views = ReadCsv(out / "viewpoints.csv");
   CheckViewpointsCsv(views, s, false);
-  // Views from below see only back faces (culled): those rows are NaN and dropped.
+  // Views from below see only back faces (culled): those rows' measures are empty, and dropped.
   EXPECT_GT(s.at("views_dropped").get<size_t>(), 0u);
   const CellCounts cells = CheckGeoTiffs(out, dem_path, dem, poly);
   EXPECT_GT(cells.both_unseen, 0u);

@@ -56,8 +56,9 @@ struct Row {
   std::vector<std::string> fields;
   std::string area() const { return fields.at(0); }
   int resolution() const { return std::stoi(fields.at(1)); }
-  double Number(size_t column) const {
+  double Number(size_t column) const {  // the empty field: an undefined value, NaN
     const std::string& s = fields.at(column);
+    if (s.empty()) return std::numeric_limits<double>::quiet_NaN();
     double v = 0;
     const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
     EXPECT_TRUE(r.ec == std::errc() && r.ptr == s.data() + s.size()) << "not a number: " << s;
@@ -98,18 +99,22 @@ Csv ReadCsv(const fs::path& p) {
   std::stringstream ss(ReadText(p));
   std::getline(ss, csv.header);
   for (std::string line; std::getline(ss, line);) {
-    Row r;
-    std::stringstream ls(line);
-    for (std::string f; std::getline(ls, f, ',');) r.fields.push_back(f);
+    Row r;  // every field, the empty ones too (a trailing one included)
+    for (size_t b = 0;;) {
+      const size_t comma = line.find(',', b);
+      r.fields.push_back(line.substr(b, comma == std::string::npos ? comma : comma - b));
+      if (comma == std::string::npos) break;
+      b = comma + 1;
+    }
     EXPECT_EQ(r.fields.size(), static_cast<size_t>(kColumns)) << line;
     if (r.fields.size() == kColumns) csv.rows.push_back(std::move(r));
   }
   return csv;
 }
 
-// "%.17g" in the C locale, "nan" for NaN (docs/cli.md number format).
+// "%.17g" in the C locale, the empty field for NaN (docs/cli.md number format).
 bool Is17Digits(const std::string& s, double v) {
-  if (std::isnan(v)) return s == "nan";
+  if (std::isnan(v)) return s.empty();
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return s == buf;

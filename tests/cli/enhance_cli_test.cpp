@@ -8,7 +8,10 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -136,6 +139,30 @@ void WriteOrthoRgb(const std::string& path, int w, int h, const std::array<doubl
       gt, epsg);
 }
 
+// A DEM corner (500000, 5000200) and the orthophoto over the western part only (UTM 32N).
+void MakeDemAndOrtho(const test::TempDir& tmp) {
+  std::vector<float> z(30 * 20);
+  for (int r = 0; r < 20; ++r) {
+    for (int c = 0; c < 30; ++c)
+      z[static_cast<size_t>(r * 30 + c)] = float(100 + 20 * std::sin(c / 4.0) * std::cos(r / 3.0));
+  }
+  test::WriteRaster(tmp.File("dem.tif"), 30, 20, z, {500000, 10, 0, 5000200, 0, -10}, 32633);
+  WriteOrthoRgb(tmp.File("ortho.tif"), 120, 120, {971500, 2, 0, 5017800, 0, -2}, 32632);
+}
+
+std::vector<std::array<double, 3>> ObjVertices(const std::string& obj) {
+  std::vector<std::array<double, 3>> v;
+  std::istringstream in(obj);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("v ", 0) != 0) continue;
+    std::istringstream ls(line.substr(2));
+    std::array<double, 3> p{};
+    ls >> p[0] >> p[1] >> p[2];
+    v.push_back(p);
+  }
+  return v;
+}
+
 TEST(CliEnhance, DemWithAReprojectedOrthophotoAndObscurances) {
   test::TempDir tmp;
   std::vector<float> z(30 * 20);
@@ -188,8 +215,10 @@ TEST(CliEnhance, UntexturedMeshGetsVertexColours) {
                                "thermal", "--out", out.string(), "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const std::string ply = ReadFile(out / "enhanced.ply");
-  EXPECT_NE(ply.find("property uchar red"), std::string::npos);
-  EXPECT_NE(ply.find("property float obscurance"), std::string::npos);
+  EXPECT_NE(ply.find("property uchar red"), std::string::npos);  // untextured: colours carry it
+  EXPECT_NE(ply.find("property float scalar_obscurance"), std::string::npos);
+  EXPECT_NE(ply.find("property float scalar_grey\nproperty float quality\nelement face"),
+            std::string::npos);
   const std::string obj = ReadFile(out / "enhanced.obj");
   EXPECT_NE(obj.find("\nv 5 5 4 "), std::string::npos);  // v x y z r g b
 }
@@ -264,11 +293,22 @@ TEST(CliEnhance, NonAsciiPaths) {
   EXPECT_TRUE(fs::exists(out / "a_enhanced.png"));
 }
 
-// The Khronos validator accepts our .glb files (textured and vertex-coloured); skipped unless
-// TERRAINFO_GLTF_VALIDATOR names a folder where `npm install gltf-validator` was run.
+// The Khronos validator accepts our .glb files (textured and vertex-coloured). CMake passes
+// TERRAINFO_GLTF_VALIDATOR (src/report/web, where npm ci installs the devDependency
+// gltf-validator) and TERRAINFO_NODE; without them the test skips, or fails under
+// TERRAINFO_REQUIRE_TEST_DEPS (bash setup.sh test installs both).
 TEST(CliEnhance, GltfValidatorAcceptsTheGlb) {
   const char* dir = std::getenv("TERRAINFO_GLTF_VALIDATOR");
-  if (!dir) GTEST_SKIP() << "set TERRAINFO_GLTF_VALIDATOR to run the Khronos glTF validator";
+  const char* node_env = std::getenv("TERRAINFO_NODE");
+  const std::string node = node_env ? node_env : "";
+  if (!dir || !fs::exists(fs::path(dir) / "node_modules" / "gltf-validator" / "package.json")) {
+    TERRAINFO_SKIP_MISSING_DEP(
+        "the glTF validator is missing (npm ci in src/report/web installs gltf-validator; "
+        "TERRAINFO_GLTF_VALIDATOR names that folder)");
+  }
+  if (node.empty() || !fs::exists(node)) {
+    TERRAINFO_SKIP_MISSING_DEP("node not found (apt-get install nodejs; TERRAINFO_NODE names it)");
+  }
   test::TempDir tmp;
   WriteHill(tmp.path() / "model");
   const fs::path out = tmp.path() / "enh";
@@ -283,10 +323,126 @@ TEST(CliEnhance, GltfValidatorAcceptsTheGlb) {
                           "obscurance", "--obscurance-rays", "4", "--out", out2.string(), "-q"})
                 .exit_code,
             0);
-  const std::string cmd = std::string("node '") + TERRAINFO_SOURCE_DIR +
+  // A DEM with a partly overlapping orthophoto: the filled, opaque draped texture.
+  MakeDemAndOrtho(tmp);
+  const fs::path out3 = tmp.path() / "dem";
+  ASSERT_EQ(test::RunCli({"enhance", "--dem", tmp.File("dem.tif"), "--texture",
+                          tmp.File("ortho.tif"), "--measure", "obscurance", "--obscurance-rays",
+                          "4", "--out", out3.string(), "-q"})
+                .exit_code,
+            0);
+  const std::string cmd = "'" + node + "' '" + TERRAINFO_SOURCE_DIR +
                           "/tests/cli/validate_glb.js' '" + (out / "enhanced.glb").string() +
-                          "' '" + (out2 / "enhanced.glb").string() + "'";
+                          "' '" + (out2 / "enhanced.glb").string() + "' '" +
+                          (out3 / "enhanced.glb").string() + "'";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+// What the users' tools read in enhanced.ply of a textured mesh: the texture alone carries the
+// enhancement (no vertex colours, which MeshLab would multiply with it), the grey factor as the
+// vertex quality and as CloudCompare-style scalar fields.
+TEST(CliEnhance, TexturedPlyHasNoVertexColoursAndGreyAsQuality) {
+  test::TempDir tmp;
+  WriteHill(tmp.path() / "model");
+  const fs::path out = tmp.path() / "enh";
+  const auto r =
+      test::RunCli({"enhance", "--mesh", (tmp.path() / "model" / "hill.obj").string(), "--measure",
+                    "obscurance", "--obscurance-rays", "4", "--out", out.string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const std::string ply = ReadFile(out / "enhanced.ply");
+  const std::string header = ply.substr(0, ply.find("end_header\n"));
+  for (const char* c : {"red", "green", "blue"}) {
+    EXPECT_EQ(header.find(std::string("property uchar ") + c), std::string::npos) << c;
+  }
+  EXPECT_NE(header.find("element vertex 42\nproperty float x\nproperty float y\nproperty float "
+                        "z\nproperty float scalar_grey\nproperty float quality\n"),
+            std::string::npos)
+      << header;
+  EXPECT_NE(header.find("property float scalar_obscurance\nproperty float scalar_grey\n"),
+            std::string::npos)
+      << header;
+  EXPECT_NE(header.find("comment TextureFile a_enhanced.png"), std::string::npos);
+  // The OBJ carries no vertex colours either (v x y z only).
+  const std::string obj = ReadFile(out / "enhanced.obj");
+  const size_t v = obj.find("\nv ");
+  ASSERT_NE(v, std::string::npos);
+  std::istringstream line(obj.substr(v + 3, obj.find('\n', v + 1) - v - 3));
+  std::vector<double> values;
+  for (double x; line >> x;) values.push_back(x);
+  EXPECT_EQ(values.size(), 3u);
+}
+
+// The draped texture of a partly covered DEM is opaque (no black strip where the orthophoto
+// ends) and the glTF material says OPAQUE; frame.json georeferences the meshes (origin + vertex =
+// the DEM's north-west corner in its CRS); --obj-up y writes (x, z, -y) as the .glb.
+TEST(CliEnhance, DrapedTextureOpaqueFrameJsonAndObjUp) {
+  test::TempDir tmp;
+  MakeDemAndOrtho(tmp);
+  const fs::path zup = tmp.path() / "zup", yup = tmp.path() / "yup";
+  auto r = test::RunCli({"enhance", "--dem", tmp.File("dem.tif"), "--texture",
+                         tmp.File("ortho.tif"), "--measure", "obscurance", "--obscurance-rays", "4",
+                         "--out", zup.string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  r = test::RunCli({"enhance", "--dem", tmp.File("dem.tif"), "--texture", tmp.File("ortho.tif"),
+                    "--measure", "obscurance", "--obscurance-rays", "4", "--obj-up", "y", "--out",
+                    yup.string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const json s = json::parse(ReadFile(zup / "summary.json"));
+  EXPECT_LT(s["drape"]["coverage"].get<double>(), 0.95);  // the orthophoto covers part only
+  EXPECT_NE(std::find(s["outputs"].begin(), s["outputs"].end(), "frame.json"), s["outputs"].end());
+  // No transparent texel in the draped, enhanced texture.
+  auto in = OIIO::ImageInput::open((zup / "texture_enhanced.png").string());
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec spec = in->spec();
+  std::vector<uint8_t> px(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, px.data()));
+  in->close();
+  ASSERT_TRUE(spec.nchannels == 3 || spec.nchannels == 4) << spec.nchannels;
+  if (spec.nchannels == 4) {
+    size_t transparent = 0;
+    for (size_t k = 3; k < px.size(); k += 4) transparent += px[k] < 255;
+    EXPECT_EQ(transparent, 0u);
+  }
+  // The glTF material: OPAQUE.
+  const std::string glb = ReadFile(zup / "enhanced.glb");
+  uint32_t json_len = 0;
+  std::memcpy(&json_len, glb.data() + 12, 4);
+  const json gltf = json::parse(glb.substr(20, json_len));
+  ASSERT_EQ(gltf["materials"].size(), 1u);
+  EXPECT_EQ(gltf["materials"][0]["alphaMode"], "OPAQUE");
+  // frame.json: origin + vertex = CRS coordinates; the DEM's north-west corner is a vertex.
+  const json f = json::parse(ReadFile(zup / "frame.json"));
+  EXPECT_EQ(f["epsg"], 32633);
+  EXPECT_EQ(f["crs_name"], "EPSG:32633");
+  EXPECT_NE(f["crs_wkt"].get<std::string>().find("UTM zone 33N"), std::string::npos);
+  EXPECT_EQ(f["axes"]["enhanced.obj"], "z-up");
+  EXPECT_EQ(f["axes"]["enhanced.ply"], "z-up");
+  EXPECT_EQ(f["axes"]["enhanced.glb"], "y-up");
+  const std::array<double, 3> o = {f["origin"][0], f["origin"][1], f["origin"][2]};
+  const auto vz = ObjVertices(ReadFile(zup / "enhanced.obj"));
+  const auto vy = ObjVertices(ReadFile(yup / "enhanced.obj"));
+  ASSERT_EQ(vz.size(), 31u * 21u);
+  ASSERT_EQ(vy.size(), vz.size());
+  bool corner = false;
+  for (const auto& v : vz) {
+    corner =
+        corner || (std::abs(o[0] + v[0] - 500000) < 1e-3 && std::abs(o[1] + v[1] - 5000200) < 1e-3);
+  }
+  EXPECT_TRUE(corner) << "no vertex at the DEM's north-west corner";
+  // y-up: (x, z, -y) of the z-up vertex; its frame.json says so.
+  double zmin = 1e300, zmax = -1e300;
+  for (size_t k = 0; k < vz.size(); ++k) {
+    EXPECT_NEAR(vy[k][0], vz[k][0], 1e-4);
+    EXPECT_NEAR(vy[k][1], vz[k][2], 1e-4);
+    EXPECT_NEAR(vy[k][2], -vz[k][1], 1e-4);
+    zmin = std::min(zmin, vz[k][2]), zmax = std::max(zmax, vz[k][2]);
+  }
+  EXPECT_GT(zmax - zmin, 10.0);  // the relief (up) is the OBJ's z, then y
+  EXPECT_EQ(json::parse(ReadFile(yup / "frame.json"))["axes"]["enhanced.obj"], "y-up");
+  EXPECT_NE(ReadFile(yup / "enhanced.obj").find("# axes y-up"), std::string::npos);
+  ExpectBadInput(test::RunCli({"enhance", "--dem", tmp.File("dem.tif"), "--measure", "obscurance",
+                               "--obj-up", "x", "--out", (tmp.path() / "bad").string(), "-q"}),
+                 "--obj-up x: expected z or y", tmp.path() / "bad");
 }
 
 TEST(CliEnhance, UsageErrors) {

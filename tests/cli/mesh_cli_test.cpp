@@ -74,9 +74,10 @@ TEST(CliMesh, ChannelOnATexturedObjWritesTheMeshOutputs) {
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_EQ(r.stdout_text, "");
   // No rasters for a mesh: they live on a DEM's grid.
-  EXPECT_EQ(test::ListFiles(out),
-            (std::vector<std::string>{"cameras.json", "polygonal.csv", "polygonal.ply",
-                                      "polygonal.vtp", "summary.json", "viewpoints.csv"}));
+  EXPECT_EQ(
+      test::ListFiles(out),
+      (std::vector<std::string>{"cameras.json", "frame.json", "polygonal.csv", "polygonal.ply",
+                                "polygonal.vtp", "summary.json", "viewpoints.csv"}));
   const json s = json::parse(ReadFile(out / "summary.json"));
   const json& in = s.at("input");
   EXPECT_EQ(in.at("mesh").get<std::string>(), fs::absolute(tmp.path() / "hill.obj").string());
@@ -95,7 +96,7 @@ TEST(CliMesh, ChannelOnATexturedObjWritesTheMeshOutputs) {
   EXPECT_EQ(in.at("orientation").at("status").get<std::string>(), "consistent");
   EXPECT_FALSE(in.at("orientation").at("repair").get<bool>());
   EXPECT_EQ(s.at("triangles").get<int>(), 60);
-  EXPECT_EQ(s.at("outputs").size(), 6u);
+  EXPECT_EQ(s.at("outputs").size(), 7u);
   // Frame: bounding-box centre rounded to whole metres.
   const json& o = s.at("frame").at("origin");
   EXPECT_EQ(o[0].get<double>(), 512030.0);

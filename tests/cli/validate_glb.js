@@ -1,6 +1,6 @@
 // Runs the Khronos glTF validator (npm package gltf-validator) on .glb files; exit 1 on any error
-// or warning. Used by enhance_cli_test when TERRAINFO_GLTF_VALIDATOR names the folder holding
-// node_modules/gltf-validator (e.g. after `npm install gltf-validator` there).
+// or warning. Used by enhance_cli_test, to which CMake passes TERRAINFO_GLTF_VALIDATOR: the folder
+// holding node_modules/gltf-validator (src/report/web, after `npm ci` there: a devDependency).
 const path = require('path');
 const fs = require('fs');
 const validator = require(path.join(process.env.TERRAINFO_GLTF_VALIDATOR, 'node_modules', 'gltf-validator'));

@@ -44,6 +44,7 @@ PLACEHOLDERS = {
     "poses.csv": "samples/helicopter_survey/poses.csv",
     "cameras.xml": "samples/helicopter_survey/metashape.xml",
     "sparse/0": "samples/helicopter_survey/colmap",           # a COLMAP text model folder
+    "odm_project": "samples/helicopter_survey/odm",           # an OpenDroneMap project folder
     "samples": "samples",                                      # `samples/...` as in the checkout
     "outcrop.obj": "write_outcrop_obj",                        # a small open mesh, written below
 }

@@ -4,8 +4,8 @@
 Text cells must be equal; numeric cells must agree within a relative tolerance
 (|a - b| <= rel * max(|a|, |b|); --rel 0 asks for the same text; --columnwise measures the
 difference against the largest |value| of the column instead, for results whose order of
-additions differs, where a value near 0 carries the rounding of its larger terms). Empty and NaN
-cells must match. Prints the largest relative difference; exits 1 on the first disagreement.
+additions differs, where a value near 0 carries the rounding of its larger terms). An undefined
+cell (empty, or nan) must be undefined in both. Prints the largest relative difference; exits 1 on the first disagreement.
 """
 import csv
 import math
@@ -17,6 +17,12 @@ def number(text):
         return float(text)
     except ValueError:
         return None
+
+
+def undefined(text):
+    """The empty field (or the "nan" of files written by earlier versions): no value."""
+    f = number(text)
+    return text == "" or (f is not None and math.isnan(f))
 
 
 def main():
@@ -46,7 +52,7 @@ def main():
             sys.exit(f"{b_path}:{n}: {len(rb)} fields, {a_path} has {len(ra)}")
         for col, (x, y) in enumerate(zip(ra, rb)):
             cells += 1
-            if x == y:
+            if x == y or (undefined(x) and undefined(y)):
                 continue
             fx, fy = number(x), number(y)
             if rel == 0 or n == 1 or fx is None or fy is None or math.isnan(fx) or math.isnan(fy):

@@ -171,6 +171,11 @@ def best_views(nz, rows, score, n, criterion, target):
     return steps
 
 
+def csv_number(x):
+    """A number field as terrainfo writes it: 17 significant digits, empty when undefined."""
+    return "%.17g" % x if math.isfinite(x) else ""
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("channel")
@@ -183,7 +188,8 @@ def main():
     names = [c["name"] for c in meta["cameras"]]
     print("rank,view,name,gain,cumulative_gain,coverage")
     for r, (v, g, c, cov) in enumerate(best_views(nz, rows, a.score, a.n, a.criterion, a.coverage)):
-        print("%d,%d,%s,%.17g,%.17g,%.17g" % (r + 1, v, names[v], g, c, cov))
+        print("%d,%d,%s,%s,%s,%s" % (r + 1, v, names[v], csv_number(g), csv_number(c),
+                                     csv_number(cov)))
 
 
 if __name__ == "__main__":

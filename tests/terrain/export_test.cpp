@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 #include <ogr_spatialref.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -188,8 +191,8 @@ TEST(WritePly, HeaderAndBinaryBodyReadBack) {
                                           "property float z",
                                           "element face " + std::to_string(nt),
                                           "property list uchar uint vertex_indices",
-                                          "property float i1",
-                                          "property float i2",
+                                          "property float scalar_i1",
+                                          "property float scalar_i2",
                                           "end_header"};
   ASSERT_GE(p.header.size(), elements.size());
   EXPECT_EQ(std::vector<std::string>(p.header.end() - elements.size(), p.header.end()), elements);
@@ -225,6 +228,71 @@ TEST(WritePly, HeaderAndBinaryBodyReadBack) {
       EXPECT_EQ(f2, static_cast<float>(i2.values[t]));
     }
   }
+}
+
+// CloudCompare loads PLY properties named scalar_* as scalar fields (its own naming); MeshLab reads
+// the vertex "quality". The vertex fields come first, then quality (a copy of the one named).
+TEST(WritePly, ScalarNamesAndVertexQuality) {
+  TempDir dir;
+  Mesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 1}};
+  mesh.triangles = {{0, 1, 2}, {1, 3, 2}};
+  const std::string out = dir.File("q.ply");
+  WritePly(out, mesh, {{"i1", {1, 2}}, {"i2", {3, 4}}},
+           {{"i1", {0.5, 1.5, 2.5, 3.5}}, {"i2", {-1, -2, -3, -4}}}, "i2");
+  const ParsedPly p = ReadPly(out);
+  const std::vector<std::string> elements{"element vertex 4",
+                                          "property float x",
+                                          "property float y",
+                                          "property float z",
+                                          "property float scalar_i1",
+                                          "property float scalar_i2",
+                                          "property float quality",
+                                          "element face 2",
+                                          "property list uchar uint vertex_indices",
+                                          "property float scalar_i1",
+                                          "property float scalar_i2",
+                                          "end_header"};
+  ASSERT_GE(p.header.size(), elements.size());
+  EXPECT_EQ(std::vector<std::string>(p.header.end() - elements.size(), p.header.end()), elements);
+  ASSERT_EQ(p.body.size(), 4 * 6 * 4 + 2 * (1 + 12 + 8));
+  size_t at = 0;
+  for (size_t v = 0; v < 4; ++v) {
+    at += 12;
+    EXPECT_EQ(Get<float>(p.body, at), 0.5f + static_cast<float>(v));
+    EXPECT_EQ(Get<float>(p.body, at), -1.0f - static_cast<float>(v));
+    EXPECT_EQ(Get<float>(p.body, at), -1.0f - static_cast<float>(v));  // quality = i2
+  }
+  for (size_t t = 0; t < 2; ++t) {
+    at += 13;
+    EXPECT_EQ(Get<float>(p.body, at), 1.0f + static_cast<float>(t));
+    EXPECT_EQ(Get<float>(p.body, at), 3.0f + static_cast<float>(t));
+  }
+  EXPECT_THROW(WritePly(dir.File("bad.ply"), mesh, {}, {}, "i3"), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir.File("bad.ply")));
+}
+
+// frame.json: the CRS (with its EPSG code), the origin as exact doubles, the axes per file.
+TEST(WriteFrameJson, CrsOriginAndAxes) {
+  TempDir dir;
+  const DemResult dem = SmallDem(dir);
+  const std::string out = dir.File("frame.json");
+  WriteFrameJson(out, dem.mesh.frame, {{"a.ply", MeshAxes::kZUp}, {"a.glb", MeshAxes::kYUp}});
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["epsg"], 32633);
+  EXPECT_EQ(j["crs_name"], "EPSG:32633");
+  EXPECT_EQ(j["crs_wkt"], dem.mesh.frame.crs_wkt);
+  EXPECT_EQ(j["origin"][0].get<double>(), dem.mesh.frame.origin.x);
+  EXPECT_EQ(j["origin"][1].get<double>(), dem.mesh.frame.origin.y);
+  EXPECT_EQ(j["origin"][2].get<double>(), dem.mesh.frame.origin.z);
+  EXPECT_EQ(j["axes"]["a.ply"], "z-up");
+  EXPECT_EQ(j["axes"]["a.glb"], "y-up");
+  EXPECT_FALSE(j["local_enu"].get<bool>());
+  Mesh none;
+  WriteFrameJson(dir.File("none.json"), none.frame, {});
+  std::ifstream in2(dir.File("none.json"));
+  EXPECT_TRUE(nlohmann::json::parse(in2)["epsg"].is_null());
 }
 
 TEST(WritePly, MultiLineWktIsCollapsedToOneLine) {

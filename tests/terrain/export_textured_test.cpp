@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -133,7 +134,10 @@ TEST(ExportPly, ColoursUvsAndScalarFieldsReadBack) {
   const PlyBack p = ReadPly(tmp.path() / "m.ply", f.mesh.NumVertices(), f.mesh.NumTriangles());
   EXPECT_NE(p.header.find("comment TextureFile a.png\ncomment TextureFile b.png\n"),
             std::string::npos);
-  EXPECT_NE(p.header.find("property float i2\nproperty float grey\nend_header"), std::string::npos);
+  EXPECT_NE(p.header.find("property float scalar_grey\nelement face"), std::string::npos);
+  EXPECT_NE(p.header.find("property float scalar_i2\nproperty float scalar_grey\nend_header"),
+            std::string::npos);
+  EXPECT_EQ(p.header.find("property float quality"), std::string::npos);  // none asked
   for (size_t v = 0; v < f.mesh.NumVertices(); ++v) EXPECT_EQ(p.colours[v], f.t.vertex_colors[v]);
   for (size_t z = 0; z < f.mesh.NumTriangles(); ++z) {
     EXPECT_FLOAT_EQ(p.face_fields[z][0], float(0.25 * z));
@@ -222,6 +226,44 @@ TEST(ExportGlb, ChunksAccessorsAndEmbeddedTexturesReadBack) {
     }
   }
   EXPECT_EQ(triangles, f.mesh.NumTriangles());
+}
+
+// alphaMode follows the textures: OPAQUE unless the material's texture has transparent texels.
+TEST(ExportGlb, AlphaModeFollowsTheTexture) {
+  test::TempDir tmp;
+  Fixture f;
+  WritePngStub(tmp.path() / "a.png", 10);
+  WritePngStub(tmp.path() / "b.png", 10);
+  f.t.materials[1].texture_alpha = true;
+  WriteGlb(tmp.File("m.glb"), f.t, tmp.path().string());
+  const Glb g = ReadGlb(tmp.path() / "m.glb");
+  std::map<std::string, std::string> mode;
+  for (const json& m : g.doc["materials"]) mode[m["name"]] = m["alphaMode"];
+  EXPECT_EQ(mode["rock"], "OPAQUE");
+  EXPECT_EQ(mode["soil"], "BLEND");
+}
+
+// enhance --obj-up y: the OBJ's vertices are (x, z, -y) of the frame, as the .glb's; z-up keeps
+// the frame's axes. A comment says which.
+TEST(ExportObj, YUpWritesXZMinusY) {
+  test::TempDir tmp;
+  Fixture f;
+  WritePngStub(tmp.path() / "a.png", 10);
+  WritePngStub(tmp.path() / "b.png", 10);
+  f.t.vertex_colors.clear();
+  WriteObj(tmp.File("z.obj"), tmp.File("z.mtl"), f.t, MeshAxes::kZUp);
+  WriteObj(tmp.File("y.obj"), tmp.File("y.mtl"), f.t, MeshAxes::kYUp);
+  const ImportedMesh z = ImportMesh(tmp.File("z.obj"));
+  const ImportedMesh y = ImportMesh(tmp.File("y.obj"));
+  ASSERT_EQ(y.mesh.NumVertices(), f.mesh.NumVertices());
+  for (size_t k = 0; k < f.mesh.NumVertices(); ++k) {
+    const Vec3f& v = f.mesh.vertices[k];
+    EXPECT_NEAR(z.mesh.vertices[k].z - z.mesh.vertices[0].z, v.z - f.mesh.vertices[0].z, 1e-4);
+    EXPECT_NEAR(y.mesh.vertices[k].y - y.mesh.vertices[0].y, v.z - f.mesh.vertices[0].z, 1e-4);
+    EXPECT_NEAR(y.mesh.vertices[k].z - y.mesh.vertices[0].z, -(v.y - f.mesh.vertices[0].y), 1e-4);
+  }
+  EXPECT_NE(ReadFile(tmp.path() / "y.obj").find("\n# axes y-up"), std::string::npos);
+  EXPECT_NE(ReadFile(tmp.path() / "z.obj").find("\n# axes z-up"), std::string::npos);
 }
 
 TEST(ExportGlb, UntexturedMeshesGetLinearVertexColours) {

@@ -4,6 +4,7 @@
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkIdList.h>
+#include <vtkPLYReader.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
@@ -18,6 +19,35 @@
 
 namespace terrainfo {
 namespace {
+
+// VTK's own PLY reader (ParaView's) takes our PLY with its scalar_* and quality properties: the
+// geometry reads back exactly. Debian's VTK 9.1 reader keeps only the standard properties
+// (colours, normals, texture coordinates), so ParaView users read the fields from the .vtp.
+TEST(WritePly, VtkPlyReaderReadsTheGeometry) {
+  test::TempDir dir;
+  Mesh mesh = test::SyntheticTerrain(3, 2);
+  std::vector<double> face(mesh.NumTriangles(), 0.5), vert(mesh.NumVertices(), 0.25);
+  const std::string path = dir.File("m.ply");
+  WritePly(path, mesh, {{"i1", face}, {"i2", face}}, {{"i1", vert}, {"i2", vert}}, "i2");
+  auto reader = vtkSmartPointer<vtkPLYReader>::New();
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* poly = reader->GetOutput();
+  ASSERT_EQ(poly->GetNumberOfPoints(), static_cast<vtkIdType>(mesh.NumVertices()));
+  ASSERT_EQ(poly->GetNumberOfCells(), static_cast<vtkIdType>(mesh.NumTriangles()));
+  for (size_t k = 0; k < mesh.NumVertices(); ++k) {
+    double p[3];
+    poly->GetPoint(static_cast<vtkIdType>(k), p);
+    EXPECT_FLOAT_EQ(static_cast<float>(p[0]), mesh.vertices[k].x);
+    EXPECT_FLOAT_EQ(static_cast<float>(p[1]), mesh.vertices[k].y);
+    EXPECT_FLOAT_EQ(static_cast<float>(p[2]), mesh.vertices[k].z);
+  }
+  auto ids = vtkSmartPointer<vtkIdList>::New();
+  poly->GetCellPoints(7, ids);
+  ASSERT_EQ(ids->GetNumberOfIds(), 3);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(ids->GetId(k), static_cast<vtkIdType>(mesh.triangles[7][k]));
+}
 
 TEST(WriteVtp, ReadsBackWithCellPointAndFieldData) {
   test::TempDir dir;

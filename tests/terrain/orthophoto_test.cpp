@@ -5,6 +5,9 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include <array>
+#include <vector>
+
 #include "src/core/error.h"
 #include "terrain/dem.h"
 #include "terrain/orthophoto.h"
@@ -59,13 +62,57 @@ TEST(Orthophoto, SameCrsHalfOverlapIsDrapedAndFlagged) {
   EXPECT_EQ(d.image.width, 200);  // the DEM's 200 m at the orthophoto's 1 m
   EXPECT_EQ(d.image.height, 100);
   EXPECT_NEAR(d.coverage, 0.5, 0.02);
-  // West: data with the orthophoto's colours (x = 50.5 m -> red about 50); east: transparent.
+  // West: data with the orthophoto's colours (x = 50.5 m -> red about 50); east: transparent, and
+  // opaque mid-grey once filled for export.
   const uint8_t* west = d.image.At(50, 10);
   EXPECT_EQ(west[3], 255);
   EXPECT_NEAR(west[0], 50, 1);
   EXPECT_EQ(west[1], 100);
   EXPECT_EQ(west[2], 200);
   EXPECT_EQ(d.image.At(150, 10)[3], 0);
+  Image8 filled = d.image;
+  FillWithoutData(filled);
+  EXPECT_EQ(std::vector<uint8_t>(filled.At(50, 10), filled.At(50, 10) + 4),
+            std::vector<uint8_t>(west, west + 4));
+  const uint8_t* east = filled.At(150, 10);
+  EXPECT_EQ(east[3], 255);
+  EXPECT_EQ(east[0], 128);
+  EXPECT_EQ(east[1], 128);
+  EXPECT_EQ(east[2], 128);
+  for (size_t k = 0; k < filled.NumPixels(); ++k) ASSERT_EQ(filled.pixels[4 * k + 3], 255) << k;
+}
+
+// A grey + alpha orthophoto whose alpha is partial: filled, its colour composited over mid-grey.
+TEST(Orthophoto, PartialAlphaIsCompositedOverGrey) {
+  test::TempDir tmp;
+  const DemResult dem = Dem(tmp);
+  GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
+  GDALDataset* ds = drv->Create(tmp.File("ga.tif").c_str(), 200, 100, 2, GDT_Byte, nullptr);
+  std::array<double, 6> g = {500000, 1, 0, 5000100, 0, -1};
+  ds->SetGeoTransform(g.data());
+  OGRSpatialReference srs;
+  srs.importFromEPSG(32633);
+  char* wkt = nullptr;
+  srs.exportToWkt(&wkt);
+  ds->SetProjection(wkt);
+  CPLFree(wkt);
+  ds->GetRasterBand(2)->SetColorInterpretation(GCI_AlphaBand);
+  std::vector<uint8_t> grey(200 * 100, 228), alpha(200 * 100, 255);
+  for (size_t k = 0; k < alpha.size(); ++k) alpha[k] = k % 200 < 100 ? 255 : 51;  // east: 20 %
+  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, 200, 100, grey.data(), 200, 100,
+                                           GDT_Byte, 0, 0, nullptr),
+            CE_None);
+  ASSERT_EQ(ds->GetRasterBand(2)->RasterIO(GF_Write, 0, 0, 200, 100, alpha.data(), 200, 100,
+                                           GDT_Byte, 0, 0, nullptr),
+            CE_None);
+  GDALClose(ds);
+  DrapedTexture d = DrapeOrthophoto(tmp.File("ga.tif"), dem.grid);
+  FillWithoutData(d.image);
+  EXPECT_EQ(d.image.At(50, 50)[0], 228);
+  // 228 · 0.2 + 128 · 0.8 = 148.
+  EXPECT_NEAR(d.image.At(150, 50)[0], 148, 1);
+  EXPECT_EQ(d.image.At(150, 50)[1], d.image.At(150, 50)[0]);
+  for (size_t k = 0; k < d.image.NumPixels(); ++k) ASSERT_EQ(d.image.pixels[4 * k + 3], 255) << k;
 }
 
 TEST(Orthophoto, OtherCrsIsReprojected) {
@@ -143,6 +190,8 @@ TEST(Orthophoto, EnhancedGeoTiffKeepsTheOrthophotosGeoreferencing) {
   srs.importFromWkt(ds->GetProjectionRef());
   EXPECT_STREQ(srs.GetAuthorityCode(nullptr), "32633");
   EXPECT_EQ(ds->GetRasterCount(), 3);
+  ASSERT_TRUE(ds->GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE"));
+  EXPECT_STREQ(ds->GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE"), "COG");  // terrain/cog.h
   uint8_t inside = 0, outside = 0;
   EXPECT_EQ(
       ds->GetRasterBand(2)->RasterIO(GF_Read, 50, 30, 1, 1, &inside, 1, 1, GDT_Byte, 0, 0, nullptr),
