@@ -8,6 +8,7 @@
 
 #include "src/app/channel_job.h"
 #include "src/core/error.h"
+#include "tests/app/app_test_util.h"
 #include "tests/test_util.h"
 
 namespace terrainfo {
@@ -15,22 +16,9 @@ namespace {
 
 using json = nlohmann::json;
 
-// A small DEM (40 x 30 cells, 10 m) with relief, in UTM zone 17N.
-std::string SmallDem(const test::TempDir& dir) {
-  const int w = 40, h = 30;
-  std::vector<float> z(w * h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x)
-      z[y * w + x] = float(30 * std::sin(x * 0.3) * std::cos(y * 0.25) + 0.5 * x);
-  }
-  const std::string path = dir.File("dem.tif");
-  test::WriteRaster(path, w, h, z, {500000, 10, 0, 4100000, 0, -10}, 32617);
-  return path;
-}
-
 app::ChannelJobOptions SmallJob(const test::TempDir& dir) {
   app::ChannelJobOptions o;
-  o.input.dem = SmallDem(dir);
+  o.input.dem = test::SmallDem(dir);
   o.views = "hemisphere:42";
   o.resolution_px = 64;
   o.threads = 2;

@@ -22,6 +22,7 @@
 #include "src/app/report_steps.h"
 #include "src/core/error.h"
 #include "src/core/text.h"
+#include "tests/app/app_test_util.h"
 #include "tests/test_util.h"
 
 namespace terrainfo {
@@ -86,19 +87,6 @@ std::vector<OGRFieldType> Types(OGRLayer& layer, const std::vector<std::string>&
   return types;
 }
 
-// A small DEM (40 x 30 cells, 10 m) with relief, in UTM zone 17N.
-std::string SmallDem(const test::TempDir& dir) {
-  const int w = 40, h = 30;
-  std::vector<float> z(w * h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x)
-      z[y * w + x] = float(30 * std::sin(x * 0.3) * std::cos(y * 0.25) + 0.5 * x);
-  }
-  const std::string path = dir.File("dem.tif");
-  test::WriteRaster(path, w, h, z, {500000, 10, 0, 4100000, 0, -10}, 32617);
-  return path;
-}
-
 // One channel run whose outputs hold undefined values: eastern views from the nadir up to 35°,
 // counting pixels at 64 px, leave triangles unseen, and the views from below see only back faces.
 class CsvOutputsRun : public ::testing::Test {
@@ -106,7 +94,7 @@ class CsvOutputsRun : public ::testing::Test {
   static void SetUpTestSuite() {
     tmp_ = new test::TempDir;
     app::ChannelJobOptions o;
-    o.input.dem = SmallDem(*tmp_);
+    o.input.dem = test::SmallDem(*tmp_);
     o.views = "cap:42:-90:35:0:120";
     o.area = "pixels";
     o.resolution_px = 64;
