@@ -19,6 +19,9 @@ option(TERRAINFO_MPI "Run channel and bestviews across MPI ranks (Open MPI; docs
 # `bash setup.sh test` sets it: a test whose dependency setup.sh installs (Chromium, Node,
 # playwright-core, OSMesa, the assimp models) fails instead of skipping when that dependency is missing.
 option(TERRAINFO_REQUIRE_TEST_DEPS "Fail, not skip, the tests whose dependencies are missing" OFF)
+# The Python module `terrainfo` (python/, docs/python.md): built when pybind11 and Python's headers
+# and NumPy are found (Debian: pybind11-dev python3-dev python3-numpy); OFF skips it.
+option(TERRAINFO_PYTHON "Build the Python module terrainfo (pybind11; docs/python.md)" ON)
 
 # Warnings apply to our own targets only (through this interface target), never to system headers.
 add_library(terrainfo_warnings INTERFACE)
@@ -60,6 +63,10 @@ if(TERRAINFO_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
+if(TERRAINFO_PYTHON)
+  include(python/find_python.cmake)  # sets TERRAINFO_PYTHON_MODULE; static libraries then use -fPIC
+endif()
+
 set(TERRAINFO_SAMPLES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/samples")
 
 # Module layering (see docs/architecture.md): core <- terrain, viewsets, channel, texture <- cli.
@@ -73,6 +80,7 @@ add_subdirectory(src/gl)  # OpenGL through OSMesa, shared by render and engines 
 add_subdirectory(src/render)  # offscreen renders with OSMesa (docs/render.md)
 add_subdirectory(src/engines)  # Embree and OSMesa visibility engines, --engine (docs/engines.md)
 add_subdirectory(src/report)  # the HTML report's decimation and data files (docs/report.md)
+add_subdirectory(src/tiles)  # OGC 3D Tiles with levels of detail, their viewer (docs/tiles.md)
 if(TERRAINFO_MPI)
   add_subdirectory(src/mpi)  # channel and bestviews across MPI ranks (docs/mpi.md)
 endif()
@@ -83,6 +91,9 @@ add_subdirectory(src/cli)
 set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 include(cmake/install.cmake)  # install rules, the build tree's share/, man page, cpack -G DEB
 add_subdirectory(samples)  # the synthetic survey generator
+if(TERRAINFO_PYTHON_MODULE)
+  add_subdirectory(python)  # the Python module (docs/python.md)
+endif()
 
 if(TERRAINFO_BUILD_TESTS)
   enable_testing()

@@ -28,10 +28,14 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   assimp-testmodels               # real OBJ/MTL/PLY models the mesh-import tests read (BSD-3)
   help2man file                   # the man page (from --help); cpack -G DEB's dependency scan
+  pybind11-dev python3-dev python3-numpy  # the Python module terrainfo (docs/python.md)
+  libmeshoptimizer-dev            # simplification of the 3D Tiles levels of detail (docs/tiles.md)
 )
 # Only for `setup.sh test`: the browser test of the HTML report (docs/report.md) drives Debian's
 # Chromium with playwright-core, which npm installs (Node and npm: below).
 TEST_PACKAGES=(chromium python3 python3-gdal)  # python3: the documentation tests (tests/docs); python3-gdal: GDAL's COG validator (tests/terrain/gis_outputs_test.cpp)
+# The Python module's tests (tests/python): pytest, the sparse channel (SciPy), docs/python.md's plot.
+TEST_PACKAGES+=(python3-pytest python3-scipy python3-matplotlib)
 # Node and npm only where there are none: a machine may have another Node distribution (NodeSource,
 # /usr/local) whose package conflicts with Debian's npm, so the test is `command -v`, not dpkg.
 command -v node >/dev/null || TEST_PACKAGES+=(nodejs)
@@ -65,6 +69,10 @@ install_deps() {  # install_deps [extra packages...]
 # Chart.js that the vendored copies in src/report/web/vendor are checked against, from the lockfile.
 # Reports never need npm: their libraries are vendored (src/report/web/vendor/README.md).
 test_web_deps() {
+  # The tileset viewer's pinned three.js and 3d-tiles-renderer, which tests/tiles/check_vendor.sh
+  # compares with src/tiles/web/vendor (tilesets never need npm either).
+  [ -d src/tiles/web/node_modules/3d-tiles-renderer ] ||
+    (cd src/tiles/web && npm ci --no-audit --no-fund)
   [ -f src/report/web/node_modules/three/build/three.min.js ] &&
     [ -d src/report/web/node_modules/playwright-core ] &&
     [ -d src/report/web/node_modules/gltf-validator ] && return

@@ -42,6 +42,7 @@ terrainfo_test(texture_test texture/shading_test.cpp texture/svg_plot_test.cpp t
   LIBS terrainfo_texture terrainfo_testutil PkgConfig::OIIO)
 terrainfo_test(channel_test channel/rasterizer_test.cpp channel/measures_test.cpp channel/channel_test.cpp
   channel/sparse_store_test.cpp channel/area_modes_test.cpp channel/area_code_test.cpp
+  channel/agreement_test.cpp
   LIBS terrainfo_channel terrainfo_viewsets terrainfo_terrain terrainfo_testutil)
 terrainfo_test(channel_runner_test channel/ordered_views_test.cpp
   LIBS terrainfo_channel terrainfo_testutil)
@@ -107,6 +108,42 @@ set_property(TEST enhance_cli_test APPEND PROPERTY ENVIRONMENT
   "TERRAINFO_GLTF_VALIDATOR=${PROJECT_SOURCE_DIR}/src/report/web"
   "TERRAINFO_NODE=${TERRAINFO_NODE}")
 
+# terrainfo tiles (docs/tiles.md): the builder and its reader, the command end to end (with the
+# Khronos validator on its tiles), the viewer's vendored libraries, and the sample tilesets (DEM
+# with orthophoto, enhanced survey model, that model as a textured mesh) checked by the reader, the
+# validator and in headless Chromium.
+terrainfo_test(tiles_test tiles/tileset_test.cpp
+  LIBS terrainfo_tiles terrainfo_terrain terrainfo_texture terrainfo_testutil nlohmann_json::nlohmann_json)
+terrainfo_test(tiles_cli_test tiles/tiles_cli_test.cpp
+  LIBS terrainfo_tiles terrainfo_testutil nlohmann_json::nlohmann_json)
+add_dependencies(tiles_cli_test terrainfo)
+target_compile_definitions(tiles_cli_test PRIVATE TERRAINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_property(TEST tiles_cli_test APPEND PROPERTY ENVIRONMENT
+  "TERRAINFO_GLTF_VALIDATOR=${PROJECT_SOURCE_DIR}/src/report/web" "TERRAINFO_NODE=${TERRAINFO_NODE}")
+add_test(NAME tiles_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tiles/check_vendor.sh
+  ${PROJECT_SOURCE_DIR}/src/tiles/web)
+set_tests_properties(tiles_vendor PROPERTIES ENVIRONMENT "${TERRAINFO_TEST_ENV}" SKIP_RETURN_CODE 77)
+if(TERRAINFO_SANITIZE)
+  add_test(NAME tiles_browser COMMAND sh -c
+    "echo 'tiles_browser skipped: the sanitizer build leaves the sample tilesets to the Release build'; exit 77")
+elseif(NOT TERRAINFO_NODE)
+  add_test(NAME tiles_browser COMMAND sh -c
+    "echo 'tiles_browser: node not found (apt-get install nodejs npm, or bash setup.sh test)'; exit ${_missing_rc}")
+else()
+  set(_tiles_work ${CMAKE_CURRENT_BINARY_DIR}/tiles_sample)
+  add_test(NAME tiles_sample_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tiles/make_sample_tilesets.sh
+    $<TARGET_FILE:terrainfo> ${TERRAINFO_SAMPLES_DIR} ${_tiles_work})
+  set_tests_properties(tiles_sample_setup PROPERTIES FIXTURES_SETUP tiles_sample TIMEOUT 900)
+  add_test(NAME tiles_sample_gltf COMMAND sh -c
+    "[ -d '${PROJECT_SOURCE_DIR}/src/report/web/node_modules/gltf-validator' ] || { echo 'tiles_sample_gltf: gltf-validator missing (npm ci in src/report/web)'; exit ${_missing_rc}; }; '${TERRAINFO_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_glb.js' ${_tiles_work}/dem/tiles/*.glb ${_tiles_work}/survey/tiles/*.glb ${_tiles_work}/mesh/tiles/*.glb")
+  set_tests_properties(tiles_sample_gltf PROPERTIES FIXTURES_REQUIRED tiles_sample SKIP_RETURN_CODE 77
+    ENVIRONMENT "TERRAINFO_GLTF_VALIDATOR=${PROJECT_SOURCE_DIR}/src/report/web")
+  add_test(NAME tiles_browser COMMAND ${TERRAINFO_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/tiles/browser_test.mjs
+    ${_tiles_work}/dem ${_tiles_work}/survey ${_tiles_work}/mesh)
+  set_tests_properties(tiles_browser PROPERTIES FIXTURES_REQUIRED tiles_sample TIMEOUT 600)
+endif()
+set_tests_properties(tiles_browser PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${TERRAINFO_TEST_ENV}")
+
 # The install (docs/install.md): cmake --install into a prefix, the prefix moved, demo and report
 # run from there (the report then has its viewer, checked in the browser), and cpack -G DEB with its
 # contents and dependencies checked. The sanitizer build leaves it to the Release build.
@@ -129,7 +166,7 @@ add_dependencies(render_cli_test terrainfo)
 # The application jobs called in-process (src/app): options in, result and output folder out.
 terrainfo_test(app_test app/channel_app_test.cpp app/converge_app_test.cpp app/render_app_test.cpp
   app/enhance_app_test.cpp app/report_app_test.cpp app/views_app_test.cpp app/bestviews_app_test.cpp
-  app/csv_outputs_test.cpp
+  app/csv_outputs_test.cpp app/channel_capture_test.cpp
   LIBS terrainfo_testutil GDAL::GDAL nlohmann_json::nlohmann_json)
 target_link_libraries(app_test PRIVATE terrainfo_app)
 
@@ -185,4 +222,31 @@ else()
   foreach(t docs_cli docs_examples)
     add_test(NAME ${t} COMMAND sh -c "echo '${t}: python3 not found (apt-get install python3)'; exit 1")
   endforeach()
+endif()
+
+# The Python module (docs/python.md, tests/python): pytest with Debian's interpreter against the
+# build tree's package. The sanitizer build runs it too, with the ASan runtime preloaded into the
+# interpreter (which is not built with it) and leak detection off for the interpreter's own
+# allocations. pytest or SciPy missing: a failure under TERRAINFO_REQUIRE_TEST_DEPS, else a skip
+# saying why (tests/python/run_pytest.py).
+if(TERRAINFO_PYTHON_MODULE)
+  set(_python_env
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1"
+    "TERRAINFO_CLI=$<TARGET_FILE:terrainfo>" "TERRAINFO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "TERRAINFO_BUILD_DIR=${PROJECT_BINARY_DIR}" "TERRAINFO_CMAKE_COMMAND=${CMAKE_COMMAND}"
+    "${TERRAINFO_TEST_ENV}")
+  if(TERRAINFO_SANITIZE)
+    # libstdc++ too: the interpreter does not link it, and ASan's __cxa_throw interceptor needs it
+    # loaded when the runtime starts (else its CHECK fails on the first C++ exception).
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+      OUTPUT_VARIABLE _libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+      OUTPUT_VARIABLE _libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _python_env "LD_PRELOAD=${_libasan} ${_libstdcxx}" "ASAN_OPTIONS=detect_leaks=0"
+      "TERRAINFO_SANITIZED=1")
+  endif()
+  add_test(NAME python_test COMMAND ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_test PROPERTIES ENVIRONMENT "${_python_env}" SKIP_RETURN_CODE 77
+    TIMEOUT 1200)
 endif()

@@ -17,15 +17,18 @@ add_library(terrainfo_app
   report_viewer.cpp
   converge.cpp
   converge_outputs.cpp
+  converge_sample.cpp
   render.cpp
   render_scene.cpp
   views.cpp
-  bestviews.cpp)
+  bestviews.cpp
+  tiles.cpp)
 target_include_directories(terrainfo_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(terrainfo_app PUBLIC TERRAINFO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(terrainfo_app
   PUBLIC terrainfo_core terrainfo_terrain terrainfo_viewsets terrainfo_channel terrainfo_engines
-    terrainfo_select terrainfo_texture terrainfo_report terrainfo_render nlohmann_json::nlohmann_json
+    terrainfo_select terrainfo_texture terrainfo_report terrainfo_render terrainfo_tiles
+    nlohmann_json::nlohmann_json
   PRIVATE terrainfo_warnings)
 # Local or distributed, chosen once (app/channel_job.h ThisProcessChannelRunner): the MPI build
 # compiles the MPI distribution, every other build the one that computes in this process.

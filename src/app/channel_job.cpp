@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "src/app/channel_folder.h"
+#include "src/app/converge_sample.h"
 #include "src/app/keep_channel.h"
 #include "src/app/outputs.h"
 #include "src/channel/channel_file.h"
@@ -317,9 +318,13 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   if (args.store_mb == -1) {
     channel_options.store_budget_bytes /= static_cast<size_t>(runner->processes_on_node());
   }
-  if (args.out.empty()) throw FieldError("out", "", "an output folder is required");
+  ChannelCapture* const capture = args.capture;
+  if (args.out.empty() && !capture) throw FieldError("out", "", "an output folder is required");
 
-  const JobInput input = LoadInput(args.input);
+  const std::shared_ptr<const JobInput> input_ptr =
+      args.loaded_input ? args.loaded_input
+                        : std::make_shared<const JobInput>(LoadInput(args.input));
+  const JobInput& input = *input_ptr;
   const Mesh& mesh = input.mesh();
   if (!args.polygonal_from.empty()) {
     auto kept_information = std::make_shared<const PolygonalTable>(
@@ -333,11 +338,17 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
     };
   }
   const ViewSet views = LoadJobViews(args.ViewLoad(), mesh, view_options);
+  if (capture && capture->on_views) capture->on_views(views.cameras.size());
   // texture: the orthophoto is draped (checked) now and recorded for enhance.
   const json texture_json = args.texture.empty() ? json() : CheckDrapedTexture(args.texture, input);
   if (args.resolution_px == 0) args.resolution_px = LongestSide(views.cameras);  // "full"
   channel_options.threads =
       FitRenderThreads(views.cameras, raster.area, channel_options.threads, args.resolution_px);
+  // The agreement measured on this mesh after the run (docs/convergence.md). Not across ranks
+  // (the leader alone would render the sample), nor with polygonal_from (kept measures).
+  AgreementSample agreement_sample(views.cameras, raster.area);
+  const bool measure_agreement =
+      args.measure_agreement && args.polygonal_from.empty() && !distributed;
   progress.Note("%s: %s; %zu views (%s) at %d px", input.path.c_str(), input.Describe().c_str(),
                 views.cameras.size(), views.spec.c_str(), args.resolution_px);
   // In one process the output folder exists from here; across ranks the leader creates it once
@@ -345,7 +356,7 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   std::optional<OutputDir> staged;
   ChannelFiles files;
   const auto create_out = [&] {
-    if (staged || !leader) return;
+    if (staged || !leader || args.out.empty()) return;
     staged.emplace(args.out);
     files = NameChannelFiles(*staged, input.dem.has_value());
   };
@@ -359,22 +370,31 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   KeptChannel kept;
   std::unique_ptr<ChannelFileWriter> writer;
   ChannelRowSink sink;
-  if (args.keep_channel) {
+  const bool capture_rows = capture && capture->rows && leader;
+  const bool keep_file = args.keep_channel && !args.out.empty();
+  if (keep_file || capture_rows) {
     sink.open = [&] {
       create_out();
-      writer = std::make_unique<ChannelFileWriter>(
-          staged->File("channel.tfc").string(),
-          ChannelFileHeaderOf(
-              mesh, views.cameras.size(),
-              ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster)));
+      const ChannelFileHeader header = ChannelFileHeaderOf(
+          mesh, views.cameras.size(),
+          ChannelFileMetadata(args, input, views, IsPoseSpec(args.views), raster));
+      if (keep_file)
+        writer = std::make_unique<ChannelFileWriter>(staged->File("channel.tfc").string(), header);
+      if (capture_rows) capture->header = header;
     };
-    sink.row = [&](size_t, const ViewHits& hits) { writer->Append(hits); };
+    sink.row = [&](size_t, const ViewHits& hits) {
+      if (writer) writer->Append(hits);
+      if (capture_rows) capture->channel.AppendRow(hits);
+    };
+  }
+  if (capture_rows) {
+    capture->channel = SparseChannel();
+    capture->channel.num_triangles = mesh.NumTriangles();
   }
   const Stopwatch render_clock;
   ChannelRunInfo info;
-  const ChannelResult result =
-      runner->Run(views.cameras, mesh.NumTriangles(), engine, channel_options,
-                  args.keep_channel ? &sink : nullptr, &info);
+  ChannelResult result = runner->Run(views.cameras, mesh.NumTriangles(), engine, channel_options,
+                                     keep_file || capture_rows ? &sink : nullptr, &info);
   if (writer) {
     writer->Finish();
     kept.file_bytes = writer->bytes();
@@ -395,8 +415,9 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   }
   create_out();
   ChannelJobResult job;
-  if (!staged) return job;  // not the leader: the leader writes the outputs
-  OutputDir& out = *staged;
+  // Not the leader: the leader writes the outputs. Without an output folder (a capture only)
+  // nothing is written.
+  if (!leader) return job;
   const PolygonalMeasures& m = result.polygonal;
   if (m.used_views == 0) {
     const std::string cull = OptionName("cull");
@@ -406,8 +427,16 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
                                 : "; with " + cull + " back, faces must face the views: try " +
                                       OptionName("repair") + " or " + cull + " none)"));
   }
+  json measured_agreement;
+  if (measure_agreement) {
+    progress.Note("measuring the agreement: views at %dx the resolution", kMeasuredFineFactor);
+    measured_agreement = agreement_sample.Measure(result, engine, result.threads);
+  }
+  // The measured agreement's warning where it was measured, else the study's estimate's.
   const std::vector<std::string> agreement =
-      AgreementWarnings(raster.area, result, args.resolution_px);
+      measured_agreement.contains("spearman_i2")
+          ? agreement_sample.Warnings(raster.area.Name(), args.resolution_px)
+          : AgreementWarnings(raster.area, result, args.resolution_px);
   for (const std::string& w : agreement) Warn(w);
   std::vector<std::string> warnings = input.Warnings();
   warnings.insert(warnings.end(), agreement.begin(), agreement.end());
@@ -416,14 +445,14 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   // The leader alone writes: across ranks on its node's cores too, the others being done.
   runner->UseNodeCores();
   const int write_threads = std::max(1, result.threads) * runner->processes_on_node();
-  WriteChannelFiles(files, input, views, mesh, result, write_threads);
+  if (staged) WriteChannelFiles(files, input, views, mesh, result, write_threads);
   json summary = SummaryJson(args, input, views, result, raster, engine_choice);
   if (!args.polygonal_from.empty()) {
     // polygonal.* then hold the kept information; p and seen, and every viewpoint measure's
     // channel, are this run's.
     summary["polygonal_from"] = fs::absolute(args.polygonal_from).string();
   }
-  if (args.keep_channel) {
+  if (keep_file) {
     summary["channel_file"] = {
         {"file", "channel.tfc"},
         {"bytes", kept.file_bytes},
@@ -432,12 +461,18 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
         {"seconds_render", kept.seconds_render}};
   }
   if (!mpi_json.is_null()) summary["mpi"] = mpi_json;
+  if (!measured_agreement.is_null()) {
+    measured_agreement["fraction_of_run"] = agreement_sample.seconds() / clock.Seconds();
+    summary["measured_agreement"] = measured_agreement;
+  }
   summary["warnings"] = warnings;
   if (!args.texture.empty()) summary["input"]["texture"] = texture_json;
   summary["seconds_write"] = write_clock.Seconds();
   summary["seconds"] = clock.Seconds();
-  summary = WriteSummary(out, std::move(summary));
-  out.Commit();
+  if (staged) {
+    summary = WriteSummary(*staged, std::move(summary));
+    staged->Commit();
+  }
   job.out = args.out;
   job.input_path = input.path;
   job.description = input.Describe();
@@ -448,8 +483,15 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   job.seen_triangles = m.seen_triangles;
   job.triangles = m.p.size();
   job.seconds = clock.Seconds();
+  job.wrote = staged.has_value();
+  if (capture) {
+    capture->input = input_ptr;
+    capture->views = views;
+    capture->photos = IsPoseSpec(args.views);
+    capture->result = std::move(result);
+    capture->summary = summary;
+  }
   job.summary = std::move(summary);
-  job.wrote = true;
   return job;
 }
 

@@ -13,12 +13,15 @@
 #include "src/app/job.h"
 #include "src/app/view_loading.h"
 #include "src/channel/channel.h"
+#include "src/channel/channel_file.h"
 #include "src/channel/channel_runner.h"
 #include "src/channel/rasterizer.h"
 #include "src/core/output_dir.h"
 #include "src/engines/engine_select.h"
 
 namespace terrainfo::app {
+
+struct ChannelCapture;
 
 struct ChannelJobOptions {
   InputOptions input;
@@ -34,7 +37,10 @@ struct ChannelJobOptions {
   int threads = 0;          // 0: every core
   long long store_mb = -1;  // sparse-store budget for pass 2 in MiB; -1 = a quarter of the RAM
   bool quiet = false;
-  bool keep_channel = false;              // also write channel.tfc (docs/bestviews.md)
+  bool keep_channel = false;  // also write channel.tfc (docs/bestviews.md)
+  // Measure the agreement on this mesh from a sample of views at 2x the resolution
+  // (summary.json measured_agreement, docs/convergence.md); one process only.
+  bool measure_agreement = true;
   std::string polygonal_from;             // an earlier run's folder whose I1-I3 are kept
   std::string texture;                    // orthophoto draped on a DEM (docs/enhance.md)
   std::string mpi_accumulate = "owners";  // distributed runs: owners, rows or sums (docs/mpi.md)
@@ -43,8 +49,15 @@ struct ChannelJobOptions {
   // every process runs the job and the leader alone speaks and writes; the output folder is then
   // created once every rank has finished both passes, so that a failing rank leaves nothing.
   std::shared_ptr<ChannelRunner> runner;
-  // For tests: ChannelOptions::fault_hook of the computation (a failure injected at a view).
+  // For tests: ChannelOptions::fault_hook of the computation (a failure injected at a view); for
+  // in-process front ends, a per-view hook of pass 1 (progress, cancellation by throwing).
   std::function<void(int rank, size_t view)> fault_hook;
+  // For in-process front ends (the Python module, python/): the terrain already read by
+  // LoadInput(input) (null: read here; `input` still names it for the messages and channel.tfc's
+  // metadata), and where the job leaves what it computed. With `capture` set `out` may be empty:
+  // the channel is then computed and captured and nothing is written.
+  std::shared_ptr<const JobInput> loaded_input;
+  ChannelCapture* capture = nullptr;
 
   ViewLoadOptions ViewLoad() const { return {views, resolution_px, distance_factor, image_size}; }
 };
@@ -68,6 +81,22 @@ struct ChannelJobResult {
   double seconds = 0;
   nlohmann::json summary;  // what summary.json holds
   bool wrote = false;      // false on an MPI rank other than 0
+};
+
+// What a channel job computed, for in-process front ends (ChannelJobOptions::capture): the input,
+// the views, the measures and summary.json's content (without "outputs" when nothing was
+// written), and with `rows` set beforehand every pass-1 row and the header channel.tfc gets.
+struct ChannelCapture {
+  bool rows = false;  // in: also keep the channel's rows in `channel`
+  // in: called once the views are loaded, before pass 1, with their number (e.g. for progress).
+  std::function<void(size_t views)> on_views;
+  std::shared_ptr<const JobInput> input;
+  ViewSet views;
+  bool photos = false;  // the views are camera poses (not a generated set)
+  ChannelResult result;
+  SparseChannel channel;     // rows = true: every view's row, in view order
+  ChannelFileHeader header;  // rows = true: the header of the channel file of this run
+  nlohmann::json summary;
 };
 
 // Runs the whole channel job and commits its output folder. Throws InputError (FieldError for an

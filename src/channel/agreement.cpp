@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <span>
 
 namespace terrainfo {
@@ -47,6 +48,168 @@ std::optional<AgreementEstimate> EstimateAgreement(const AreaSpec& area,
       return Interpolate(kPixelStudy, pixels_per_visible_triangle * area.factor * area.factor);
   }
   return std::nullopt;
+}
+
+}  // namespace terrainfo
+
+namespace terrainfo {
+
+std::vector<size_t> AgreementSampleViews(size_t num_views) {
+  const size_t k = std::min(num_views, std::max<size_t>(8, (num_views + 7) / 14));
+  std::vector<size_t> views;
+  for (size_t j = 0; j < k; ++j) {
+    views.push_back(std::min(
+        num_views - 1, static_cast<size_t>((double(j) + 0.5) * double(num_views) / double(k))));
+  }
+  return views;
+}
+
+ViewSample AgreementSampleBySize(const std::vector<ViewStats>& views) {
+  const size_t k = AgreementSampleViews(views.size()).size();
+  std::vector<double> size(views.size(), 0.0);
+  double total = 0;
+  for (size_t v = 0; v < views.size(); ++v) {
+    if (views[v].total > 0)
+      size[v] = double(views[v].hits) * double(views[v].hits) / views[v].total;
+    total += size[v];
+  }
+  ViewSample sample;
+  if (!(total > 0) || k == 0) return sample;
+  // Systematic PPS: points (j + 1/2)·Σx/k on the cumulated sizes; a view over Σx/k is drawn once,
+  // with π_v = 1.
+  double cumulated = 0;
+  size_t j = 0;
+  for (size_t v = 0; v < views.size() && j < k; ++v) {
+    const double next = cumulated + size[v];
+    bool drawn = false;
+    while (j < k && (double(j) + 0.5) * total / double(k) < next) {
+      drawn = true;
+      ++j;
+    }
+    if (drawn) {
+      sample.views.push_back(v);
+      sample.inclusion.push_back(std::min(1.0, double(k) * size[v] / total));
+    }
+    cumulated = next;
+  }
+  return sample;
+}
+
+namespace {
+
+double XLog2X(double a) { return a > 0 ? a * std::log2(a) : 0.0; }
+
+}  // namespace
+
+FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
+                                const std::vector<size_t>& views,
+                                const std::vector<double>& inclusion,
+                                const std::vector<const ViewHits*>& base,
+                                const std::vector<const ViewHits*>& fine, double fine_area_scale) {
+  const size_t n = m.p.size(), k = views.size();
+  FineChanges out;
+  for (int q = 0; q < 3; ++q) {
+    out.half_a[q].assign(n, 0.0f);
+    out.half_b[q].assign(n, 0.0f);
+    out.sum_sq[q].assign(n, 0.0f);
+  }
+  out.num_views = num_views;
+  out.sampled_views = k;
+  if (k < 2 || n == 0 || !(m.total_area > 0)) return out;
+  const double total = m.total_area, log_total = std::log2(total);
+  const double hv = m.entropy_views_bits, hz = m.entropy_triangles_bits;
+  const size_t k_a = (k + 1) / 2, k_b = k / 2;
+  const double share_a = double(k_a) / double(k), share_b = double(k_b) / double(k);
+  // Per triangle: a (run row) and b (finer row) of the view at hand.
+  std::vector<double> a(n, 0.0), b(n, 0.0);
+  std::vector<uint8_t> touched(n, 0), changed(n, 0);
+  std::vector<uint32_t> list;
+  for (size_t j = 0; j < k; ++j) {
+    const size_t v = views[j];
+    if (v >= m.views.size()) continue;
+    std::vector<float>* half = j % 2 == 0 ? out.half_a : out.half_b;
+    const double pi = j < inclusion.size() && inclusion[j] > 0 ? inclusion[j] : 1.0;
+    const float scale = static_cast<float>(1.0 / (pi * (j % 2 == 0 ? share_a : share_b)));
+    const float square_scale = static_cast<float>(1.0 / pi);
+    const double log_at = m.views[v].total > 0 ? std::log2(m.views[v].total) : 0.0;
+    const double hzv = m.views[v].entropy_bits;
+    list.clear();
+    auto add = [&](const ViewHits& row, std::vector<double>& to, double unit) {
+      for (size_t e = 0; e < row.size(); ++e) {
+        const uint32_t z = row.ids[e];
+        if (z >= n) continue;
+        if (!touched[z]) {
+          touched[z] = 1;
+          list.push_back(z);
+        }
+        to[z] += row.areas[e] * unit;
+      }
+    };
+    add(*base[j], a, 1.0);
+    add(*fine[j], b, fine_area_scale);
+    for (const uint32_t z : list) {
+      const double az = a[z], bz = b[z];
+      a[z] = b[z] = 0;
+      touched[z] = 0;
+      if (!m.seen[z] || az == bz) continue;
+      // The run's sums of triangle z, from its measures (docs/method.md §4).
+      const double s = m.p[z] * total, log_s = std::log2(s);
+      const double l = s * (m.i2[z] - hv + log_s);             // L_z
+      const double p = l - s * (m.i1[z] + log_s - log_total);  // P_z
+      const double qs = s * (hz - m.i3[z]);                    // Q_z
+      const double s2 = s - az + bz;
+      if (!(s2 > 0)) continue;
+      const double l2 = l - XLog2X(az) + XLog2X(bz);
+      const double p2 = p + (bz - az) * log_at, q2 = qs + (bz - az) * hzv;
+      const double log_s2 = std::log2(s2);
+      const double d[3] = {(l2 - p2) / s2 - log_s2 + log_total - m.i1[z],
+                           hv - log_s2 + l2 / s2 - m.i2[z], hz - q2 / s2 - m.i3[z]};
+      for (int q = 0; q < 3; ++q) {
+        half[q][z] += scale * static_cast<float>(d[q]);
+        out.sum_sq[q][z] += square_scale * static_cast<float>(d[q] * d[q]);
+      }
+      changed[z] = 1;
+    }
+  }
+  for (size_t z = 0; z < n; ++z) out.changed_triangles += changed[z];
+  return out;
+}
+
+double MeasuredSpearman(const std::vector<double>& run, const std::vector<float>& a,
+                        const std::vector<float>& b, const std::vector<float>& sum_sq,
+                        size_t num_views, size_t sampled_views) {
+  const size_t n = run.size();
+  if (n < 2 || a.size() != n || b.size() != n || sum_sq.size() != n || sampled_views < 2)
+    return NAN;
+  const double big_n = double(num_views), cross_weight = (big_n - 1) / big_n;
+  const double square_weight = 1.0;  // sum_sq is already weighted by 1/π
+  std::vector<uint32_t> order(n);
+  for (uint32_t z = 0; z < n; ++z) order[z] = z;
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return run[x] < run[y]; });
+  const size_t groups = std::clamp<size_t>(n / 500, 1, 200);
+  double deficit = 0;
+  for (size_t g = 0; g < groups; ++g) {
+    const size_t lo = g * n / groups, hi = (g + 1) * n / groups;
+    // The run's density of values over the group: its share of the triangles over its width.
+    const double width = run[order[std::min(hi, n - 1)]] - run[order[lo]];
+    if (!(width > 0) || hi - lo < 2) continue;
+    const double count = double(hi - lo), density = count / double(n) / width;
+    double mean_a = 0, mean_b = 0;
+    for (size_t r = lo; r < hi; ++r) {
+      mean_a += a[order[r]];
+      mean_b += b[order[r]];
+    }
+    mean_a /= count;
+    mean_b /= count;
+    // Σ_z (e_z − ē)² = Σ_z e_z² − count·ē², e_z² estimated by (N−1)/N·a·b + N/k·Σ_j δ_j².
+    double squares = 0;
+    for (size_t r = lo; r < hi; ++r) {
+      const uint32_t z = order[r];
+      squares += cross_weight * double(a[z]) * double(b[z]) + square_weight * double(sum_sq[z]);
+    }
+    deficit += density * density * std::max(0.0, squares - count * mean_a * mean_b);
+  }
+  return std::clamp(1.0 - 6.0 / double(n) * deficit, -1.0, 1.0);
 }
 
 }  // namespace terrainfo

@@ -1,8 +1,12 @@
 #pragma once
-// How close a run's measures are to convergence, estimated from the convergence study
-// (docs/convergence.md) — not measured on the run's own mesh (`terrainfo converge` measures it).
+// How close a run's measures are to convergence: estimated from the convergence study's table
+// (EstimateAgreement: other terrains, not the run's mesh), and measured on the run's own mesh
+// from a sample of its views at a finer resolution (EstimateFineMeasures).
 #include <optional>
+#include <vector>
 
+#include "src/channel/engine.h"
+#include "src/channel/measures.h"
 #include "src/channel/rasterizer.h"
 
 namespace terrainfo {
@@ -23,5 +27,66 @@ std::optional<AgreementEstimate> EstimateAgreement(const AreaSpec& area,
 
 // The agreement the defaults must reach (issue 3): Spearman ≥ 0.98 for I1, I2 and I3.
 inline constexpr double kAgreementTarget = 0.98;
+
+}  // namespace terrainfo
+
+namespace terrainfo {
+
+// The in-run measurement of agreement (docs/convergence.md, "Measured agreement"): k of the run's
+// N views are rendered again at a finer resolution; the change that each finer row makes to each
+// triangle's I1, I2, I3 is summed over two interleaved halves of the sample and scaled up to all
+// N views (Horvitz–Thompson estimates of a total), which gives per triangle two independent
+// estimates of the change the whole run would see at the finer resolution. Their product
+// estimates the change's square without the sampling noise's bias, so that the changes' spread
+// among triangles of like value — what reorders them — can be measured (MeasuredSpearman).
+
+// The k views sampled, systematically (evenly spread over the view order): k = N / 14 rounded,
+// at least 8 (all views when N ≤ 8).
+std::vector<size_t> AgreementSampleViews(size_t num_views);
+
+// The sample the run measures with: k views (as many as AgreementSampleViews takes) drawn
+// systematically with probability proportional to a size, x_v = hits² / a_t(v) (entries times
+// entries per pixel: the views whose rows hold the most and the smallest triangles, where the
+// resolution matters — on gentle relief the grazing views), each view at most once; `inclusion`
+// is each drawn view's probability of being drawn, π_v = min(1, k·x_v / Σ x) (views with x_v = 0
+// are never drawn: their rows are empty).
+struct ViewSample {
+  std::vector<size_t> views;      // ascending
+  std::vector<double> inclusion;  // π_v of each
+};
+ViewSample AgreementSampleBySize(const std::vector<ViewStats>& views);
+
+struct FineChanges {
+  // Per triangle and measure (I1, I2, I3): the change estimated from the even-numbered and from
+  // the odd-numbered sampled views (0 where the run saw nothing).
+  std::vector<float> half_a[3], half_b[3];
+  std::vector<float> sum_sq[3];  // Σ over the sampled views of δ_v² / π_v (estimates Σ_v δ_v²)
+  size_t num_views = 0, sampled_views = 0;
+  size_t changed_triangles = 0;  // triangles whose rows differ between the resolutions
+};
+
+// From the run's measures `m` (over num_views views, in view order) and, for each sampled view
+// views[j], its row at the run's resolution (base[j]) and at the finer one (fine[j], its areas
+// multiplied by fine_area_scale to be in the run's pixels). Each finer row replaces its run row in
+// the triangles' sums (S, L, P, Q of docs/method.md §4, recovered from m; the views' a_t(v),
+// H(Z|v) and H(V), H(Z) kept), one view at a time; the changes δ_v of each half are summed and
+// weighted by 1 / (π_v · the half's share of the sample): with π_v = k/N, N / (views in the half).
+FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
+                                const std::vector<size_t>& views,
+                                const std::vector<double>& inclusion,
+                                const std::vector<const ViewHits*>& base,
+                                const std::vector<const ViewHits*>& fine, double fine_area_scale);
+
+// The Spearman correlation between the run's values `run` of one measure (seen triangles only)
+// and the finer run's, from the two halves' changes a, b of the same triangles. A change e_z moves
+// triangle z by about n·f(I_z)·(e_z − ē) ranks, f the density of the run's values at I_z and ē
+// the mean change of the triangles of like value, so that 1 − ρ ≈ (6/n) Σ_z f(I_z)² (e_z − ē)²
+// (Spearman's formula). The square is estimated by the product of the halves' deviations, which
+// err independently: the sampling noise, large for a few views, cancels instead of adding up.
+// Triangles are grouped by the run's value (groups of ≥ 500, at most 200) for f and ē. NaN for
+// fewer than two triangles.
+double MeasuredSpearman(const std::vector<double>& run, const std::vector<float>& a,
+                        const std::vector<float>& b, const std::vector<float>& sum_sq,
+                        size_t num_views, size_t sampled_views);
 
 }  // namespace terrainfo

@@ -1,7 +1,8 @@
 add_executable(terrainfo main.cpp field_flags.cpp results.cpp input_options.cpp cmd_channel.cpp cmd_converge.cpp cmd_demo.cpp cmd_views.cpp
   view_options.cpp cmd_bestviews.cpp cmd_enhance.cpp
   cmd_report.cpp
-  cmd_render.cpp)
+  cmd_render.cpp
+  cmd_tiles.cpp)
 target_include_directories(terrainfo PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(terrainfo PRIVATE terrainfo_app terrainfo_core terrainfo_terrain terrainfo_viewsets
   terrainfo_channel terrainfo_engines terrainfo_select terrainfo_texture terrainfo_report terrainfo_render CLI11::CLI11 nlohmann_json::nlohmann_json terrainfo_warnings)

@@ -95,6 +95,11 @@ void AddChannelCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--keep-channel", args->keep_channel,
                 "Also write channel.tfc, every view's row (triangle ids and areas), for terrainfo "
                 "bestviews (docs/bestviews.md)");
+  cmd->add_flag_callback(
+      "--no-measure-agreement", [args] { args->measure_agreement = false; },
+      "Skip the agreement measured on this mesh (by default a sample of the views is rendered "
+      "again at the run's and at 2x the resolution, about 13-21 % of the run; summary.json "
+      "measured_agreement, docs/convergence.md)");
   cmd->callback([args, &action] {
     RequireInput(args->input);
     action = [args] { return RunChannelJob(*args); };

@@ -38,6 +38,9 @@ void AddRenderCommand(CLI::App& app, Action& action);
 // terrainfo report: the offline HTML report of a channel (and enhance, bestviews) run
 // (cmd_report.cpp, app/report.h).
 void AddReportCommand(CLI::App& app, Action& action);
+// terrainfo tiles: an OGC 3D Tiles tileset with levels of detail and its viewer page
+// (cmd_tiles.cpp, app/tiles.h, docs/tiles.md).
+void AddTilesCommand(CLI::App& app, Action& action);
 
 using app::MakeChannelOptions;
 using app::StoreBudget;

@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
   cli::AddEnhanceCommand(app, action);
   cli::AddRenderCommand(app, action);
   cli::AddReportCommand(app, action);
+  cli::AddTilesCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

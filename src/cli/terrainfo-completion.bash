@@ -18,7 +18,7 @@ _terrainfo() {
     return
   fi
   case $prev in
-    --dem|--mesh|--texture|--views|--channel|--enhance|--bestviews|--out|--polygonal-from|--reference)
+    --dem|--mesh|--texture|--views|--channel|--enhance|--enhanced|--bestviews|--out|--polygonal-from|--reference)
       COMPREPLY=($(compgen -f -- "$cur")); compopt -o filenames 2>/dev/null; return ;;
   esac
   if [[ $cur == -* ]]; then

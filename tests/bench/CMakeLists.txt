@@ -28,3 +28,10 @@ target_link_libraries(render_bench PRIVATE terrainfo_render terrainfo_testutil b
 add_executable(engines_bench engines_bench.cpp)
 target_link_libraries(engines_bench PRIVATE terrainfo_engines terrainfo_channel terrainfo_viewsets
   terrainfo_testutil benchmark::benchmark terrainfo_warnings)
+
+# Writes the non-DEM meshes of the convergence study (cliff scan, remesh, closed boulder) with CGAL,
+# and prints triangle-shape statistics (docs/convergence.md).
+add_executable(make_study_mesh make_study_mesh.cpp)
+target_link_libraries(make_study_mesh PRIVATE CGAL::CGAL GDAL::GDAL terrainfo_warnings)
+# CGAL's triangulation headers trip GCC 12's -Wnull-dereference (as in terrain/mesh_orient.cpp).
+set_source_files_properties(make_study_mesh.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

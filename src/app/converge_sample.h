@@ -1,0 +1,46 @@
+#pragma once
+// The agreement a channel run measures on its own mesh (docs/convergence.md, "Measured
+// agreement"): a sample of its views (drawn by size) rendered again at its resolution and at twice
+// it, their finer rows'
+// effect on every triangle's I1, I2, I3 scaled up to the whole view set (EstimateFineMeasures),
+// and the run's measures compared with the estimate (Spearman of the scaled fields, as terrainfo
+// converge compares them). Written to summary.json as measured_agreement.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "src/channel/channel.h"
+#include "src/channel/rasterizer.h"
+#include "src/core/camera.h"
+
+namespace terrainfo::app {
+
+// The finer resolution is this many times the run's (each side).
+inline constexpr int kMeasuredFineFactor = 2;
+
+class AgreementSample {
+ public:
+  // cameras: the run's views. The measurement is skipped (skipped() names why) when the finer
+  // image would exceed the largest image side or a fraction of the memory budget.
+  AgreementSample(const std::vector<Camera>& cameras, const AreaSpec& area);
+  const std::string& skipped() const { return skipped_; }
+  // After the run: draws the views (AgreementSampleBySize), renders them again at the run's and
+  // at the finer resolution with `engine` on up to `threads` threads and compares. Returns
+  // summary.json's measured_agreement block (with "skipped" and no figures when skipped).
+  nlohmann::json Measure(const ChannelResult& run, const VisibilityEngine& engine, int threads);
+  // Spearman I1, I2, I3 measured (NaN when skipped), and the warning when one is below the target.
+  const double* spearman() const { return spearman_; }
+  std::vector<std::string> Warnings(const std::string& area, int resolution_px) const;
+  double seconds() const { return seconds_; }
+
+ private:
+  const std::vector<Camera>& cameras_;
+  std::vector<size_t> views_;
+  std::string skipped_;
+  double spearman_[3] = {NAN, NAN, NAN};
+  double seconds_ = 0;
+  int fine_long_side_ = 0;
+  int factor_ = kMeasuredFineFactor;
+};
+
+}  // namespace terrainfo::app
