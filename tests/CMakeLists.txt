@@ -249,4 +249,10 @@ if(TERRAINFO_PYTHON_MODULE)
     ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_test PROPERTIES ENVIRONMENT "${_python_env}" SKIP_RETURN_CODE 77
     TIMEOUT 1200)
+elseif(TERRAINFO_PYTHON)
+  # Asked for (the default) but not buildable: the test says so, and fails where the set-up
+  # installs its packages (TERRAINFO_REQUIRE_TEST_DEPS).
+  add_test(NAME python_test COMMAND sh -c
+    "echo 'python_test: the Python module was not built (needs python3-dev, python3-numpy, pybind11-dev: bash setup.sh test)'; exit ${_missing_rc}")
+  set_tests_properties(python_test PROPERTIES SKIP_RETURN_CODE 77)
 endif()
