@@ -7,27 +7,11 @@
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
-import { createRequire } from 'node:module';
-import { fileURLToPath } from 'node:url';
+import { loadChromium } from '../browser_driver.mjs';
 
-const SKIP = process.env.TERRAINFO_REQUIRE_TEST_DEPS === '1' ? 1 : 77;
-const SKIP_WORD = SKIP === 1 ? 'FAIL (required by bash setup.sh test)' : 'SKIP';
-const here = path.dirname(fileURLToPath(import.meta.url));
-const chromiumPath = process.env.TERRAINFO_CHROMIUM || '/usr/bin/chromium';
+const { chromium, chromiumPath } = loadChromium();
 const dirs = process.argv.slice(2);
 if (!dirs.length) { console.error('usage: node browser_test.mjs TILESET_DIR...'); process.exit(2); }
-if (!fs.existsSync(chromiumPath)) {
-  console.log(`${SKIP_WORD}: ${chromiumPath} not installed (apt-get install chromium, or bash setup.sh test)`);
-  process.exit(SKIP);
-}
-let chromium;
-try {
-  const require = createRequire(path.join(here, '../../src/report/web/package.json'));
-  ({ chromium } = require('playwright-core'));
-} catch (e) {
-  console.log(SKIP_WORD + ': playwright-core not installed (npm ci in src/report/web): ' + e.message);
-  process.exit(SKIP);
-}
 
 const failures = [];
 const check = (ok, what) => { console.log((ok ? 'ok   ' : 'FAIL ') + what); if (!ok) failures.push(what); };
