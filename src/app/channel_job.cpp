@@ -106,10 +106,7 @@ std::vector<std::string> AgreementWarnings(const AreaSpec& area, const ChannelRe
   const auto e = EstimateAgreement(area, r.pixels_per_visible_triangle, resolution_px);
   if (!e) return {};
   if (std::min({e->spearman[0], e->spearman[1], e->spearman[2]}) >= kAgreementTarget) return {};
-  const std::string resolution = OptionName("resolution_px");
-  const std::string advice = area.mode == AreaMode::kAnalytic
-                                 ? "Raise " + resolution
-                                 : "Use " + OptionName("area") + " analytic or raise " + resolution;
+  const std::string advice = AgreementAdvice(area.mode == AreaMode::kAnalytic);
   char text[480];
   std::snprintf(text, sizeof text,
                 "%s at %d px, %.3g pixels per visible triangle%s; estimated agreement with "

@@ -128,15 +128,18 @@ json AgreementSample::Measure(const ChannelResult& run, const VisibilityEngine& 
   return j;
 }
 
+std::string AgreementAdvice(bool analytic) {
+  const std::string resolution = OptionName("resolution_px");
+  return analytic ? "Raise " + resolution
+                  : "Use " + OptionName("area") + " analytic or raise " + resolution;
+}
+
 std::vector<std::string> AgreementSample::Warnings(const std::string& area,
                                                    int resolution_px) const {
   if (!skipped_.empty() || std::isnan(spearman_[0])) return {};
   const double lowest = std::min({spearman_[0], spearman_[1], spearman_[2]});
   if (!(lowest < kAgreementTarget)) return {};
-  const std::string resolution = OptionName("resolution_px");
-  const std::string advice = area == "analytic"
-                                 ? "Raise " + resolution
-                                 : "Use " + OptionName("area") + " analytic or raise " + resolution;
+  const std::string advice = AgreementAdvice(area == "analytic");
   char text[640];
   std::snprintf(text, sizeof text,
                 "%s at %d px: measured agreement with the same run at %d px (%zu sampled views): "

@@ -18,6 +18,10 @@ namespace terrainfo::app {
 // The finer resolution is this many times the run's (each side).
 inline constexpr int kMeasuredFineFactor = 2;
 
+// The advice of an agreement warning: raise the resolution, and with another area mode than
+// analytic first use analytic (option names as the front end spells them).
+std::string AgreementAdvice(bool analytic);
+
 class AgreementSample {
  public:
   // cameras: the run's views. The measurement is skipped (skipped() names why) when the finer

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "src/app/channel_job.h"
 #include "src/core/error.h"
 #include "tests/test_util.h"
 
@@ -39,6 +40,19 @@ inline std::string SmallDem(const TempDir& dir) {
   const std::string path = dir.File("dem.tif");
   WriteRaster(path, w, h, z, {500000, 10, 0, 4100000, 0, -10}, 32617);
   return path;
+}
+
+// A quick channel job on SmallDem(dir): hemisphere:42 at 64 px on 2 threads, quiet, into `out`
+// ("" for none).
+inline app::ChannelJobOptions SmallChannelJob(const TempDir& dir, const std::string& out = "") {
+  app::ChannelJobOptions o;
+  o.input.dem = SmallDem(dir);
+  o.views = "hemisphere:42";
+  o.resolution_px = 64;
+  o.threads = 2;
+  o.quiet = true;
+  o.out = out;
+  return o;
 }
 
 }  // namespace terrainfo::test

@@ -17,14 +17,7 @@ namespace {
 using json = nlohmann::json;
 
 app::ChannelJobOptions SmallJob(const test::TempDir& dir) {
-  app::ChannelJobOptions o;
-  o.input.dem = test::SmallDem(dir);
-  o.views = "hemisphere:42";
-  o.resolution_px = 64;
-  o.threads = 2;
-  o.quiet = true;
-  o.out = dir.File("out");
-  return o;
+  return test::SmallChannelJob(dir, dir.File("out"));
 }
 
 json ReadJson(const std::string& path) {

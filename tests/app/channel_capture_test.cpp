@@ -18,16 +18,6 @@
 namespace terrainfo {
 namespace {
 
-app::ChannelJobOptions CaptureJob(const test::TempDir& dir) {
-  app::ChannelJobOptions o;
-  o.input.dem = test::SmallDem(dir);
-  o.views = "hemisphere:42";
-  o.resolution_px = 64;
-  o.threads = 2;
-  o.quiet = true;
-  return o;
-}
-
 // The names in `dir` itself (not recursive), sorted.
 std::vector<std::string> Entries(const std::filesystem::path& dir) {
   std::vector<std::string> names;
@@ -44,7 +34,7 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
 
 TEST(ChannelCapture, InMemoryEqualsTheWrittenRunAndWritesNothing) {
   test::TempDir dir;
-  app::ChannelJobOptions written = CaptureJob(dir);
+  app::ChannelJobOptions written = test::SmallChannelJob(dir);
   written.out = dir.File("out");
   written.keep_channel = true;
   app::ChannelCapture kept;
@@ -52,7 +42,7 @@ TEST(ChannelCapture, InMemoryEqualsTheWrittenRunAndWritesNothing) {
   const app::ChannelJobResult a = app::RunChannel(written, app::JobProgress(true));
   ASSERT_TRUE(a.wrote);
 
-  app::ChannelJobOptions memory = CaptureJob(dir);
+  app::ChannelJobOptions memory = test::SmallChannelJob(dir);
   memory.loaded_input = std::make_shared<const app::JobInput>(app::LoadInput(memory.input));
   app::ChannelCapture c;
   c.rows = true;
@@ -94,14 +84,14 @@ TEST(ChannelCapture, InMemoryEqualsTheWrittenRunAndWritesNothing) {
 
 TEST(ChannelCapture, WithoutACaptureAnOutputFolderIsStillRequired) {
   test::TempDir dir;
-  const app::ChannelJobOptions o = CaptureJob(dir);
+  const app::ChannelJobOptions o = test::SmallChannelJob(dir);
   test::ExpectFieldError([&] { app::RunChannel(o, app::JobProgress(true)); }, dir.File("out"),
                          "out", "output folder");
 }
 
 TEST(ChannelCapture, AThrowingViewHookStopsTheJobAndWritesNothing) {
   test::TempDir dir;
-  app::ChannelJobOptions o = CaptureJob(dir);
+  app::ChannelJobOptions o = test::SmallChannelJob(dir);
   o.out = dir.File("out");
   app::ChannelCapture c;
   o.capture = &c;
