@@ -34,8 +34,10 @@ function serve(root) {
   return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
 }
 
-// Share of the canvas's pixels that are not the background, and a colour signature.
+// Share of the canvas's pixels that are not the background, and a colour signature (of a frame
+// drawn now).
 const pixels = (page) => page.evaluate(() => {
+  window.terrainfoTiles.tick();
   const src = document.querySelector('canvas');
   const c = document.createElement('canvas');
   c.width = 240; c.height = 180;
@@ -54,8 +56,11 @@ const pixels = (page) => page.evaluate(() => {
 
 // Waits until no tile has loaded for 20 polls (2 s), or 90 s at most (a large tileset in software
 // WebGL may still be loading then: the checks below go on with what is drawn).
+// Each poll draws a frame itself (state.tick): headless Chromium's requestAnimationFrame can stall
+// for seconds, and a tileset only refines on frames.
 const settle = (page) => page.waitForFunction(() => {
   const s = window.terrainfoTiles;
+  s.tick();
   if (s.loading() > 0) { s.idle = 0; return false; }
   s.idle = (s.idle || 0) + 1;
   return s.idle > 20;

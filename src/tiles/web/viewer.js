@@ -148,8 +148,10 @@ window.addEventListener('resize', () => {
   tiles.setResolutionFromRenderer(camera, renderer);
 });
 
-function frameLoop() {
-  requestAnimationFrame(frameLoop);
+// One frame: tiles traversed (loads requested, refinement chosen) and the scene drawn. The
+// animation loop runs it; state.tick lets a test drive frames where the browser's
+// requestAnimationFrame stalls (headless Chromium can go seconds without one).
+function drawFrame() {
   controls.update();
   camera.updateMatrixWorld();
   tiles.update();
@@ -164,6 +166,11 @@ function frameLoop() {
       `${state.loading()} loading` + (extras.georeferenced ? '' : '; local frame (no CRS)');
   }
 }
+function frameLoop() {
+  requestAnimationFrame(frameLoop);
+  drawFrame();
+}
+state.tick = drawFrame;
 state.tiles = tiles; state.camera = camera;
 state.ready = true;
 frameLoop();
