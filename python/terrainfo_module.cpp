@@ -34,6 +34,7 @@
 #include "src/app/views.h"
 #include "src/channel/channel_file.h"
 #include "src/core/error.h"
+#include "src/core/stop.h"
 #include "src/core/mesh.h"
 #include "src/select/best_views.h"
 #include "terrain/dem.h"
@@ -107,6 +108,7 @@ void RunReleased(const std::function<void()>& work, std::atomic<bool>& cancel,
     py::gil_scoped_release release;
     std::thread worker([&] {
       try {
+        const StopScope stop(&cancel);  // the job's CheckStop points see Ctrl-C (core/stop.h)
         work();
       } catch (...) {
         error = std::current_exception();
@@ -233,31 +235,19 @@ py::object JsonToPython(const json& j) {
 struct Terrain {
   std::shared_ptr<const app::JobInput> input;
   app::InputOptions options;  // how the CLI would read it (channel.tfc's metadata, messages)
-  int band = 1;
-  double z_scale = 1.0;
   double seconds = 0;
   const Mesh& mesh() const { return input->mesh(); }
 };
 
-std::shared_ptr<Terrain> LoadDem(const fs::path& path_arg, int band, double z_scale) {
-  const std::string path = path_arg.string();
+std::shared_ptr<Terrain> LoadDem(const fs::path& path_arg, int band,
+                                 std::optional<double> nodata, double z_scale) {
   auto t = std::make_shared<Terrain>();
-  t->options.dem = path;
-  t->band = band;
-  t->z_scale = z_scale;
-  DemOptions o;
-  o.band = band;
-  o.z_scale = z_scale;
-  {
-    py::gil_scoped_release release;
-    o.Check();
-    const app::Stopwatch clock;
-    auto in = std::make_shared<app::JobInput>();
-    in->path = path;
-    in->dem = ImportDem(path, o);
-    in->seconds = clock.Seconds();
-    t->input = std::move(in);
-  }
+  t->options.dem = path_arg.string();
+  t->options.dem_options.band = band;
+  t->options.dem_options.nodata = nodata;
+  t->options.dem_options.z_scale = z_scale;
+  py::gil_scoped_release release;
+  t->input = std::make_shared<const app::JobInput>(app::LoadInput(t->options));
   return t;
 }
 
@@ -470,13 +460,15 @@ py::dict BestViews(const std::shared_ptr<Channel>& c, int max_views, const std::
   a.coverage_target = coverage_target;
   a.threads = threads;
   BestViewsResult r;
-  {
-    py::gil_scoped_release release;
-    const BestViewsOptions o = a.Selection();
-    const ChannelTriangleStats stats = ComputeTriangleStats(c->channel);
-    const std::vector<double> importance = ScaledImportance(stats, o.score);
-    r = SelectBestViews(c->channel, stats, importance, o);
-  }
+  std::atomic<bool> cancel{false};
+  RunReleased(
+      [&] {
+        const BestViewsOptions o = a.Selection();
+        const ChannelTriangleStats stats = ComputeTriangleStats(c->channel);
+        const std::vector<double> importance = ScaledImportance(stats, o.score);
+        r = SelectBestViews(c->channel, stats, importance, o);
+      },
+      cancel, nullptr);
   const size_t n = r.steps.size();
   py::array_t<int64_t> views(static_cast<py::ssize_t>(n));
   py::array_t<int64_t> newly(static_cast<py::ssize_t>(n));
@@ -753,9 +745,13 @@ void Bind(py::module_& m) {
         return "<terrainfo.Terrain " + t.input->path + ": " + t.input->Describe() + ">";
       });
 
-  m.def("load_dem", &LoadDem, py::arg("path"), py::arg("band") = 1, py::arg("z_scale") = 1.0,
+  m.def("load_dem", &LoadDem, py::arg("path"), py::arg("band") = 1, py::arg("nodata") = py::none(),
+        py::arg("z_scale") = 1.0,
         "Reads a DEM raster (any format GDAL reads) and meshes it as the command line does "
-        "(docs/terrain.md). InputError for a missing or unreadable file.");
+        "(docs/terrain.md; --band, --nodata, --z-scale): band counts from 1; nodata, where given, "
+        "is the value of holes in place of the one the file declares; z_scale turns the "
+        "elevations into metres. InputError for a missing or unreadable file, FieldError for a "
+        "bad option.");
   m.def("load_mesh", &LoadMesh, py::arg("path"), py::arg("repair") = false,
         py::arg("allow_missing_textures") = false, py::arg("allow_outside_textures") = false,
         "Reads a mesh (.obj with its .mtl, .ply, .vtp) with the command line's import options.");

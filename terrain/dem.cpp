@@ -25,12 +25,16 @@
 namespace terrainfo {
 
 void DemOptions::Check() const {
-  if (band < 1)
-    ThrowInput("DemOptions.band",
-               "must be >= 1 (bands are numbered from 1), got " + std::to_string(band));
-  if (max_cells == 0) ThrowInput("DemOptions.max_cells", "must be > 0");
+  if (band < 1) {
+    throw FieldError("band", std::to_string(band), "expected a band number >= 1 (bands count from 1)");
+  }
+  if (max_cells == 0) throw FieldError("max_cells", "0", "expected > 0");
   if (!std::isfinite(z_scale) || z_scale == 0) {
-    ThrowInput("DemOptions.z_scale", "must be finite and non-zero, got " + FormatDouble(z_scale));
+    throw FieldError("z_scale", FormatDouble(z_scale), "expected a finite, non-zero factor");
+  }
+  if (nodata && !std::isfinite(*nodata)) {
+    throw FieldError("nodata", FormatDouble(*nodata),
+                     "expected a finite number (NaN and infinite cells are holes anyway)");
   }
 }
 
@@ -183,11 +187,14 @@ struct NodataRule {
   }
 };
 
-NodataRule ReadNodata(GDALRasterBand& band) {
+NodataRule ReadNodata(GDALRasterBand& band, const std::optional<double>& given) {
   NodataRule rule;
   int has = 0;
   const GDALDataType type = band.GetRasterDataType();
-  if (type == GDT_Int64) {
+  if (given) {
+    rule.value = *given;
+    has = 1;
+  } else if (type == GDT_Int64) {
     rule.value = static_cast<double>(band.GetNoDataValueAsInt64(&has));
   } else if (type == GDT_UInt64) {
     rule.value = static_cast<double>(band.GetNoDataValueAsUInt64(&has));
@@ -317,7 +324,8 @@ void ReadRow(const std::string& path, GDALRasterBand& band, int r, const NodataR
                  "cell (column " + std::to_string(c) + ", row " + std::to_string(r) + ") holds " +
                      FormatDouble(v) +
                      ", which is no elevation (more than 100 km from sea level): "
-                     "an undeclared nodata value? Set the band's nodata (gdal_edit.py -a_nodata)");
+                     "an undeclared nodata value? Give it with " + OptionName("nodata") +
+                     ", or set the band's nodata (gdal_edit.py -a_nodata)");
     }
     v = z;
     ++stats.valid;
@@ -403,7 +411,7 @@ DemResult ImportDem(const std::string& path, const DemOptions& options) {
   GDALRasterBand& band = *ds->GetRasterBand(options.band);
   const std::array<double, 6> gt = ReadGeotransform(path, *ds);
   const CrsInfo crs = ReadCrs(path, *ds);
-  const NodataRule nodata = ReadNodata(band);
+  const NodataRule nodata = ReadNodata(band, options.nodata);
 
   // det > 0: (col, row) -> world keeps the raster's left-handed (row-down) sense, so the
   // triangles that are CCW for a north-up grid would face down.

@@ -12,6 +12,7 @@
 // the minimum elevation, in double). A geographic CRS is converted with GeographicLib's
 // LocalCartesian to east-north-up metres around the grid centre; degrees are never used as metres.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "src/core/mesh.h"
@@ -22,6 +23,9 @@ struct DemOptions {
   int band = 1;                      // raster band to read (1-based)
   uint64_t max_cells = 200'000'000;  // refuse grids with more cells than this (absurd size)
   double z_scale = 1.0;              // elevation multiplier (e.g. 0.3048 for feet)
+  // Cells equal to this value are holes, in place of the band's own nodata (set: a file that
+  // declares none, or declares the wrong one). Compared as the band stores it (float for Float32).
+  std::optional<double> nodata;
   void Check() const;                // throws InputError naming the wrong field
 };
 
@@ -34,6 +38,7 @@ struct DemResult {
   bool has_nodata = false;
 };
 
+// The band's nodata is options.nodata where set, else the file's.
 // Throws InputError ("FILE: what is wrong") for a missing, non-raster or corrupt file, a grid with
 // all cells nodata, fewer than 2×2 valid cells, or an absurd grid size. Writes nothing.
 DemResult ImportDem(const std::string& path, const DemOptions& options = {});

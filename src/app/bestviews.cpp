@@ -15,6 +15,7 @@
 #include "src/core/error.h"
 #include "src/core/output_dir.h"
 #include "src/core/progress.h"
+#include "src/core/stop.h"
 #include "src/core/text.h"
 #include "src/render/renderer.h"
 #include "src/select/merged_views.h"
@@ -58,6 +59,7 @@ LoadedChannel LoadChannel(
   LoadedChannel c;
   c.path = ChannelPath(given);
   c.file = read(c.path);
+  CheckStop();
   c.meta = json::parse(c.file.header.metadata_json, nullptr, false);
   if (c.meta.is_discarded() || !c.meta.contains("cameras") ||
       c.meta["cameras"].size() != c.file.header.num_views) {
@@ -86,6 +88,7 @@ JobInput LoadTerrain(const LoadedChannel& c, const InputOptions& given) {
     const json& in = c.meta["input"];
     (in.value("kind", "") == "dem" ? a.dem : a.mesh) = in.value("path", "");
     a.repair = in.value("repair", false);
+    if (!a.dem.empty()) a.dem_options = RecordedDemOptions(in);
     a.allow_missing_textures = in.value("allow_missing_textures", false);
     a.allow_outside_textures = in.value("allow_outside_textures", false);
     if (!fs::exists(a.dem.empty() ? a.mesh : a.dem)) {
@@ -508,6 +511,7 @@ BestviewsResult RunBestviews(const BestviewsOptions& a, const JobProgress& progr
              : LoadChannel(a.channel);
   const double seconds_read = clock.Seconds();
   const JobInput input = LoadTerrain(c, a.input);
+  CheckStop();
   const Mesh& mesh = input.mesh();
   // A distribution's leader creates the output folder after the selection: a process failing in
   // it leaves nothing behind.
@@ -549,7 +553,9 @@ BestviewsResult RunBestviews(const BestviewsOptions& a, const JobProgress& progr
   WritePlots(out, "bestviews", Curves(r, ""),
              std::string("N best views of ") + c.meta["views"].value("spec", "") + " (" +
                  ViewScoreName(o.score) + ", " + o.criterion.Name() + ")");
+  CheckStop();
   WriteMeshOutputs(out, input, stats, importance, r);
+  CheckStop();
   if (c.meta["views"].value("photos", false)) WriteSelectedFootprints(out, c, mesh, r);
   json summary = NewSummary("bestviews");
   summary.update({{"channel", c.path},
@@ -568,9 +574,13 @@ BestviewsResult RunBestviews(const BestviewsOptions& a, const JobProgress& progr
                   {"seconds_select", seconds_select}});
   summary.update(StepsJson(r));
   if (spread) summary["mpi"] = mpi;
+  CheckStop();
   if (a.chapter5) WriteChapter5(out, c, stats, a, o, summary);
+  CheckStop();
   if (!a.candidates.empty()) RunCandidates(out, c, input, a, o, summary, progress);
+  CheckStop();
   summary["renders"] = WriteRenders(out, c, mesh, stats, r);
+  CheckStop();
   summary["seconds"] = clock.Seconds();
   WriteSummary(out, summary);
   out.Commit();

@@ -41,6 +41,7 @@ InputOptions InputOfChannelFolder(const fs::path& dir, const json& summary) {
   InputOptions a;
   if (in.contains("dem") && in["dem"].is_string()) {
     a.dem = in["dem"].get<std::string>();
+    a.dem_options = RecordedDemOptions(in);
   } else if (in.contains("mesh") && in["mesh"].is_string()) {
     a.mesh = in["mesh"].get<std::string>();
     a.repair = in.value("orientation", json::object()).value("repair", false);

@@ -12,6 +12,7 @@
 
 #include "src/app/enhance_steps.h"
 #include "src/core/error.h"
+#include "src/core/stop.h"
 #include "src/core/text.h"
 #include "texture/image_io.h"
 #include "texture/obscurance.h"
@@ -112,6 +113,7 @@ EnhanceResult RunEnhance(const EnhanceOptions& o, const JobProgress& progress) {
   } else {
     src = enhance::LoadChannelFolder(o.channel, o);
   }
+  CheckStop();  // between the job's steps: a job stopped from outside (core/stop.h)
   const JobInput& input = src.input;
   const Mesh& mesh = input.mesh();
   if (!src.texture.empty() && !input.dem) {
@@ -128,6 +130,7 @@ EnhanceResult RunEnhance(const EnhanceOptions& o, const JobProgress& progress) {
     drape = DrapeOrthophoto(src.texture, input.dem->grid, oo);
     FillWithoutData(drape->image);  // opaque: the exports' materials are OPAQUE
   }
+  CheckStop();
   json obscurance_json;
   if (obscurance) obscurance_json = enhance::ComputeObscurances(o, mesh, src.values, progress);
 
@@ -150,8 +153,10 @@ EnhanceResult RunEnhance(const EnhanceOptions& o, const JobProgress& progress) {
   }
   // Read every texture before writing anything.
   for (enhance::Bake& b : model.bakes) {
+    CheckStop();
     if (!b.plan.triangles.empty() && !b.image) b.image = ReadImage(b.plan.source);
   }
+  CheckStop();
   if (!out) out.emplace(o.out);
   // The files in summary.json's order: the exports, the textures, the orthophoto.
   for (const char* f :
@@ -167,11 +172,13 @@ EnhanceResult RunEnhance(const EnhanceOptions& o, const JobProgress& progress) {
 
   const int threads = o.channel_job.threads;
   const json textures = enhance::WriteTextures(*out, model, field, blend, threads, progress);
+  CheckStop();
   model.exported.vertex_colors = VertexColours(model.given_colours, field, blend);
   const json ortho_json =
       src.texture.empty()
           ? json()
           : enhance::WriteOrthophoto(*out, src.texture, input, field, blend, threads, progress);
+  CheckStop();
   enhance::WriteExports(*out, model.exported, o.measure, src.values, field, model.textured,
                         o.obj_up == "y" ? MeshAxes::kYUp : MeshAxes::kZUp);
 

@@ -7,6 +7,7 @@
 #include "src/app/enhance_steps.h"
 #include "src/app/outputs.h"
 #include "src/core/error.h"
+#include "src/core/stop.h"
 #include "terrain/export.h"
 #include "texture/atlas_bake.h"
 #include "texture/image_io.h"
@@ -56,6 +57,7 @@ json WriteTextures(OutputDir& out, Model& model, const GreyField& field, const B
   json textures = json::array();
   for (Bake& b : model.bakes) {
     if (b.plan.triangles.empty()) continue;
+    CheckStop();  // between textures (core/stop.h)
     const Stopwatch clock;
     Image8 result;
     json entry = {{"source", b.plan.source},

@@ -26,10 +26,22 @@ JobInput LoadInput(const InputOptions& a) {
     in.meshed = ImportMesh(a.mesh, o);
   } else {
     in.path = a.dem;
-    in.dem = ImportDem(a.dem);
+    in.dem_options = a.dem_options;
+    in.dem = ImportDem(a.dem, a.dem_options);
   }
   in.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return in;
+}
+
+DemOptions RecordedDemOptions(const json& in) {
+  DemOptions o;
+  if (!in.is_object()) return o;
+  if (in.contains("band") && in["band"].is_number_integer()) o.band = in["band"].get<int>();
+  if (in.contains("z_scale") && in["z_scale"].is_number()) o.z_scale = in["z_scale"].get<double>();
+  if (in.value("nodata_given", false) && in.contains("nodata") && in["nodata"].is_number()) {
+    o.nodata = in["nodata"].get<double>();
+  }
+  return o;
 }
 
 std::string JobInput::Describe() const {
@@ -91,6 +103,10 @@ json JobInput::Json() const {
             {"width", dem->grid.width},
             {"height", dem->grid.height},
             {"valid_cells", dem->valid_cells},
+            {"band", dem_options.band},
+            {"z_scale", dem_options.z_scale},
+            {"nodata", dem->has_nodata ? json(dem->nodata) : json(nullptr)},
+            {"nodata_given", dem_options.nodata.has_value()},
             {"geographic", dem->geographic},
             {"crs_name", f.crs_name},
             {"crs_wkt", f.crs_wkt}};

@@ -13,7 +13,8 @@
 namespace terrainfo::app {
 
 struct InputOptions {
-  std::string dem;   // a DEM raster (any GDAL format; band 1)
+  std::string dem;   // a DEM raster (any GDAL format)
+  DemOptions dem_options;  // with dem: band, nodata in place of the file's, elevation factor
   std::string mesh;  // or a mesh (.obj with its .mtl, .ply, .vtp); exclusive with dem
   bool allow_missing_textures = false;
   bool allow_outside_textures = false;
@@ -22,6 +23,7 @@ struct InputOptions {
 
 struct JobInput {
   std::string path;                    // the file as given
+  DemOptions dem_options;              // how the DEM was read (with dem)
   std::optional<DemResult> dem;        // set for --dem
   std::optional<ImportedMesh> meshed;  // set for --mesh
   double seconds = 0;                  // wall time of the import
@@ -38,6 +40,10 @@ struct JobInput {
 
 // Reads the DEM or the mesh; InputError (exit 3) for bad input.
 JobInput LoadInput(const InputOptions& options);
+
+// The DEM options a summary.json's or channel.tfc's "input" records (band, nodata given, z_scale;
+// the defaults where absent), so that a later command reads the DEM as the channel did.
+DemOptions RecordedDemOptions(const nlohmann::json& input);
 
 // (name, path) pairs of a command's inputs, for GuardOutput; names as OptionName gives them.
 using NamedInputs = std::vector<std::pair<std::string, std::string>>;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include "src/app/input.h"
 #include "src/app/report_steps.h"
 #include "src/core/error.h"
 #include "src/core/text.h"
@@ -222,7 +223,7 @@ std::optional<DemResult> ReadChannelDem(const json& summary, size_t triangles,
     progress.Print("terrainfo report: warning: %s: DEM no longer there; no rasters", path.c_str());
     return std::nullopt;
   }
-  DemResult dem = ImportDem(path);
+  DemResult dem = ImportDem(path, RecordedDemOptions(summary["input"]));
   if (dem.mesh.NumTriangles() != triangles) {
     throw InputError(path + ": the DEM gives " + std::to_string(dem.mesh.NumTriangles()) +
                      " triangles, the channel " + std::to_string(triangles) + " (was it changed?)");

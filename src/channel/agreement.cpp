@@ -186,14 +186,14 @@ double MeasuredSpearman(const std::vector<double>& run, const std::vector<float>
   std::vector<uint32_t> order(n);
   for (uint32_t z = 0; z < n; ++z) order[z] = z;
   std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return run[x] < run[y]; });
+  std::vector<double> sorted(n);
+  for (size_t r = 0; r < n; ++r) sorted[r] = run[order[r]];
   const size_t groups = std::clamp<size_t>(n / 500, 1, 200);
   double deficit = 0;
   for (size_t g = 0; g < groups; ++g) {
     const size_t lo = g * n / groups, hi = (g + 1) * n / groups;
-    // The run's density of values over the group: its share of the triangles over its width.
-    const double width = run[order[std::min(hi, n - 1)]] - run[order[lo]];
-    if (!(width > 0) || hi - lo < 2) continue;
-    const double count = double(hi - lo), density = count / double(n) / width;
+    if (hi - lo < 2) continue;
+    const double count = double(hi - lo);
     double mean_a = 0, mean_b = 0;
     for (size_t r = lo; r < hi; ++r) {
       mean_a += a[order[r]];
@@ -207,7 +207,21 @@ double MeasuredSpearman(const std::vector<double>& run, const std::vector<float>
       const uint32_t z = order[r];
       squares += cross_weight * double(a[z]) * double(b[z]) + square_weight * double(sum_sq[z]);
     }
-    deficit += density * density * std::max(0.0, squares - count * mean_a * mean_b);
+    const double spread = std::max(0.0, squares - count * mean_a * mean_b);
+    // The run's density of values about the group: its share of the triangles over a window of
+    // half-width h, h the larger of the group's half-width and its rms change — the span over
+    // which the changes move the group's triangles. Over the group alone, a group of (nearly)
+    // tied values — triangles seen by one view share the largest I2 up to rounding — would have
+    // a density without bound; over the changes' span, one triangle's rank moves by at most
+    // about the window's count.
+    const double width = sorted[std::min(hi, n - 1)] - sorted[lo];
+    const double h = std::max(0.5 * width, std::sqrt(spread / count));
+    if (!(h > 0)) continue;
+    const double centre = 0.5 * (sorted[lo] + sorted[std::min(hi, n - 1)]);
+    const size_t in_window = size_t(std::upper_bound(sorted.begin(), sorted.end(), centre + h) -
+                                    std::lower_bound(sorted.begin(), sorted.end(), centre - h));
+    const double density = double(in_window) / double(n) / (2 * h);
+    deficit += density * density * spread;
   }
   return std::clamp(1.0 - 6.0 / double(n) * deficit, -1.0, 1.0);
 }

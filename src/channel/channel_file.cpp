@@ -99,8 +99,14 @@ std::vector<uint8_t> ReadAll(const std::string& path) {
   std::vector<uint8_t> data;
   ResizeOnHugePages(data, static_cast<size_t>(size > 0 ? size : 0));
   in.seekg(0);
-  if (!data.empty() && !in.read(reinterpret_cast<char*>(data.data()), size)) {
-    throw IoError(path + ": read failed");
+  // 64 MiB at a time, with a stop check between (core/stop.h): a channel file can hold gigabytes.
+  constexpr size_t kChunk = size_t{64} << 20;
+  for (size_t at = 0; at < data.size(); at += kChunk) {
+    const size_t n = std::min(kChunk, data.size() - at);
+    if (!in.read(reinterpret_cast<char*>(data.data() + at), static_cast<std::streamsize>(n))) {
+      throw IoError(path + ": read failed");
+    }
+    CheckStop();
   }
   return data;
 }

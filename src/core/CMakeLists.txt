@@ -6,6 +6,7 @@ add_library(terrainfo_core
   mesh.cpp
   output_dir.cpp
   progress.cpp
+  stop.cpp
   rotation.cpp
   stats.cpp
   text.cpp)

@@ -2,9 +2,12 @@
 // The memory budget that sizes read from files or options are checked against before anything is
 // allocated (docs/cli.md, "Limits"): $TERRAINFO_MAX_MEMORY_MB if set, else three quarters of the
 // machine's physical memory.
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "src/core/stop.h"
 
 namespace terrainfo {
 
@@ -20,11 +23,17 @@ std::string MemoryBudgetText();
 // the cost of filling them.
 void AdviseHugePages(const void* p, size_t bytes);
 
-// v.resize(n), the new storage advised as above before it is first touched.
+// v.resize(n), the new storage advised as above before it is first touched. Filled 64 MiB at a
+// time with a stop check between (core/stop.h): filling gigabytes takes seconds.
 template <class T>
 void ResizeOnHugePages(std::vector<T>& v, size_t n) {
   v.reserve(n);
   AdviseHugePages(v.data(), n * sizeof(T));
+  const size_t step = std::max<size_t>(1, (size_t{64} << 20) / sizeof(T));
+  while (v.size() + step < n) {
+    v.resize(v.size() + step);
+    CheckStop();
+  }
   v.resize(n);
 }
 

@@ -11,20 +11,27 @@
 #include <thread>
 #include <vector>
 
+#include "src/core/stop.h"
+
 namespace terrainfo {
 
 // Runs body(k, state) for k in [0, n) on up to `threads` threads (this one among them, never more
 // than n), each with its own state from make_state(). After a body throws no new item starts; the
-// first exception is rethrown once every thread stopped.
+// first exception is rethrown once every thread stopped. The calling thread's stop flag
+// (core/stop.h), when it has one, is checked before each item: once set, Stopped is thrown.
 template <class MakeState, class Body>
 void ParallelFor(size_t n, int threads, MakeState make_state, Body body) {
+  const std::atomic<bool>* const stop = StopFlag();
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   auto run = [&] {
     try {
       auto state = make_state();
-      for (size_t k = next++; k < n; k = next++) body(k, state);
+      for (size_t k = next++; k < n; k = next++) {
+        if (stop && stop->load(std::memory_order_relaxed)) throw Stopped();
+        body(k, state);
+      }
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mutex);
       if (!error) error = std::current_exception();

@@ -9,6 +9,7 @@
 #include "src/core/error.h"
 #include "src/core/memory_budget.h"
 #include "src/core/parallel_for.h"
+#include "src/core/stop.h"
 #include "src/core/tasks.h"
 #include "src/core/text.h"
 
@@ -276,6 +277,7 @@ BestViewsResult SelectBestViews(const SparseChannel& ch, const ChannelTriangleSt
   double coverage = r.initial_coverage, cumulative = 0;
   r.stop_reason = "no view sees an uncovered triangle";
   for (;;) {
+    CheckStop();  // between steps: a job stopped from outside (core/stop.h)
     if (r.steps.size() >= options.max_views) {
       r.stop_reason = "n";
       break;

@@ -235,5 +235,43 @@ TEST(MeasuredSpearman, EstimatesTheWholeRunsAgreementFromASample) {
   EXPECT_GT(1 - SpearmanRank(run, naive_fine), 3 * (1 - truth));
 }
 
+// A block of values tied up to rounding — triangles seen by one view share the largest I2, equal
+// to within 1e-15 — changed by their views' noise only. The group of such values has a width of
+// 1e-15: a density taken over the group's width alone made the measured figure −1 (clamped) for a
+// true agreement of 0.99. The density over the changes' span keeps the block's share bounded.
+TEST(MeasuredSpearman, NearlyTiedValuesDoNotExplode) {
+  const size_t n = 20000, views = 160, tied = 3000;
+  const std::vector<size_t> sampled = AgreementSampleViews(views);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> gauss(0, 1);
+  std::vector<double> run(n), fine(n);
+  std::vector<float> a(n, 0), b(n, 0), sq(n, 0);
+  const double ka = double((sampled.size() + 1) / 2), kb = double(sampled.size() / 2);
+  for (size_t z = 0; z < n; ++z) {
+    const bool in_block = z >= n - tied;
+    run[z] = in_block ? 5.9 + double(z % 3) * 8.9e-16 : 5.0 * double(z) / double(n - tied);
+    const double own = in_block ? 0.0 : 0.01 * gauss(rng);
+    const double noise = in_block ? 1e-5 : 0.002;
+    double total = 0;
+    size_t next = 0;
+    for (size_t v = 0; v < views; ++v) {
+      const double d = own / double(views) + noise * gauss(rng);
+      total += d;
+      if (next < sampled.size() && sampled[next] == v) {
+        (next % 2 == 0 ? a : b)[z] +=
+            static_cast<float>(d * double(views) / (next % 2 == 0 ? ka : kb));
+        sq[z] += static_cast<float>(d * d * double(views) / double(sampled.size()));
+        ++next;
+      }
+    }
+    fine[z] = run[z] + total;
+  }
+  const double truth = SpearmanRank(run, fine);
+  ASSERT_GT(truth, 0.98);
+  const double measured = MeasuredSpearman(run, a, b, sq, views, sampled.size());
+  EXPECT_GT(measured, 0.9) << truth;
+  EXPECT_LT(1 - measured, 3 * (1 - truth)) << measured << " " << truth;
+}
+
 }  // namespace
 }  // namespace terrainfo

@@ -619,6 +619,66 @@ TEST(CliChannel, ProgressOnStderrUnlessQuiet) {
   EXPECT_EQ(r.stdout_text, "") << "channel prints nothing on stdout";
 }
 
+// --nodata, --z-scale, --band: a DEM in feet whose holes are 0 and declared nowhere (as many
+// LiDAR exports are). The channel reads it as asked, records how in summary.json and channel.tfc,
+// and the commands that read the folder again (enhance, bestviews) mesh it the same way.
+TEST(CliChannel, DemOptionsAreRecordedAndReusedFromTheFolder) {
+  test::TempDir tmp;
+  Dem dem = ProjectedDem();
+  size_t holes = 0;
+  for (float& z : dem.z) {
+    if (!std::isfinite(z) || z == kInputNodata) {
+      z = 0;
+      ++holes;
+    } else {
+      z = static_cast<float>(z / 0.3048);
+    }
+  }
+  const fs::path dem_path = tmp.File("feet.tif");
+  test::WriteRaster(dem_path.string(), dem.width, dem.height, dem.z, dem.gt, dem.epsg);
+  const fs::path out = tmp.path() / "ch";
+  test::CliResult r = test::RunCli({"channel", "--dem", dem_path.string(), "--nodata", "0",
+                                    "--z-scale", "0.3048", "--band", "1", "--views",
+                                    "hemisphere:42", "--resolution", "96", "--keep-channel",
+                                    "--out", out.string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const json in = ReadSummary(out).at("input");
+  EXPECT_EQ(in.at("valid_cells").get<size_t>(), dem.z.size() - holes);
+  EXPECT_EQ(in.at("band").get<int>(), 1);
+  EXPECT_DOUBLE_EQ(in.at("z_scale").get<double>(), 0.3048);
+  EXPECT_EQ(in.at("nodata").get<double>(), 0.0);
+  EXPECT_TRUE(in.at("nodata_given").get<bool>());
+  // Elevations in metres: the frame's origin at the metre DEM's lowest cell, not at 0 (a hole)
+  // or in feet.
+  const json frame = ReadSummary(out).at("frame");
+  EXPECT_NEAR(frame.at("origin")[2].get<double>(), ProjectedDem().MinValid(), 0.01);
+  r = test::RunCli({"enhance", "--channel", out.string(), "--measure", "i2", "--out",
+                    tmp.File("enh"), "-q"});
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  r = test::RunCli({"bestviews", "--channel", (out / "channel.tfc").string(), "--n", "3", "--out",
+                    tmp.File("bv"), "-q"});
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  // Without the options the file has no holes: another mesh, refused by name.
+  r = test::RunCli({"bestviews", "--channel", (out / "channel.tfc").string(), "--dem",
+                    dem_path.string(), "--n", "3", "--out", tmp.File("bv2"), "-q"});
+  EXPECT_EQ(r.exit_code, 3) << r.stderr_text;
+  EXPECT_FALSE(fs::exists(tmp.path() / "bv2"));
+  // Bad values name the option; with --mesh the DEM options are refused.
+  r = test::RunCli({"channel", "--dem", dem_path.string(), "--band", "0", "--views",
+                    "hemisphere:42", "--out", tmp.File("bad"), "-q"});
+  EXPECT_EQ(r.exit_code, 3) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("--band 0"), std::string::npos) << r.stderr_text;
+  r = test::RunCli({"channel", "--dem", dem_path.string(), "--z-scale", "0", "--views",
+                    "hemisphere:42", "--out", tmp.File("bad"), "-q"});
+  EXPECT_EQ(r.exit_code, 3) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("--z-scale 0"), std::string::npos) << r.stderr_text;
+  r = test::RunCli({"channel", "--mesh", tmp.File("none.obj"), "--nodata", "0", "--views",
+                    "hemisphere:42", "--out", tmp.File("bad"), "-q"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.stderr_text.find("--dem"), std::string::npos) << r.stderr_text;
+  EXPECT_FALSE(fs::exists(tmp.path() / "bad"));
+}
+
 TEST(CliDemo, BundledSampleRunsAndPrintsItsOutputFolder) {
   test::TempDir tmp;
   const fs::path out = tmp.path() / "demo-out";

@@ -1,6 +1,7 @@
 """The module's own behaviour: arrays and their layout, view sets, errors as Python exceptions,
 the GIL released, Ctrl-C and the progress callback, blending, the writers, the installed
 package."""
+import json
 import os
 import subprocess
 import sys
@@ -83,6 +84,36 @@ def test_input_errors_raise_with_the_one_line_message(terrainfo, tmp_path):
     bad.write_text("v 0 0 0\nf 1 2 3\n")
     with pytest.raises(terrainfo.InputError, match="bad.obj"):
         terrainfo.load_mesh(str(bad))
+
+
+def test_dem_band_nodata_and_z_scale(terrainfo, tmp_path):
+    from osgeo import gdal, osr  # python3-gdal (bash setup.sh test installs it)
+    path = str(tmp_path / "feet_zero_holes.tif")
+    z = (np.add.outer(np.arange(5.0), np.arange(6.0)) * 10 + 1000).astype(np.float32)
+    z[0, 0] = z[4, 5] = 0  # holes marked 0, declared nowhere
+    ds = gdal.GetDriverByName("GTiff").Create(path, 6, 5, 1, gdal.GDT_Float32)
+    ds.SetGeoTransform((500000, 10, 0, 5000000, 0, -10))
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(32633)
+    ds.SetProjection(srs.ExportToWkt())
+    ds.GetRasterBand(1).WriteArray(z)
+    ds = None
+    assert terrainfo.load_dem(path).num_triangles == 60
+    holes = terrainfo.load_dem(path, nodata=0)
+    assert holes.num_triangles == 56
+    metres = terrainfo.load_dem(path, nodata=0, z_scale=0.3048)
+    np.testing.assert_allclose(metres.frame["origin"][2], 1010 * 0.3048, rtol=1e-6)
+    out = tmp_path / "ch"
+    terrainfo.channel(metres, "hemisphere:12", resolution_px=64, out=out)
+    recorded = json.loads((out / "summary.json").read_text())["input"]
+    assert recorded["nodata_given"] and recorded["nodata"] == 0 and recorded["z_scale"] == 0.3048
+    with pytest.raises(terrainfo.InputError, match="band 2 does not exist"):
+        terrainfo.load_dem(path, band=2)
+    for kwargs, field in [(dict(band=0), "band"), (dict(nodata=float("nan")), "nodata"),
+                          (dict(z_scale=0.0), "z_scale")]:
+        with pytest.raises(terrainfo.FieldError) as e:
+            terrainfo.load_dem(path, **kwargs)
+        assert e.value.field == field, str(e.value)
 
 
 def test_bad_options_raise_field_errors(terrainfo, dem, tmp_path):
@@ -231,6 +262,42 @@ def test_ctrl_c_interrupts_cleanly(terrainfo, dem, tmp_path):
     assert not [p for p in os.listdir(tmp_path) if "interrupted" in p]
     # The module is usable afterwards.
     assert terrainfo.channel(dem, "hemisphere:12", resolution_px=64).summary["views"] > 0
+
+
+def _interrupted_after(seconds, job):
+    """Runs job() with Ctrl-C sent after `seconds`; returns the time until KeyboardInterrupt."""
+    timer = threading.Timer(seconds, _thread.interrupt_main)
+    timer.start()
+    start = time.monotonic()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            job()
+    finally:
+        timer.join()
+    return time.monotonic() - start
+
+
+def test_ctrl_c_stops_bestviews_and_enhance_from_a_folder(terrainfo, dem, tmp_path):
+    # Jobs that read a folder run no channel: they stop at their own steps (the selection's, the
+    # files') and in their parallel loops (core/stop.h), well before their end, and leave nothing.
+    kept = tmp_path / "kept"
+    terrainfo.channel(dem, "hemisphere:642", resolution_px=640, keep_channel=True, out=kept)
+    jobs = {
+        "bestviews": lambda out: terrainfo.bestviews(kept, out, max_views=40),
+        "enhance": lambda out: terrainfo.enhance(kept, out, measure="obscurance",
+                                                 obscurance_rays=128),
+    }
+    for name, job in jobs.items():
+        # Stopped first (its inputs not yet in the page cache), then the full run to compare.
+        out = tmp_path / (name + "_stopped")
+        stopped = _interrupted_after(0.3, lambda: job(out))
+        assert not out.exists(), name
+        assert not [p for p in os.listdir(tmp_path) if "stopped" in p], name
+        start = time.monotonic()
+        job(tmp_path / (name + "_full"))
+        full = time.monotonic() - start
+        assert full > 1.5, (name, full)  # long enough for an interrupt at 0.3 s to land mid-job
+        assert stopped < 0.5 * full, (name, stopped, full)
 
 
 def test_grey_and_blend_follow_the_method(terrainfo):

@@ -197,6 +197,35 @@ TEST(ImportDem, NodataAndNaNCellsMakeNoTrianglesAndAreIgnoredInMeans) {
   EXPECT_EQ(found, 5);
 }
 
+// DemOptions::nodata: a file that declares no nodata (0 marks the holes, as in many LiDAR
+// exports) or declares the wrong one; the given value replaces the file's.
+TEST(ImportDem, GivenNodataReplacesTheFiles) {
+  TempDir dir;
+  const std::string none = dir.File("zero_holes.tif");
+  WriteRaster(none, 4, 3, {0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 0}, NorthUp(500000, 5000000, 10),
+              32633);
+  EXPECT_EQ(ImportDem(none).valid_cells, 12u);
+  DemOptions zero;
+  zero.nodata = 0.0;
+  const DemResult r = ImportDem(none, zero);
+  EXPECT_EQ(r.valid_cells, 10u);
+  EXPECT_EQ(r.mesh.NumTriangles(), 20u);
+  EXPECT_TRUE(r.has_nodata);
+  EXPECT_EQ(r.nodata, 0.0);
+  EXPECT_EQ(r.grid.first_triangle[0], DemGrid::kNoCell);
+  EXPECT_EQ(r.grid.first_triangle[11], DemGrid::kNoCell);
+  // A file declaring -9999 whose holes are really 0: with 0 given, the 0 cell is a hole and the
+  // -9999 cell an elevation (within the importer's 100 km bound).
+  const std::string wrong = dir.File("wrong_nodata.tif");
+  WriteRaster(wrong, 4, 3, {0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, -9999},
+              NorthUp(500000, 5000000, 10), 32633, true, -9999);
+  EXPECT_EQ(ImportDem(wrong).grid.first_triangle[11], DemGrid::kNoCell);
+  const DemResult w = ImportDem(wrong, zero);
+  EXPECT_EQ(w.valid_cells, 11u);
+  EXPECT_EQ(w.grid.first_triangle[0], DemGrid::kNoCell);
+  EXPECT_NE(w.grid.first_triangle[11], DemGrid::kNoCell);
+}
+
 // Nodata metadata is often a rounded decimal; a Float32 band must still match it in float.
 TEST(ImportDem, Float32NodataMatchesInFloat) {
   TempDir dir;
@@ -461,6 +490,7 @@ TEST(DemOptions, CheckNamesTheField) {
   expect([](DemOptions& o) { o.z_scale = 0; }, "z_scale");
   expect([](DemOptions& o) { o.z_scale = std::numeric_limits<double>::infinity(); }, "z_scale");
   expect([](DemOptions& o) { o.z_scale = std::nan(""); }, "z_scale");
+  expect([](DemOptions& o) { o.nodata = std::nan(""); }, "nodata");
   EXPECT_NO_THROW(DemOptions{}.Check());
 }
 
