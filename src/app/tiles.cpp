@@ -253,6 +253,7 @@ TilesResult RunTiles(const TilesOptions& o, const JobProgress& progress) {
                  {"source", edir.empty() ? "model" : "enhanced"}};
   tiles::TilesetOptions to = o.tileset;
   to.quiet = progress.quiet();
+  to.threads = o.enhance.channel_job.threads;
   const Stopwatch tiling;
   const tiles::TilesetStats stats =
       tiles::WriteTileset(model->source, to, tileset_json.parent_path().string(), extras.dump());

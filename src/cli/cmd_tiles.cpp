@@ -54,7 +54,7 @@ void AddTilesCommand(CLI::App& app, Action& action) {
   cmd->add_option("--jpeg-quality", args->tileset.jpeg_quality, "JPEG quality, 1 to 100")
       ->capture_default_str();
   cmd->add_option("--threads", args->enhance.channel_job.threads,
-                  "Worker threads of the channel and enhance jobs (0 = all cores)")
+                  "Worker threads of the channel, enhance and tiling jobs (0 = all cores)")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->enhance.channel_job.quiet,
                 "No progress on stderr (warnings and errors still print)");

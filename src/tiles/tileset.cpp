@@ -1,5 +1,8 @@
 // The tileset builder (tiles/tileset.h): the hierarchy built depth first, each tile simplified
-// from its children's meshes and written at once, then tileset.json.
+// from its children's meshes and written at once, then tileset.json. The root's children are
+// built in parallel (TilesetOptions::threads), each subtree on one thread with its own scratch:
+// the subtrees share only read-only arrays, the tiles they write are disjoint, and the root
+// merges their meshes in child order, so the tileset is the same for any thread count.
 #include "src/tiles/tileset.h"
 
 #include <meshoptimizer.h>
@@ -11,12 +14,15 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
 #include "src/core/error.h"
 #include "src/core/memory_budget.h"
+#include "src/core/parallel_for.h"
 #include "src/core/progress.h"
+#include "src/core/tasks.h"
 #include "src/tiles/placement.h"
 #include "texture/image_io.h"
 
@@ -84,12 +90,18 @@ class Builder {
   TilesetStats Run(const std::string& extras);
 
  private:
+  // A thread's scratch: render vertex -> tile-local index (kNone between uses).
+  struct Scratch {
+    std::vector<uint32_t> local;
+  };
+  Scratch NewScratch() const { return {std::vector<uint32_t>(rvs_.size(), kNone)}; }
   void Prepare();
   json Build(size_t b, size_t e, Box cell, const std::string& id, size_t depth,
-             std::vector<Tri>& out, double& error);
-  std::vector<Tri> Simplify(const std::vector<Tri>& in, size_t target, double& abs_error);
+             std::vector<Tri>& out, double& error, Scratch& s);
+  std::vector<Tri> Simplify(const std::vector<Tri>& in, size_t target, double& abs_error,
+                            Scratch& s);
   // Writes tiles/ID.glb; returns the texture error (world size of a texel lost by downsampling).
-  double WriteTile(const std::string& id, const std::vector<Tri>& tris);
+  double WriteTile(const std::string& id, const std::vector<Tri>& tris, Scratch& s);
   Vec3d Centroid(uint32_t z) const {
     const Tri& t = tris_[z];
     return (enu_[rvs_[t[0]].vertex] + enu_[rvs_[t[1]].vertex] + enu_[rvs_[t[2]].vertex]) *
@@ -104,9 +116,9 @@ class Builder {
   std::vector<RenderVertex> rvs_;  // render vertices
   std::vector<Tri> tris_;          // per triangle, render-vertex indices
   std::vector<uint32_t> order_;    // triangles, partitioned into the hierarchy
-  std::vector<uint32_t> local_;    // scratch: render vertex -> tile-local index (kNone)
   std::vector<Image8> images_;     // per material (empty: untextured)
   std::unique_ptr<Progress> progress_;
+  std::mutex stats_mutex_;  // the subtrees' threads add to stats_
   TilesetStats stats_;
   Placement placement_;
 };
@@ -159,7 +171,6 @@ void Builder::Prepare() {
       tris_[z][k] = id;
     }
   }
-  local_.assign(rvs_.size(), kNone);
   order_.resize(m.NumTriangles());
   for (size_t z = 0; z < order_.size(); ++z) order_[z] = static_cast<uint32_t>(z);
   // Textures, read once.
@@ -174,7 +185,9 @@ void Builder::Prepare() {
   }
 }
 
-std::vector<Tri> Builder::Simplify(const std::vector<Tri>& in, size_t target, double& abs_error) {
+std::vector<Tri> Builder::Simplify(const std::vector<Tri>& in, size_t target, double& abs_error,
+                                   Scratch& s) {
+  std::vector<uint32_t>& local_ = s.local;
   std::vector<uint32_t> verts;  // local -> render vertex
   std::vector<uint32_t> idx;
   idx.reserve(in.size() * 3);
@@ -202,7 +215,10 @@ std::vector<Tri> Builder::Simplify(const std::vector<Tri>& in, size_t target, do
   size_t n = meshopt_simplify(dst.data(), idx.data(), idx.size(), pos.data(), verts.size(), 12,
                               target * 3, 1.0f, meshopt_SimplifyLockBorder, &err);
   if (n / 3 > target) {  // the locked border alone exceeds the budget
-    ++stats_.unlocked_tiles;
+    {
+      const std::lock_guard<std::mutex> lock(stats_mutex_);
+      ++stats_.unlocked_tiles;
+    }
     n = meshopt_simplify(dst.data(), idx.data(), idx.size(), pos.data(), verts.size(), 12,
                          target * 3, 1.0f, 0, &err);
     if (n / 3 > target) {
@@ -219,22 +235,28 @@ std::vector<Tri> Builder::Simplify(const std::vector<Tri>& in, size_t target, do
 }
 
 json Builder::Build(size_t b, size_t e, Box cell, const std::string& id, size_t depth,
-                    std::vector<Tri>& out, double& error) {
+                    std::vector<Tri>& out, double& error, Scratch& s) {
   Box box;
   for (size_t i = b; i < e; ++i)
     for (uint32_t r : tris_[order_[i]]) box.Add(enu_[rvs_[r].vertex]);
-  stats_.levels = std::max(stats_.levels, depth + 1);
+  {
+    const std::lock_guard<std::mutex> lock(stats_mutex_);
+    stats_.levels = std::max(stats_.levels, depth + 1);
+  }
   json node = {{"boundingVolume", {{"box", BoxJson(box)}}}};
   const size_t n = e - b;
   if (n <= opt_.leaf_triangles) {
     out.resize(n);
     for (size_t i = b; i < e; ++i) out[i - b] = tris_[order_[i]];
     error = 0;
-    WriteTile(id, out);
+    WriteTile(id, out, s);
     node["geometricError"] = 0.0;
     node["content"] = {{"uri", "tiles/" + id + ".glb"}};
-    ++stats_.leaves;
-    stats_.leaf_triangles += n;
+    {
+      const std::lock_guard<std::mutex> lock(stats_mutex_);
+      ++stats_.leaves;
+      stats_.leaf_triangles += n;
+    }
     progress_->Add(n);
     return node;
   }
@@ -273,23 +295,47 @@ json Builder::Build(size_t b, size_t e, Box cell, const std::string& id, size_t 
     ranges = {{b, b + n / 2}, {b + n / 2, e}};
     cells = {cell, cell};
   }
+  // The children: below the root one after the other; the root's in parallel, the largest
+  // subtrees claimed first (each thread with its own scratch).
+  const size_t k = ranges.size();
+  std::vector<json> child_nodes(k);
+  std::vector<std::vector<Tri>> parts(k);
+  std::vector<double> errs(k, 0.0);
+  const int threads = depth == 0 ? std::min<int>(ResolveThreads(opt_.threads), int(k)) : 1;
+  if (threads > 1) {
+    std::vector<size_t> by_size(k);
+    for (size_t i = 0; i < k; ++i) by_size[i] = i;
+    std::stable_sort(by_size.begin(), by_size.end(), [&](size_t x, size_t y) {
+      return ranges[x].second - ranges[x].first > ranges[y].second - ranges[y].first;
+    });
+    ParallelFor(
+        k, threads, [this] { return NewScratch(); },
+        [&](size_t j, Scratch& own_scratch) {
+          const size_t i = by_size[j];
+          child_nodes[i] = Build(ranges[i].first, ranges[i].second, cells[i],
+                                 id + std::to_string(i), depth + 1, parts[i], errs[i], own_scratch);
+        });
+  } else {
+    for (size_t i = 0; i < k; ++i) {
+      child_nodes[i] = Build(ranges[i].first, ranges[i].second, cells[i], id + std::to_string(i),
+                             depth + 1, parts[i], errs[i], s);
+    }
+  }
   std::vector<Tri> merged;
   double child_error = 0;
   json children = json::array();
-  for (size_t i = 0; i < ranges.size(); ++i) {
-    std::vector<Tri> part;
-    double err = 0;
-    children.push_back(Build(ranges[i].first, ranges[i].second, cells[i], id + std::to_string(i),
-                             depth + 1, part, err));
-    child_error = std::max(child_error, err);
-    merged.insert(merged.end(), part.begin(), part.end());
+  for (size_t i = 0; i < k; ++i) {
+    children.push_back(std::move(child_nodes[i]));
+    child_error = std::max(child_error, errs[i]);
+    merged.insert(merged.end(), parts[i].begin(), parts[i].end());
+    parts[i] = {};
   }
   const size_t target = std::max<size_t>(1, std::min(opt_.leaf_triangles, merged.size() / 2));
   double own = 0;
-  out = Simplify(merged, target, own);
+  out = Simplify(merged, target, own, s);
   merged.clear();
   merged.shrink_to_fit();
-  const double texture_error = WriteTile(id, out);
+  const double texture_error = WriteTile(id, out, s);
   error = std::max(child_error + own, texture_error);
   // Strictly above the children where the tile has fewer triangles: a viewer then refines it.
   if (!(error > child_error)) error = child_error + 1e-6 * std::max(box.Diagonal(), 1.0);
@@ -321,11 +367,15 @@ struct GlbBuffer {
   }
 };
 
-double Builder::WriteTile(const std::string& id, const std::vector<Tri>& tris) {
-  stats_.tiles++;
-  stats_.max_tile_triangles = std::max(stats_.max_tile_triangles, tris.size());
-  stats_.written_triangles += tris.size();
-  if (id == "r") stats_.root_triangles = tris.size();
+double Builder::WriteTile(const std::string& id, const std::vector<Tri>& tris, Scratch& s) {
+  std::vector<uint32_t>& local_ = s.local;
+  {
+    const std::lock_guard<std::mutex> lock(stats_mutex_);
+    stats_.tiles++;
+    stats_.max_tile_triangles = std::max(stats_.max_tile_triangles, tris.size());
+    stats_.written_triangles += tris.size();
+    if (id == "r") stats_.root_triangles = tris.size();
+  }
   std::vector<uint32_t> verts;
   for (const Tri& t : tris)
     for (uint32_t r : t)
@@ -521,7 +571,10 @@ double Builder::WriteTile(const std::string& id, const std::vector<Tri>& tris) {
   f.write(reinterpret_cast<const char*>(g.bin.data()), static_cast<std::streamsize>(g.bin.size()));
   f.close();
   if (!f) throw IoError(path.string() + ": cannot write");
-  stats_.bytes += total;
+  {
+    const std::lock_guard<std::mutex> lock(stats_mutex_);
+    stats_.bytes += total;
+  }
   return texture_error;
 }
 
@@ -543,7 +596,8 @@ TilesetStats Builder::Run(const std::string& extras) {
   for (const Vec3d& p : enu_) all.Add(p);
   std::vector<Tri> root_mesh;
   double root_error = 0;
-  json root = Build(0, order_.size(), all, "r", 0, root_mesh, root_error);
+  Scratch scratch = NewScratch();
+  json root = Build(0, order_.size(), all, "r", 0, root_mesh, root_error, scratch);
   progress_->Finish();
   stats_.georeferenced = placement_.georeferenced;
   stats_.root_geometric_error = root_error;
@@ -580,6 +634,8 @@ TilesetStats Builder::Run(const std::string& extras) {
 }  // namespace
 
 void TilesetOptions::Check() const {
+  if (threads < 0 || threads > 1024)
+    throw FieldError("threads", std::to_string(threads), "expected 0 (all cores) to 1024");
   if (leaf_triangles < 256 || leaf_triangles > 4'000'000)
     throw FieldError("leaf_triangles", std::to_string(leaf_triangles),
                      "expected a triangle budget from 256 to 4000000, e.g. 65536");

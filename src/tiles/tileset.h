@@ -48,6 +48,7 @@ struct TilesetOptions {
   int texture_size = 2048;        // largest side of a tile's texture, texels (64 to 16384)
   std::string image_format = "jpeg";  // jpeg or png (textures with alpha are always PNG)
   int jpeg_quality = 90;              // 1 to 100
+  int threads = 0;                    // the root's subtrees built in parallel (0 = all cores)
   bool quiet = false;
   // FieldError naming the first wrong field.
   void Check() const;

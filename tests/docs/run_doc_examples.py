@@ -34,7 +34,8 @@ import subprocess
 import sys
 import time
 
-SUBCOMMANDS = ("channel", "demo", "converge", "views", "bestviews", "enhance", "render", "report")
+SUBCOMMANDS = ("channel", "demo", "converge", "views", "bestviews", "enhance", "render", "report",
+               "tiles")
 
 # Placeholder inputs the examples name, made in every page's scratch folder: name -> source
 # (relative to SRCROOT) or a function writing it.
@@ -62,6 +63,8 @@ SKIP = [
     (r"^apt-get (install|remove)", "installs or removes the .deb (root, apt)"),
     (r"^mpirun ", "needs an MPI build and mpirun (tests/mpi/mpi_equal_test.sh runs channel and "
                   "bestviews under mpirun)"),
+    (r"^/usr/bin/time -v build/bin/terrainfo tiles --mesh /tmp/m", "a timing (/usr/bin/time) "
+     "of tiles on a 4M or 20M synthetic mesh (tests/tiles/make_big_mesh.py)"),
     (r"^/usr/bin/time ", "a timing (/usr/bin/time) on a synthetic benchmark DEM "
                          "(build/tests/bench/make_synthetic_dem)"),
     (r"^\.?/?build/tests/bench/", "a benchmark binary (-DTERRAINFO_BUILD_BENCH=ON)"),
