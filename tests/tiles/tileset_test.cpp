@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "src/core/error.h"
@@ -228,6 +229,33 @@ TEST(Placement, RoundTripsCrsToEcefToCrsWithinOneCentimetre) {
   EXPECT_NEAR(q.lat0_deg, p.lat0_deg, 1e-12);
 }
 
+// The root's subtrees are built in parallel: one thread or three give the same files, byte for
+// byte (tileset.json and every tile).
+TEST(Tileset, SameTilesetForAnyThreadCount) {
+  test::TempDir tmp;
+  Mesh m = test::SyntheticTerrain(160, 120, 1.0, 8.0);
+  WriteTexture(tmp.File("tex.png"), 1024, 768);
+  const tiles::TileSource s = TexturedSource(m, tmp.File("tex.png"));
+  std::map<std::string, std::string> files[2];
+  const int threads[2] = {1, 3};
+  for (int k = 0; k < 2; ++k) {
+    const fs::path dir = tmp.path() / ("t" + std::to_string(threads[k]));
+    fs::create_directories(dir);
+    tiles::TilesetOptions o;
+    o.leaf_triangles = 2048;
+    o.texture_size = 256;
+    o.threads = threads[k];
+    o.quiet = true;
+    tiles::WriteTileset(s, o, dir.string());
+    for (const auto& f : fs::recursive_directory_iterator(dir)) {
+      if (!f.is_regular_file()) continue;
+      files[k][fs::relative(f.path(), dir).string()] = test::ReadFile(f.path());
+    }
+  }
+  EXPECT_GT(files[0].size(), 10u);
+  EXPECT_TRUE(files[0] == files[1]);
+}
+
 TEST(Tileset, OptionsAreChecked) {
   tiles::TilesetOptions o;
   o.leaf_triangles = 10;
@@ -237,6 +265,9 @@ TEST(Tileset, OptionsAreChecked) {
   EXPECT_THROW(o.Check(), FieldError);
   o = {};
   o.image_format = "webp";
+  EXPECT_THROW(o.Check(), FieldError);
+  o = {};
+  o.threads = -1;
   EXPECT_THROW(o.Check(), FieldError);
 }
 
