@@ -346,6 +346,7 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   AgreementSample agreement_sample(views.cameras, raster.area);
   const bool measure_agreement =
       args.measure_agreement && args.polygonal_from.empty() && !distributed;
+  if (measure_agreement) channel_options.keep_rows = agreement_sample.RowsToKeep();
   progress.Note("%s: %s; %zu views (%s) at %d px", input.path.c_str(), input.Describe().c_str(),
                 views.cameras.size(), views.spec.c_str(), args.resolution_px);
   // In one process the output folder exists from here; across ranks the leader creates it once

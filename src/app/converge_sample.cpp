@@ -55,29 +55,47 @@ json AgreementSample::Measure(const ChannelResult& run, const VisibilityEngine& 
     return j;
   }
   const Stopwatch clock;
-  // The views drawn by size (AgreementSampleBySize), rendered again at the run's resolution (the
-  // same rows as in the run: rendering is deterministic) and at the finer one, on up to
-  // `threads` workers.
+  // The views drawn by size (AgreementSampleBySize): their rows at the run's resolution are the
+  // run's own (ChannelResult::kept_rows, from the sparse store) or, where the store did not hold
+  // them, rendered again (the same rows: rendering is deterministic); at the finer resolution
+  // rendered, on up to `threads` workers.
   const ViewSample sample = AgreementSampleBySize(run.polygonal.views);
   views_ = sample.views;
   std::vector<ViewHits> base(views_.size()), fine(views_.size());
   std::vector<Camera> fine_cameras;
-  for (const size_t v : views_) {
+  // Renders to do: (sampled index, fine?), the fine ones (the larger) first.
+  std::vector<std::pair<size_t, bool>> renders;
+  for (size_t i = 0; i < views_.size(); ++i) {
+    const size_t v = views_[i];
     fine_cameras.push_back(
         ScaleToLongSide(cameras_[v], factor_ * std::max(cameras_[v].width, cameras_[v].height)));
+    renders.push_back({i, true});
+  }
+  for (size_t i = 0; i < views_.size(); ++i) {
+    bool kept = false;
+    for (const auto& [v, row] : run.kept_rows) {
+      if (v == views_[i]) {
+        base[i] = row;
+        kept = true;
+        ++reused_;
+        break;
+      }
+    }
+    if (!kept) renders.push_back({i, false});
   }
   std::atomic<size_t> next{0};
   auto work = [&] {
     const std::unique_ptr<EngineWorker> worker = engine.NewWorker();
-    for (size_t i; (i = next++) < 2 * views_.size();) {
-      if (i % 2 == 0) {
-        worker->Render(cameras_[views_[i / 2]], base[i / 2]);
+    for (size_t k; (k = next++) < renders.size();) {
+      const auto [i, is_fine] = renders[k];
+      if (is_fine) {
+        worker->Render(fine_cameras[i], fine[i]);
       } else {
-        worker->Render(fine_cameras[i / 2], fine[i / 2]);
+        worker->Render(cameras_[views_[i]], base[i]);
       }
     }
   };
-  const int workers = std::max(1, std::min<int>(ResolveThreads(threads), int(2 * views_.size())));
+  const int workers = std::max(1, std::min<int>(ResolveThreads(threads), int(renders.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < workers; ++t) pool.emplace_back(work);
   work();
@@ -117,6 +135,7 @@ json AgreementSample::Measure(const ChannelResult& run, const VisibilityEngine& 
   j["spearman_i3"] = NumberOrNull(spearman_[2]);
   j["fine_resolution"] = fine_long_side_;
   j["views_sampled"] = views_.size();
+  j["rows_from_the_run"] = reused_;  // sampled views whose 1x row was the run's (not re-rendered)
   j["triangles_compared"] = run_fields[0].size();
   j["triangles_changed"] = f.changed_triangles;
   j["seconds"] = seconds_;
@@ -126,6 +145,11 @@ json AgreementSample::Measure(const ChannelResult& run, const VisibilityEngine& 
       " of its " + std::to_string(cameras_.size()) + " views rendered again at " +
       std::to_string(fine_long_side_) + " px (docs/convergence.md, Measured agreement)";
   return j;
+}
+
+std::function<std::vector<size_t>(const PolygonalMeasures&)> AgreementSample::RowsToKeep() const {
+  if (!skipped_.empty()) return nullptr;
+  return [](const PolygonalMeasures& m) { return AgreementSampleBySize(m.views).views; };
 }
 
 std::string AgreementAdvice(bool analytic) {

@@ -5,6 +5,7 @@
 // effect on every triangle's I1, I2, I3 scaled up to the whole view set (EstimateFineMeasures),
 // and the run's measures compared with the estimate (Spearman of the scaled fields, as terrainfo
 // converge compares them). Written to summary.json as measured_agreement.
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -28,14 +29,18 @@ class AgreementSample {
   // image would exceed the largest image side or a fraction of the memory budget.
   AgreementSample(const std::vector<Camera>& cameras, const AreaSpec& area);
   const std::string& skipped() const { return skipped_; }
-  // After the run: draws the views (AgreementSampleBySize), renders them again at the run's and
-  // at the finer resolution with `engine` on up to `threads` threads and compares. Returns
-  // summary.json's measured_agreement block (with "skipped" and no figures when skipped).
+  // After the run: draws the views (AgreementSampleBySize), takes their rows at the run's
+  // resolution from run.kept_rows (ChannelOptions::keep_rows = RowsToKeep()) or renders them
+  // again, renders them at the finer resolution with `engine` on up to `threads` threads and
+  // compares. Returns summary.json's measured_agreement block (with "skipped" and no figures when
+  // skipped).
   nlohmann::json Measure(const ChannelResult& run, const VisibilityEngine& engine, int threads);
   // Spearman I1, I2, I3 measured (NaN when skipped), and the warning when one is below the target.
   const double* spearman() const { return spearman_; }
   std::vector<std::string> Warnings(const std::string& area, int resolution_px) const;
   double seconds() const { return seconds_; }
+  // The views Measure will draw, for ChannelOptions::keep_rows (none when skipped).
+  std::function<std::vector<size_t>(const PolygonalMeasures&)> RowsToKeep() const;
 
  private:
   const std::vector<Camera>& cameras_;
@@ -45,6 +50,7 @@ class AgreementSample {
   double seconds_ = 0;
   int fine_long_side_ = 0;
   int factor_ = kMeasuredFineFactor;
+  size_t reused_ = 0;  // sampled rows taken from the run
 };
 
 }  // namespace terrainfo::app

@@ -144,6 +144,14 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
     add_sums_by_blocks(cameras.size(), &progress);
   }
   result.polygonal = accumulator.Finish();
+  if (options.keep_rows && !store.overflowed()) {
+    for (const size_t v : options.keep_rows(result.polygonal)) {
+      if (v >= store.views()) continue;
+      ViewHits row;
+      store.Decode(v, row);
+      result.kept_rows.emplace_back(v, std::move(row));
+    }
+  }
   if (options.adjust_polygonal) options.adjust_polygonal(result.polygonal);
   result.seconds_pass1 = SecondsSince(t0);
   const PolygonalMeasures& m = result.polygonal;

@@ -149,6 +149,42 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
+// keep_rows: the named views' pass-1 rows come back exactly as a worker renders them (the
+// measured agreement takes them instead of rendering them again); none when the store is off.
+TEST(ComputeChannel, KeepsTheRowsItIsAskedFor) {
+  const Mesh mesh = test::SyntheticTerrain(30, 30, 1.0, 0.3);
+  const std::vector<Camera> cams = RingCameras(6, 64);
+  RasterOptions analytic;
+  analytic.area.mode = AreaMode::kAnalytic;
+  RasterEngine engine(mesh, analytic);
+  ChannelOptions options;
+  options.threads = 2;
+  options.quiet = true;
+  std::vector<size_t> asked_views_of;
+  options.keep_rows = [&](const PolygonalMeasures& m) {
+    asked_views_of.push_back(m.views.size());
+    return std::vector<size_t>{4, 1, 99};  // 99: no such view, ignored
+  };
+  const ChannelResult r = ComputeChannel(cams, mesh.NumTriangles(), engine, options);
+  EXPECT_EQ(asked_views_of, std::vector<size_t>{cams.size()});
+  ASSERT_EQ(r.kept_rows.size(), 2u);
+  const std::unique_ptr<EngineWorker> worker = engine.NewWorker();
+  for (const auto& [v, row] : r.kept_rows) {
+    ViewHits rendered;
+    worker->Render(cams[v], rendered);
+    EXPECT_EQ(row.ids, rendered.ids) << v;
+    EXPECT_TRUE(SameBits(row.areas, rendered.areas)) << v;
+    EXPECT_EQ(row.total, rendered.total) << v;
+    EXPECT_EQ(row.area_codes, rendered.area_codes) << v;
+    EXPECT_FALSE(row.ids.empty()) << v;
+  }
+  EXPECT_EQ(r.kept_rows[0].first, 4u);
+  EXPECT_EQ(r.kept_rows[1].first, 1u);
+  ChannelOptions no_store = options;
+  no_store.store_budget_bytes = 0;
+  EXPECT_TRUE(ComputeChannel(cams, mesh.NumTriangles(), engine, no_store).kept_rows.empty());
+}
+
 TEST(LocalChannelRunner, RunsComputeChannelAndStreamsTheRowsAfterOpening) {
   const Mesh mesh = test::SyntheticTerrain(30, 30, 1.0, 0.3);
   const std::vector<Camera> cams = RingCameras(6, 64);
