@@ -392,6 +392,7 @@ struct ChannelArgs {
   long long store_mb = -1;
   bool keep_channel = false;
   std::string polygonal_from, texture, out;
+  bool measure_agreement = true;
   bool quiet = true;
 };
 
@@ -401,6 +402,7 @@ std::shared_ptr<ChannelRun> RunChannel(const std::shared_ptr<Terrain>& terrain,
   o.input = terrain->options;
   o.loaded_input = terrain->input;
   o.views = a.views;
+  o.measure_agreement = a.measure_agreement;
   o.resolution_px = a.resolution_px;
   o.image_size = a.image_size;
   o.cull = a.cull;
@@ -1051,6 +1053,7 @@ void Bind(py::module_& m) {
       .def_readwrite("threads", &ChannelArgs::threads)
       .def_readwrite("store_mb", &ChannelArgs::store_mb)
       .def_readwrite("keep_channel", &ChannelArgs::keep_channel)
+      .def_readwrite("measure_agreement", &ChannelArgs::measure_agreement)
       .def_readwrite("polygonal_from", &ChannelArgs::polygonal_from)
       .def_readwrite("texture", &ChannelArgs::texture)
       .def_readwrite("out", &ChannelArgs::out)

@@ -104,7 +104,7 @@ def _channel_args(views, resolution_px, image_size, cull, area, engine, alpha, d
 def channel(terrain, views="hemisphere:642", *, resolution_px=-1, image_size="", cull="back",
             area="analytic", engine="auto", alpha=0.6, distance_factor=3.0, near_m=1e-3,
             threads=0, store_mb=-1, keep_channel=False, polygonal_from=None, texture=None,
-            out=None, progress=None, quiet=True):
+            measure_agreement=True, out=None, progress=None, quiet=True):
     """The visibility channel of a terrain and its measures: ``terrainfo channel`` in-process.
 
     terrain: a Terrain (load_dem, load_mesh) or a file name (load).
@@ -114,7 +114,8 @@ def channel(terrain, views="hemisphere:642", *, resolution_px=-1, image_size="",
     supersample:K), engine (auto, raster, embree, osmesa), alpha (Tsallis index),
     distance_factor, near_m, threads (0: every core), store_mb (-1: a quarter of the RAM),
     polygonal_from, texture: the options of the command line (docs/cli.md), same meaning and
-    defaults. keep_channel: also keep the channel itself (result.channel, a Channel; with out,
+    defaults. measure_agreement=False: --no-measure-agreement (no summary["measured_agreement"]).
+    keep_channel: also keep the channel itself (result.channel, a Channel; with out,
     out/channel.tfc too). out: a folder to write the command line's outputs into (None: nothing
     is written). progress: a callable progress(views_done, views_total) called from this thread
     during pass 1. quiet=False prints the command line's notes and progress on stderr.
@@ -126,6 +127,7 @@ def channel(terrain, views="hemisphere:642", *, resolution_px=-1, image_size="",
     args = _channel_args(views, resolution_px, image_size, cull, area, engine, alpha,
                          distance_factor, near_m, threads, store_mb, keep_channel,
                          polygonal_from, texture, out, quiet)
+    args.measure_agreement = measure_agreement
     if progress is not None and not callable(progress):
         raise TypeError("progress: expected a callable progress(done, total)")
     return _terrainfo._channel(t, args, progress)

@@ -116,6 +116,14 @@ def test_dem_band_nodata_and_z_scale(terrainfo, tmp_path):
         assert e.value.field == field, str(e.value)
 
 
+def test_measure_agreement_can_be_skipped(terrainfo, dem):
+    measured = terrainfo.channel(dem, "hemisphere:12", resolution_px=64)
+    assert "spearman_i2" in measured.summary["measured_agreement"]
+    skipped = terrainfo.channel(dem, "hemisphere:12", resolution_px=64, measure_agreement=False)
+    assert "measured_agreement" not in skipped.summary
+    np.testing.assert_array_equal(skipped.polygonal["i2"], measured.polygonal["i2"])
+
+
 def test_bad_options_raise_field_errors(terrainfo, dem, tmp_path):
     cases = [(dict(area="foo"), "area"), (dict(cull="sideways"), "cull"),
              (dict(engine="gpu"), "engine"), (dict(alpha=1.0), "alpha"),
