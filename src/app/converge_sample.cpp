@@ -1,10 +1,8 @@
 #include "src/app/converge_sample.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include "src/app/converge_outputs.h"
 #include "src/app/job.h"
@@ -12,6 +10,7 @@
 #include "src/channel/agreement.h"
 #include "src/core/error.h"
 #include "src/core/memory_budget.h"
+#include "src/core/parallel_for.h"
 #include "src/core/text.h"
 #include "texture/field_agreement.h"
 #include "viewsets/load_views.h"
@@ -62,6 +61,7 @@ json AgreementSample::Measure(const ChannelResult& run, const VisibilityEngine& 
   const ViewSample sample = AgreementSampleBySize(run.polygonal.views);
   views_ = sample.views;
   std::vector<ViewHits> base(views_.size()), fine(views_.size());
+  std::vector<const ViewHits*> base_rows(views_.size()), fine_rows(views_.size());
   std::vector<Camera> fine_cameras;
   // Renders to do: (sampled index, fine?), the fine ones (the larger) first.
   std::vector<std::pair<size_t, bool>> renders;
@@ -72,39 +72,29 @@ json AgreementSample::Measure(const ChannelResult& run, const VisibilityEngine& 
     renders.push_back({i, true});
   }
   for (size_t i = 0; i < views_.size(); ++i) {
-    bool kept = false;
+    fine_rows[i] = &fine[i];
+    base_rows[i] = &base[i];
     for (const auto& [v, row] : run.kept_rows) {
-      if (v == views_[i]) {
-        base[i] = row;
-        kept = true;
-        ++reused_;
-        break;
-      }
+      if (v == views_[i]) base_rows[i] = &row;  // the run's own row, not copied
     }
-    if (!kept) renders.push_back({i, false});
+    if (base_rows[i] == &base[i]) {
+      renders.push_back({i, false});
+    } else {
+      ++reused_;
+    }
   }
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    const std::unique_ptr<EngineWorker> worker = engine.NewWorker();
-    for (size_t k; (k = next++) < renders.size();) {
-      const auto [i, is_fine] = renders[k];
-      if (is_fine) {
-        worker->Render(fine_cameras[i], fine[i]);
-      } else {
-        worker->Render(cameras_[views_[i]], base[i]);
-      }
-    }
-  };
-  const int workers = std::max(1, std::min<int>(ResolveThreads(threads), int(renders.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  std::vector<const ViewHits*> base_rows, fine_rows;
+  ParallelFor(
+      renders.size(), ResolveThreads(threads), [&] { return engine.NewWorker(); },
+      [&](size_t k, std::unique_ptr<EngineWorker>& worker) {
+        const auto [i, is_fine] = renders[k];
+        if (is_fine) {
+          worker->Render(fine_cameras[i], fine[i]);
+        } else {
+          worker->Render(cameras_[views_[i]], base[i]);
+        }
+      });
   double base_pixels = 0, fine_pixels = 0;
   for (size_t i = 0; i < views_.size(); ++i) {
-    base_rows.push_back(&base[i]);
-    fine_rows.push_back(&fine[i]);
     base_pixels = double(cameras_[views_[i]].width) * cameras_[views_[i]].height;
     fine_pixels = double(fine_cameras[i].width) * fine_cameras[i].height;
   }

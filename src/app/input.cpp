@@ -96,20 +96,24 @@ json OrientationJson(const OrientationReport& o) {
 
 }  // namespace
 
+json JobInput::DemReadJson() const {
+  if (!dem) return json::object();
+  return {{"band", dem_options.band},
+          {"z_scale", dem_options.z_scale},
+          {"nodata", dem->has_nodata ? json(dem->nodata) : json(nullptr)},
+          {"nodata_given", dem_options.nodata.has_value()}};
+}
+
 json JobInput::Json() const {
   const Frame& f = mesh().frame;
   if (dem) {
-    return {{"dem", fs::absolute(path).string()},
-            {"width", dem->grid.width},
-            {"height", dem->grid.height},
-            {"valid_cells", dem->valid_cells},
-            {"band", dem_options.band},
-            {"z_scale", dem_options.z_scale},
-            {"nodata", dem->has_nodata ? json(dem->nodata) : json(nullptr)},
-            {"nodata_given", dem_options.nodata.has_value()},
-            {"geographic", dem->geographic},
-            {"crs_name", f.crs_name},
-            {"crs_wkt", f.crs_wkt}};
+    json j = {{"dem", fs::absolute(path).string()},
+              {"width", dem->grid.width},
+              {"height", dem->grid.height},
+              {"valid_cells", dem->valid_cells}};
+    j.update(DemReadJson());
+    j.update({{"geographic", dem->geographic}, {"crs_name", f.crs_name}, {"crs_wkt", f.crs_wkt}});
+    return j;
   }
   const ImportedMesh& m = *meshed;
   std::set<std::string> textures;

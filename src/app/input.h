@@ -34,6 +34,9 @@ struct JobInput {
   // summary.json "input" (docs/cli.md): the DEM's grid, or the mesh's format, counts, materials,
   // orientation.
   nlohmann::json Json() const;
+  // How the DEM was read, as "input" records it (band, z_scale, nodata, nodata_given; with dem):
+  // RecordedDemOptions reads it back.
+  nlohmann::json DemReadJson() const;
   // Warnings the import printed (mesh import only), for summary.json.
   std::vector<std::string> Warnings() const;
 };

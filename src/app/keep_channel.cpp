@@ -37,12 +37,7 @@ std::string ChannelFileMetadata(const ChannelJobOptions& args, const JobInput& i
              {"repair", args.input.repair},
              {"allow_missing_textures", args.input.allow_missing_textures},
              {"allow_outside_textures", args.input.allow_outside_textures}};
-  if (input.dem) {
-    in["band"] = input.dem_options.band;
-    in["z_scale"] = input.dem_options.z_scale;
-    in["nodata"] = input.dem->has_nodata ? json(input.dem->nodata) : json(nullptr);
-    in["nodata_given"] = input.dem_options.nodata.has_value();
-  }
+  in.update(input.DemReadJson());
   json cams = json::array();
   for (const Camera& c : views.cameras) cams.push_back(CameraJson(c));
   const Frame& f = mesh.frame;
