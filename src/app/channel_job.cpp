@@ -428,7 +428,7 @@ ChannelJobResult RunChannel(const ChannelJobOptions& given, const JobProgress& g
   json measured_agreement;
   if (measure_agreement) {
     progress.Note("measuring the agreement: views at %dx the resolution", kMeasuredFineFactor);
-    measured_agreement = agreement_sample.Measure(result, engine, result.threads);
+    measured_agreement = agreement_sample.Measure(result, mesh, engine, result.threads);
   }
   // The measured agreement's warning where it was measured, else the study's estimate's.
   const std::vector<std::string> agreement =

@@ -24,6 +24,47 @@ namespace {
 // Spearman over at most this many seen triangles (every m-th): its sampling error is then below
 // 1e-3 where the agreement is near the target, and the sorts stay a small part of the run.
 constexpr size_t kMaxCompared = 400000;
+// A view's tile sizes (TileSizes) from at most about this many of its row's entries.
+constexpr size_t kTileSizeEntries = 20000;
+
+// Per tile of c's image (tiles_per_side², row-major), its size x_t = hits_t² / a_t: the row's
+// entries whose triangle's centroid projects into the tile (those projecting outside the image
+// counted in the nearest tile), and their areas.
+std::vector<double> TileSizes(const Mesh& mesh, const Camera& c, const ViewHits& row,
+                              int tiles_per_side) {
+  const int t = tiles_per_side;
+  std::vector<double> hits(size_t(t) * size_t(t), 0.0), area(hits.size(), 0.0);
+  // Every stride-th entry: the sizes only weight the draw, and a few tens of thousands of
+  // entries give them to within a few per cent.
+  const size_t stride = std::max<size_t>(1, row.size() / kTileSizeEntries);
+  for (size_t e = 0; e < row.size(); e += stride) {
+    const uint32_t z = row.ids[e];
+    if (z >= mesh.triangles.size()) continue;
+    Vec3d centroid{0, 0, 0};
+    for (const uint32_t i : mesh.triangles[z]) {
+      const Vec3f& p = mesh.vertices[i];
+      centroid = centroid + Vec3d{p.x, p.y, p.z} * (1.0 / 3.0);
+    }
+    const auto px = c.Project(centroid);
+    if (!px) continue;
+    const int tx = std::clamp(int(std::floor((*px)[0] * t / c.width)), 0, t - 1);
+    const int ty = std::clamp(int(std::floor((*px)[1] * t / c.height)), 0, t - 1);
+    hits[size_t(ty) * t + tx] += 1;
+    area[size_t(ty) * t + tx] += row.areas[e];
+  }
+  for (size_t i = 0; i < hits.size(); ++i) hits[i] = area[i] > 0 ? hits[i] * hits[i] / area[i] : 0;
+  return hits;
+}
+
+// A uniform number in [0, 1) that depends on the view alone (SplitMix64 of its index): the tile
+// drawn for a view is the same in every run of the same views.
+double UniformFor(size_t view) {
+  uint64_t x = uint64_t(view) + 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  return double(x >> 11) * 0x1.0p-53;
+}
 
 }  // namespace
 
@@ -32,106 +73,130 @@ AgreementSample::AgreementSample(const std::vector<Camera>& cameras, const AreaS
   int long_side = 0;
   for (const Camera& c : cameras) long_side = std::max({long_side, c.width, c.height});
   fine_long_side_ = long_side * factor_;
-  const double fine_pixels = double(fine_long_side_) * double(fine_long_side_);
-  const double buffer_bytes = fine_pixels * (area.mode == AreaMode::kAnalytic ? 20.0 : 8.0);
+  // What is rendered finer is a tile: its side is the run's over kTilesPerSide (rounded up),
+  // times the factor.
+  const int tile_side = (long_side + kTilesPerSide - 1) / kTilesPerSide * factor_;
+  const double tile_pixels = double(tile_side) * double(tile_side);
+  const double buffer_bytes = tile_pixels * (area.mode == AreaMode::kAnalytic ? 20.0 : 8.0);
   if (cameras.empty()) {
     skipped_ = "no views";
-  } else if (fine_long_side_ > kMaxResolution) {
-    skipped_ = "the finer image (" + std::to_string(fine_long_side_) +
+  } else if (tile_side > kMaxResolution) {
+    skipped_ = "the finer tile (" + std::to_string(tile_side) +
                " px) would exceed the largest image side, " + std::to_string(kMaxResolution);
   } else if (buffer_bytes > double(MemoryBudgetBytes()) / 4) {
-    skipped_ = "one finer view's render buffers (" + FormatBytes(buffer_bytes) +
+    skipped_ = "one finer tile's render buffers (" + FormatBytes(buffer_bytes) +
                ") would exceed a quarter of " + MemoryBudgetText();
   }
   if (!skipped_.empty()) return;
 }
 
-json AgreementSample::Measure(const ChannelResult& run, const VisibilityEngine& engine,
-                              int threads) {
+json AgreementSample::Measure(const ChannelResult& run, const Mesh& mesh,
+                              const VisibilityEngine& engine, int threads) {
   json j;
   if (!skipped_.empty()) {
     j["skipped"] = skipped_;
     return j;
   }
   const Stopwatch clock;
-  // The views drawn by size (AgreementSampleBySize): their rows at the run's resolution are the
-  // run's own (ChannelResult::kept_rows, from the sparse store) or, where the store did not hold
-  // them, rendered again (the same rows: rendering is deterministic); at the finer resolution
-  // rendered, on up to `threads` workers.
+  // First stage: views drawn by size (AgreementSampleBySize). Their rows at the run's resolution
+  // are the run's own (ChannelResult::kept_rows, from the sparse store) or, where the store did
+  // not hold them, rendered again (the same rows: rendering is deterministic).
   const ViewSample sample = AgreementSampleBySize(run.polygonal.views);
   views_ = sample.views;
-  std::vector<ViewHits> base(views_.size()), fine(views_.size());
-  std::vector<const ViewHits*> base_rows(views_.size()), fine_rows(views_.size());
-  std::vector<Camera> fine_cameras;
-  // Renders to do: (sampled index, fine?), the fine ones (the larger) first.
-  std::vector<std::pair<size_t, bool>> renders;
-  for (size_t i = 0; i < views_.size(); ++i) {
-    const size_t v = views_[i];
-    fine_cameras.push_back(
-        ScaleToLongSide(cameras_[v], factor_ * std::max(cameras_[v].width, cameras_[v].height)));
-    renders.push_back({i, true});
-  }
-  for (size_t i = 0; i < views_.size(); ++i) {
-    fine_rows[i] = &fine[i];
+  const size_t k = views_.size();
+  const int workers = ResolveThreads(threads);
+  std::vector<ViewHits> base(k), part(k), fine(k);
+  std::vector<const ViewHits*> base_rows(k), part_rows(k), fine_rows(k);
+  std::vector<size_t> to_render;
+  for (size_t i = 0; i < k; ++i) {
     base_rows[i] = &base[i];
+    part_rows[i] = &part[i];
+    fine_rows[i] = &fine[i];
     for (const auto& [v, row] : run.kept_rows) {
       if (v == views_[i]) base_rows[i] = &row;  // the run's own row, not copied
     }
     if (base_rows[i] == &base[i]) {
-      renders.push_back({i, false});
+      to_render.push_back(i);
     } else {
       ++reused_;
     }
   }
+  if (!to_render.empty()) ParallelFor(
+      to_render.size(), workers, [&] { return engine.NewWorker(); },
+      [&](size_t r, std::unique_ptr<EngineWorker>& worker) {
+        worker->Render(cameras_[views_[to_render[r]]], base[to_render[r]]);
+      });
+  // Second stage: one tile of each drawn view (DrawAgreementTile, by the sizes of the tiles in
+  // its row), rendered at the run's resolution and at the finer one with the tile's own camera
+  // (the view's camera cropped to the tile, scaled).
+  std::vector<Camera> part_cameras(k), fine_cameras(k);
+  std::vector<double> inclusion(k);
+  for (size_t i = 0; i < k; ++i) {
+    const Camera& c = cameras_[views_[i]];
+    const TileDraw draw = DrawAgreementTile(TileSizes(mesh, c, *base_rows[i], kTilesPerSide),
+                                            UniformFor(views_[i]));
+    inclusion[i] = sample.inclusion[i] * draw.probability;
+    const PixelRect r = AgreementTileBounds(c.width, c.height, kTilesPerSide, draw.tile);
+    fine_cameras[i] = CropCamera(c, r.x0, r.y0, r.x1, r.y1, factor_);
+    part_cameras[i] = CropCamera(c, r.x0, r.y0, r.x1, r.y1, 1);
+  }
   ParallelFor(
-      renders.size(), ResolveThreads(threads), [&] { return engine.NewWorker(); },
-      [&](size_t k, std::unique_ptr<EngineWorker>& worker) {
-        const auto [i, is_fine] = renders[k];
-        if (is_fine) {
-          worker->Render(fine_cameras[i], fine[i]);
+      2 * k, workers, [&] { return engine.NewWorker(); },
+      [&](size_t r, std::unique_ptr<EngineWorker>& worker) {
+        // The finer (larger) renders first.
+        if (r < k) {
+          worker->Render(fine_cameras[r], fine[r]);
         } else {
-          worker->Render(cameras_[views_[i]], base[i]);
+          worker->Render(part_cameras[r - k], part[r - k]);
         }
       });
-  double base_pixels = 0, fine_pixels = 0;
-  for (size_t i = 0; i < views_.size(); ++i) {
-    base_pixels = double(cameras_[views_[i]].width) * cameras_[views_[i]].height;
-    fine_pixels = double(fine_cameras[i].width) * fine_cameras[i].height;
-  }
   const PolygonalMeasures& m = run.polygonal;
-  const FineChanges f = EstimateFineChanges(m, cameras_.size(), views_, sample.inclusion, base_rows,
-                                            fine_rows, base_pixels / fine_pixels);
   // Compared over the seen triangles, at most kMaxCompared of them (every m-th).
   const size_t stride = std::max<size_t>(1, (m.seen_triangles + kMaxCompared - 1) / kMaxCompared);
-  std::vector<double> run_fields[3];
-  std::vector<float> half_a[3], half_b[3], sum_sq[3];
-  const std::vector<double>* run_all[3] = {&m.i1, &m.i2, &m.i3};
+  std::vector<uint32_t> compared;
+  compared.reserve(m.seen_triangles / stride + 1);
   size_t seen = 0;
   for (size_t z = 0; z < m.p.size(); ++z) {
-    if (!m.seen[z] || seen++ % stride != 0) continue;
-    for (int q = 0; q < 3; ++q) {
-      run_fields[q].push_back((*run_all[q])[z]);
-      half_a[q].push_back(f.half_a[q][z]);
-      half_b[q].push_back(f.half_b[q][z]);
-      sum_sq[q].push_back(f.sum_sq[q][z]);
-    }
+    if (m.seen[z] && seen++ % stride == 0) compared.push_back(uint32_t(z));
   }
-  for (int q = 0; q < 3; ++q)
-    spearman_[q] = MeasuredSpearman(run_fields[q], half_a[q], half_b[q], sum_sq[q], f.num_views,
-                                    f.sampled_views);
+  std::vector<uint8_t> is_compared(m.p.size(), 0);
+  for (const uint32_t z : compared) is_compared[z] = 1;
+  FineChangeOptions options;
+  options.base_part = &part_rows;
+  options.only = &is_compared;
+  options.threads = workers;
+  const FineChanges f = EstimateFineChanges(m, cameras_.size(), views_, inclusion, base_rows,
+                                            fine_rows, 1.0 / double(factor_ * factor_), options);
+  const std::vector<double>* run_all[3] = {&m.i1, &m.i2, &m.i3};
+  ParallelFor(3, ResolveThreads(threads), [&](size_t q) {
+    const size_t n = compared.size();
+    std::vector<double> run_field(n);
+    std::vector<float> half_a(n), half_b(n), sum_sq(n);
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t z = compared[i];
+      run_field[i] = (*run_all[q])[z];
+      half_a[i] = f.half_a[q][z];
+      half_b[i] = f.half_b[q][z];
+      sum_sq[i] = f.sum_sq[q][z];
+    }
+    spearman_[q] =
+        MeasuredSpearman(run_field, half_a, half_b, sum_sq, f.num_views, f.sampled_views);
+  });
   seconds_ = clock.Seconds();
   j["spearman_i1"] = NumberOrNull(spearman_[0]);
   j["spearman_i2"] = NumberOrNull(spearman_[1]);
   j["spearman_i3"] = NumberOrNull(spearman_[2]);
   j["fine_resolution"] = fine_long_side_;
   j["views_sampled"] = views_.size();
+  j["tiles_per_view"] = kTilesPerSide * kTilesPerSide;
   j["rows_from_the_run"] = reused_;  // sampled views whose 1x row was the run's (not re-rendered)
-  j["triangles_compared"] = run_fields[0].size();
-  j["triangles_changed"] = f.changed_triangles;
+  j["triangles_compared"] = compared.size();
+  j["triangles_changed"] = f.changed_triangles;  // of those compared
   j["seconds"] = seconds_;
   j["basis"] =
       "measured on this mesh: the run's scaled I1, I2, I3 against an estimate of the same run at " +
-      std::to_string(factor_) + "x the resolution, from " + std::to_string(views_.size()) +
+      std::to_string(factor_) + "x the resolution, from one tile in " +
+      std::to_string(kTilesPerSide * kTilesPerSide) + " of " + std::to_string(views_.size()) +
       " of its " + std::to_string(cameras_.size()) + " views rendered again at " +
       std::to_string(fine_long_side_) + " px (docs/convergence.md, Measured agreement)";
   return j;
@@ -156,7 +221,8 @@ std::vector<std::string> AgreementSample::Warnings(const std::string& area,
   const std::string advice = AgreementAdvice(area == "analytic");
   char text[640];
   std::snprintf(text, sizeof text,
-                "%s at %d px: measured agreement with the same run at %d px (%zu sampled views): "
+                "%s at %d px: measured agreement with the same run at %d px (a tile of each of "
+                "%zu sampled views): "
                 "Spearman I1 %.3f, I2 %.3f, I3 %.3f, below the target %.2f, so these measures "
                 "are not converged (their agreement with converged ones is lower still; "
                 "docs/convergence.md). %s, or measure it with terrainfo converge",

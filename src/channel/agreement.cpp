@@ -5,6 +5,8 @@
 #include <random>
 #include <span>
 
+#include "src/core/parallel_for.h"
+
 namespace terrainfo {
 
 namespace {
@@ -95,6 +97,34 @@ ViewSample AgreementSampleBySize(const std::vector<ViewStats>& views) {
   return sample;
 }
 
+TileDraw DrawAgreementTile(const std::vector<double>& tile_sizes, double u) {
+  const size_t n = tile_sizes.size();
+  TileDraw draw;
+  if (n == 0) return draw;
+  double total = 0;
+  for (const double x : tile_sizes) total += std::max(0.0, x);
+  // q_t = (1 − w)·x_t / Σx + w / n: in proportion to size, and never below w / n (a tile whose
+  // triangles' centroids all lie outside it may still hold parts of them).
+  constexpr double kEven = 0.1;
+  const double w = total > 0 ? kEven : 1.0;
+  double cumulated = 0;
+  for (size_t t = 0; t < n; ++t) {
+    const double q = (1 - w) * (total > 0 ? std::max(0.0, tile_sizes[t]) / total : 0.0) +
+                     w / double(n);
+    cumulated += q;
+    draw.tile = int(t);
+    draw.probability = q;
+    if (u < cumulated) break;
+  }
+  return draw;
+}
+
+PixelRect AgreementTileBounds(int width, int height, int tiles_per_side, int tile) {
+  const int t = std::max(1, tiles_per_side), tx = tile % t, ty = tile / t;
+  auto cut = [t](int side, int i) { return int(int64_t(side) * i / t); };
+  return {cut(width, tx), cut(height, ty), cut(width, tx + 1), cut(height, ty + 1)};
+}
+
 namespace {
 
 double XLog2X(double a) { return a > 0 ? a * std::log2(a) : 0.0; }
@@ -105,7 +135,10 @@ FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
                                 const std::vector<size_t>& views,
                                 const std::vector<double>& inclusion,
                                 const std::vector<const ViewHits*>& base,
-                                const std::vector<const ViewHits*>& fine, double fine_area_scale) {
+                                const std::vector<const ViewHits*>& fine, double fine_area_scale,
+                                const FineChangeOptions& options) {
+  const std::vector<const ViewHits*>* const base_part = options.base_part;
+  const std::vector<uint8_t>* const only = options.only;
   const size_t n = m.p.size(), k = views.size();
   FineChanges out;
   for (int q = 0; q < 3; ++q) {
@@ -120,11 +153,22 @@ FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
   const double hv = m.entropy_views_bits, hz = m.entropy_triangles_bits;
   const size_t k_a = (k + 1) / 2, k_b = k / 2;
   const double share_a = double(k_a) / double(k), share_b = double(k_b) / double(k);
+  // The two halves (even- and odd-numbered units) on up to two threads, each with its own
+  // scratch and its own Σ δ² / π (added after).
+  std::vector<float> sum_sq_odd[3];
+  std::vector<uint8_t> changed(n, 0), changed_odd;
+  auto half_of = [&](size_t parity) {
+  std::vector<float>* const sum_sq = parity == 0 ? out.sum_sq : sum_sq_odd;
+  std::vector<uint8_t>& changed_here = parity == 0 ? changed : changed_odd;
+  if (parity == 1) {
+    for (int q = 0; q < 3; ++q) sum_sq_odd[q].assign(n, 0.0f);
+    changed_odd.assign(n, 0);
+  }
   // Per triangle: a (run row) and b (finer row) of the view at hand.
   std::vector<double> a(n, 0.0), b(n, 0.0);
-  std::vector<uint8_t> touched(n, 0), changed(n, 0);
+  std::vector<uint8_t> touched(n, 0);
   std::vector<uint32_t> list;
-  for (size_t j = 0; j < k; ++j) {
+  for (size_t j = parity; j < k; j += 2) {
     const size_t v = views[j];
     if (v >= m.views.size()) continue;
     std::vector<float>* half = j % 2 == 0 ? out.half_a : out.half_b;
@@ -145,13 +189,28 @@ FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
         to[z] += row.areas[e] * unit;
       }
     };
-    add(*base[j], a, 1.0);
-    add(*fine[j], b, fine_area_scale);
+    if (base_part) {
+      // Only the tile's triangles change: their entries of the view's row are looked up, the
+      // rest of the row (outside the tile) is the same at both resolutions.
+      add(*(*base_part)[j], b, -1.0);
+      add(*fine[j], b, fine_area_scale);
+      const ViewHits& row = *base[j];
+      for (size_t e = 0; e < row.size(); ++e) {
+        const uint32_t z = row.ids[e];
+        if (z < n && touched[z]) {
+          a[z] += row.areas[e];
+          b[z] += row.areas[e];
+        }
+      }
+    } else {
+      add(*base[j], a, 1.0);
+      add(*fine[j], b, fine_area_scale);
+    }
     for (const uint32_t z : list) {
-      const double az = a[z], bz = b[z];
+      const double az = a[z], bz = std::max(0.0, b[z]);
       a[z] = b[z] = 0;
       touched[z] = 0;
-      if (!m.seen[z] || az == bz) continue;
+      if (!m.seen[z] || az == bz || (only && !(*only)[z])) continue;
       // The run's sums of triangle z, from its measures (docs/method.md §4).
       const double s = m.p[z] * total, log_s = std::log2(s);
       const double l = s * (m.i2[z] - hv + log_s);             // L_z
@@ -166,11 +225,16 @@ FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
                            hv - log_s2 + l2 / s2 - m.i2[z], hz - q2 / s2 - m.i3[z]};
       for (int q = 0; q < 3; ++q) {
         half[q][z] += scale * static_cast<float>(d[q]);
-        out.sum_sq[q][z] += square_scale * static_cast<float>(d[q] * d[q]);
+        sum_sq[q][z] += square_scale * static_cast<float>(d[q] * d[q]);
       }
-      changed[z] = 1;
+      changed_here[z] = 1;
     }
   }
+  };
+  ParallelFor(2, std::max(1, options.threads), [&](size_t parity) { half_of(parity); });
+  for (int q = 0; q < 3; ++q)
+    for (size_t z = 0; z < n; ++z) out.sum_sq[q][z] += sum_sq_odd[q][z];
+  for (size_t z = 0; z < n; ++z) changed[z] |= changed_odd[z];
   for (size_t z = 0; z < n; ++z) out.changed_triangles += changed[z];
   return out;
 }
@@ -183,11 +247,18 @@ double MeasuredSpearman(const std::vector<double>& run, const std::vector<float>
     return NAN;
   const double big_n = double(num_views), cross_weight = (big_n - 1) / big_n;
   const double square_weight = 1.0;  // sum_sq is already weighted by 1/π
+  // Sorted as (value, triangle) pairs: contiguous keys sort several times faster than an order
+  // of indices compared through the values; ties in triangle order, as before.
+  std::vector<std::pair<double, uint32_t>> pairs(n);
+  for (uint32_t z = 0; z < n; ++z) pairs[z] = {run[z], z};
+  std::sort(pairs.begin(), pairs.end());
   std::vector<uint32_t> order(n);
-  for (uint32_t z = 0; z < n; ++z) order[z] = z;
-  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return run[x] < run[y]; });
   std::vector<double> sorted(n);
-  for (size_t r = 0; r < n; ++r) sorted[r] = run[order[r]];
+  for (size_t r = 0; r < n; ++r) {
+    sorted[r] = pairs[r].first;
+    order[r] = pairs[r].second;
+  }
+  pairs = {};
   const size_t groups = std::clamp<size_t>(n / 500, 1, 200);
   double deficit = 0;
   for (size_t g = 0; g < groups; ++g) {

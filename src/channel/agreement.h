@@ -32,8 +32,9 @@ inline constexpr double kAgreementTarget = 0.98;
 
 namespace terrainfo {
 
-// The in-run measurement of agreement (docs/convergence.md, "Measured agreement"): k of the run's
-// N views are rendered again at a finer resolution; the change that each finer row makes to each
+// The in-run measurement of agreement (docs/convergence.md, "Measured agreement"): of k of the
+// run's N views, one tile each is rendered again at a finer resolution (a two-stage sample: views
+// by size, then a tile of each by size); the change that each finer tile makes to each
 // triangle's I1, I2, I3 is summed over two interleaved halves of the sample and scaled up to all
 // N views (Horvitz–Thompson estimates of a total), which gives per triangle two independent
 // estimates of the change the whole run would see at the finer resolution. Their product
@@ -56,6 +57,25 @@ struct ViewSample {
 };
 ViewSample AgreementSampleBySize(const std::vector<ViewStats>& views);
 
+// The second stage of the sample: one tile of each drawn view's image (the image cut into
+// tiles_per_side² tiles, AgreementTileBounds) is rendered at the finer resolution, drawn with
+// probability q_t = 0.9·x_t / Σx + 0.1 / (number of tiles), x_t the tile's size (the view's size
+// hits² / a_t(v) restricted to the triangles whose centroid projects into the tile): where the
+// view's small triangles are, but every tile possibly. `u` is a uniform number in [0, 1); the
+// tile is the one whose interval of the cumulated q holds it.
+struct TileDraw {
+  int tile = 0;
+  double probability = 1;  // q_t
+};
+TileDraw DrawAgreementTile(const std::vector<double>& tile_sizes, double u);
+
+// Pixel rectangle [x0, x1) × [y0, y1) of tile `tile` (row-major) of a width × height image cut
+// into tiles_per_side² tiles at the integer boundaries floor(i·width / tiles_per_side).
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+PixelRect AgreementTileBounds(int width, int height, int tiles_per_side, int tile);
+
 struct FineChanges {
   // Per triangle and measure (I1, I2, I3): the change estimated from the even-numbered and from
   // the odd-numbered sampled views (0 where the run saw nothing).
@@ -65,9 +85,21 @@ struct FineChanges {
   size_t changed_triangles = 0;  // triangles whose rows differ between the resolutions
 };
 
-// From the run's measures `m` (over num_views views, in view order) and, for each sampled view
-// views[j], its row at the run's resolution (base[j]) and at the finer one (fine[j], its areas
-// multiplied by fine_area_scale to be in the run's pixels). Each finer row replaces its run row in
+struct FineChangeOptions {
+  // The units are tiles: base_part[j] is unit j's tile at the run's resolution (see below).
+  const std::vector<const ViewHits*>* base_part = nullptr;
+  // Where given, only the triangles z with only[z] set get their changes (the others stay 0):
+  // those that will be compared.
+  const std::vector<uint8_t>* only = nullptr;
+  int threads = 1;  // the two halves are estimated on up to this many (at most 2) threads
+};
+
+// From the run's measures `m` (over num_views views, in view order) and, for each sampled unit j
+// of view views[j], the view's row at the run's resolution (base[j]) and the unit's row at the
+// finer one (fine[j], its areas multiplied by fine_area_scale to be in the run's pixels). Where
+// the unit is a tile of the view (options.base_part given), base_part[j] is the tile's row at the run's
+// resolution and the finer row of the view is taken as base[j] − base_part[j] + fine[j] (the
+// rest of the image unchanged); without base_part, fine[j] is the whole view's finer row. Each finer row replaces its run row in
 // the triangles' sums (S, L, P, Q of docs/method.md §4, recovered from m; the views' a_t(v),
 // H(Z|v) and H(V), H(Z) kept), one view at a time; the changes δ_v of each half are summed and
 // weighted by 1 / (π_v · the half's share of the sample): with π_v = k/N, N / (views in the half).
@@ -75,7 +107,8 @@ FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
                                 const std::vector<size_t>& views,
                                 const std::vector<double>& inclusion,
                                 const std::vector<const ViewHits*>& base,
-                                const std::vector<const ViewHits*>& fine, double fine_area_scale);
+                                const std::vector<const ViewHits*>& fine, double fine_area_scale,
+                                const FineChangeOptions& options = {});
 
 // The Spearman correlation between the run's values `run` of one measure (seen triangles only)
 // and the finer run's, from the two halves' changes a, b of the same triangles. A change e_z moves

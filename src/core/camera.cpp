@@ -64,4 +64,15 @@ Camera LookAtCamera(const std::string& name, const Vec3d& eye, const Vec3d& targ
   return cam;
 }
 
+Camera CropCamera(const Camera& c, int x0, int y0, int x1, int y1, int scale) {
+  Camera t = c;
+  t.fx = c.fx * scale;
+  t.fy = c.fy * scale;
+  t.cx = (c.cx - x0) * scale;
+  t.cy = (c.cy - y0) * scale;
+  t.width = (x1 - x0) * scale;
+  t.height = (y1 - y0) * scale;
+  return t;
+}
+
 }  // namespace terrainfo

@@ -49,4 +49,10 @@ struct Camera {
 Camera LookAtCamera(const std::string& name, const Vec3d& eye, const Vec3d& target,
                     const Vec3d& up_hint, double fov_deg, int width_px, int height_px);
 
+// The camera of the pixel rectangle [x0, x1) × [y0, y1) of c's image, `scale` times finer: the
+// same projection with its image origin moved to the rectangle's corner (focal lengths and
+// principal point scaled), an image of (x1 − x0)·scale × (y1 − y0)·scale pixels. Rendering the
+// tiles of a partition of the image gives the image's pixels, tile by tile.
+Camera CropCamera(const Camera& c, int x0, int y0, int x1, int y1, int scale = 1);
+
 }  // namespace terrainfo

@@ -275,3 +275,95 @@ TEST(MeasuredSpearman, NearlyTiedValuesDoNotExplode) {
 
 }  // namespace
 }  // namespace terrainfo
+
+namespace terrainfo {
+namespace {
+
+// The tiles partition the image: every pixel in exactly one, boundaries at floor(i·W / T).
+TEST(AgreementTileBounds, PartitionTheImage) {
+  for (const int t : {1, 2, 3}) {
+    std::vector<int> cover(641 * 480, 0);
+    for (int tile = 0; tile < t * t; ++tile) {
+      const PixelRect r = AgreementTileBounds(641, 480, t, tile);
+      EXPECT_LT(r.x0, r.x1);
+      EXPECT_LT(r.y0, r.y1);
+      for (int y = r.y0; y < r.y1; ++y)
+        for (int x = r.x0; x < r.x1; ++x) ++cover[size_t(y) * 641 + x];
+    }
+    EXPECT_EQ(std::count(cover.begin(), cover.end(), 1), long(cover.size())) << t;
+  }
+  const PixelRect r = AgreementTileBounds(641, 480, 2, 3);
+  EXPECT_EQ(r.x0, 320);
+  EXPECT_EQ(r.y0, 240);
+  EXPECT_EQ(r.x1, 641);
+  EXPECT_EQ(r.y1, 480);
+}
+
+// q_t = 0.9·x_t / Σx + 0.1 / n: by size, every tile possible; u picks the tile whose interval of
+// the cumulated q holds it.
+TEST(DrawAgreementTile, ByTileSizeAndNeverImpossible) {
+  const std::vector<double> sizes = {0, 3, 1, 0};
+  const double q[4] = {0.025, 0.7, 0.25, 0.025};
+  const double us[4] = {0.01, 0.3, 0.9, 0.99};
+  for (int t = 0; t < 4; ++t) {
+    const TileDraw d = DrawAgreementTile(sizes, us[t]);
+    EXPECT_EQ(d.tile, t);
+    EXPECT_NEAR(d.probability, q[t], 1e-12);
+  }
+  const TileDraw even = DrawAgreementTile({0, 0, 0, 0}, 0.6);
+  EXPECT_EQ(even.tile, 2);
+  EXPECT_NEAR(even.probability, 0.25, 1e-12);
+}
+
+// A tile's finer row replaces the view's row over the tile only: with the tile's rows given
+// (base_part), the change is that of the view's row with those triangles' entries replaced.
+TEST(EstimateFineChanges, TileReplacesTheViewsRowOverTheTileOnly) {
+  const Matrix a = RandomChannel(8, 300, 11);
+  const PolygonalMeasures m = Measures(a);
+  const std::vector<size_t> views = AgreementSampleViews(a.size());
+  ASSERT_EQ(views.size(), a.size());
+  // The tile: triangles 100–199 of each view; the finer areas there 1.3× (0.2 added to seen ones
+  // elsewhere would not be in the tile and must not count).
+  Matrix tile(a.size(), std::vector<double>(a[0].size(), 0.0)), tile_fine = tile, changed = a;
+  for (size_t v = 0; v < a.size(); ++v) {
+    for (size_t z = 100; z < 200; ++z) {
+      tile[v][z] = a[v][z];
+      tile_fine[v][z] = 1.3 * a[v][z] + (z % 7 == 0 ? 0.2 : 0.0);
+      changed[v][z] = tile_fine[v][z];
+    }
+  }
+  const Sample whole(a, changed, views, 4.0);
+  const Sample parts(tile, tile_fine, views, 4.0);
+  const std::vector<double> pi = Even(views, a.size());
+  const FineChanges expected =
+      EstimateFineChanges(m, a.size(), views, pi, whole.base_rows, whole.fine_rows, 4.0);
+  FineChangeOptions options;
+  options.base_part = &parts.base_rows;
+  options.threads = 2;
+  const FineChanges got = EstimateFineChanges(m, a.size(), views, pi, whole.base_rows,
+                                              parts.fine_rows, 4.0, options);
+  EXPECT_EQ(got.changed_triangles, expected.changed_triangles);
+  EXPECT_GT(got.changed_triangles, 50u);
+  for (int q = 0; q < 3; ++q) {
+    for (size_t z = 0; z < a[0].size(); ++z) {
+      EXPECT_NEAR(got.half_a[q][z], expected.half_a[q][z], 1e-6 + 1e-5 * std::abs(expected.half_a[q][z]));
+      EXPECT_NEAR(got.half_b[q][z], expected.half_b[q][z], 1e-6 + 1e-5 * std::abs(expected.half_b[q][z]));
+      if (z < 100 || z >= 200) {
+        EXPECT_EQ(got.half_a[q][z], 0.0f);
+      }
+    }
+  }
+  // Only the triangles asked for: the same changes for them, none for the others.
+  std::vector<uint8_t> only(a[0].size(), 0);
+  for (size_t z = 0; z < only.size(); z += 3) only[z] = 1;
+  options.only = &only;
+  const FineChanges some = EstimateFineChanges(m, a.size(), views, pi, whole.base_rows,
+                                               parts.fine_rows, 4.0, options);
+  for (size_t z = 0; z < only.size(); ++z) {
+    EXPECT_EQ(some.half_a[1][z], only[z] ? got.half_a[1][z] : 0.0f);
+    EXPECT_EQ(some.sum_sq[1][z], only[z] ? got.sum_sq[1][z] : 0.0f);
+  }
+}
+
+}  // namespace
+}  // namespace terrainfo

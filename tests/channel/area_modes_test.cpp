@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
 #include <numbers>
 
 #include "src/channel/area_code.h"
@@ -110,6 +112,53 @@ TEST(AreaModes, SupersampleTilesCoverTheFullResolutionImage) {
   EXPECT_NEAR(tiles.total * 9, whole.total, 1e-9);
   for (size_t k = 0; k < whole.size(); ++k) {
     EXPECT_NEAR(AreaOf(tiles, whole.ids[k]) * 9, whole.areas[k], 1e-9);
+  }
+}
+
+// The tiles of a partition of the image (CropCamera), rendered one by one, see what the whole
+// image sees: pixel counts add up exactly; analytic areas (clipped to each tile, visible fractions
+// from the same pixel centres) of the triangles inside a tile up to rounding, while a sub-pixel
+// triangle cut by a tile border has its visible fraction estimated in each tile from the samples
+// there (about 2 % of the triangles here, 0.06 % of the area); at twice the scale, the tiles add
+// up to the twice finer image. The in-run agreement measurement renders such tiles.
+TEST(AreaModes, CroppedTilesAddUpToTheWholeView) {
+  const Mesh terrain = test::SyntheticTerrain(80, 80, 0.5, 0.4);
+  const Camera cam = LookAtCamera("c", {45, -55, 40}, {0, 0, 0}, {0, 0, 1}, 40.0, 121, 96);
+  const int xs[] = {0, 60, 121}, ys[] = {0, 35, 96};
+  for (const int scale : {1, 2}) {
+    Camera whole_cam = cam;
+    if (scale == 2) whole_cam = CropCamera(cam, 0, 0, cam.width, cam.height, 2);
+    for (const char* area : {"pixels", "analytic"}) {
+      SCOPED_TRACE(std::string(area) + " at scale " + std::to_string(scale));
+      const ViewHits whole = RenderHits(terrain, whole_cam, area);
+      std::map<uint32_t, double> sum;
+      double total = 0;
+      for (int ty = 0; ty < 2; ++ty) {
+        for (int tx = 0; tx < 2; ++tx) {
+          const Camera tile = CropCamera(cam, xs[tx], ys[ty], xs[tx + 1], ys[ty + 1], scale);
+          EXPECT_EQ(tile.width, (xs[tx + 1] - xs[tx]) * scale);
+          const ViewHits hits = RenderHits(terrain, tile, area);
+          for (size_t k = 0; k < hits.size(); ++k) sum[hits.ids[k]] += hits.areas[k];
+          total += hits.total;
+        }
+      }
+      ASSERT_GT(whole.size(), 1000u);
+      const bool pixels = std::string(area) == "pixels";
+      EXPECT_NEAR(double(sum.size()), double(whole.size()), pixels ? 0 : 0.005 * whole.size());
+      EXPECT_NEAR(total, whole.total, (pixels ? 0 : 1e-3) * whole.total);
+      size_t same = 0;
+      for (size_t k = 0; k < whole.size(); ++k) {
+        const double a = whole.areas[k], b = sum[whole.ids[k]];
+        if (pixels) {
+          EXPECT_EQ(a, b) << "triangle " << whole.ids[k];
+        } else {
+          same += std::abs(a - b) <= 1e-6 * a;
+        }
+      }
+      if (!pixels) {
+        EXPECT_GE(double(same), 0.97 * double(whole.size()));
+      }
+    }
   }
 }
 

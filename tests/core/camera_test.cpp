@@ -101,3 +101,23 @@ TEST(Camera, PointsBehindOrOnTheCameraPlaneDoNotProject) {
 
 }  // namespace
 }  // namespace terrainfo
+
+namespace terrainfo {
+namespace {
+
+// A crop is the same projection with the image origin at the rectangle's corner, scaled.
+TEST(CropCamera, ProjectsAsTheWholeImageShiftedAndScaled) {
+  const Camera c = LookAtCamera("c", {3, -4, 5}, {0, 0, 0}, {0, 0, 1}, 50.0, 64, 48);
+  const Camera t = CropCamera(c, 32, 12, 64, 48, 2);
+  EXPECT_EQ(t.width, 64);
+  EXPECT_EQ(t.height, 72);
+  for (const Vec3d p : {Vec3d{0, 0, 0}, Vec3d{1, 0.5, -0.2}, Vec3d{-0.7, 1.2, 0.3}}) {
+    const auto a = c.Project(p), b = t.Project(p);
+    ASSERT_TRUE(a && b);
+    EXPECT_NEAR((*b)[0], ((*a)[0] - 32) * 2, 1e-9);
+    EXPECT_NEAR((*b)[1], ((*a)[1] - 12) * 2, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace terrainfo
