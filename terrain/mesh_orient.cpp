@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <numeric>
 #include <vector>
 
@@ -70,12 +71,21 @@ Vec3d AreaVector(const std::vector<Vec3d>& p, const std::array<uint32_t, 3>& t) 
   return (p[t[1]] - p[t[0]]).Cross(p[t[2]] - p[t[0]]) * 0.5;
 }
 
+// An open part faces down only when its summed area vector points clearly down: more than this
+// sine of its length below the horizontal (30°). A steeper part — a cliff face, an outcrop wall
+// with overhangs, scanned from the side — has no "up" to face: its summed area vector points
+// sideways (a scanned overhanging cliff's: 8.5° below the horizontal), and which side is its front
+// is not judged from the mesh.
+constexpr double kDownSine = 0.5;
+
 // Parts (triangles joined through two-triangle edges) and, per triangle, whether its part faces
 // away: a closed part (no boundary or non-manifold edge) with negative signed volume (inward), or
-// an open part whose summed area vector points down (-z).
+// an open part whose summed area vector points clearly down (kDownSine). `sideways`, when given,
+// gets per triangle whether its part is open and steeper than that (neither up nor down).
 std::vector<uint8_t> FacingAway(const std::vector<Vec3d>& positions,
                                 const std::vector<std::array<uint32_t, 3>>& tris,
-                                const std::vector<EdgeUse>& uses, UnionFind& parts) {
+                                const std::vector<EdgeUse>& uses, UnionFind& parts,
+                                std::vector<uint8_t>* sideways = nullptr) {
   std::vector<uint8_t> open(tris.size(), 0);
   ForEachEdge(uses, [&](size_t first, size_t n) {
     if (n == 2) {
@@ -84,7 +94,8 @@ std::vector<uint8_t> FacingAway(const std::vector<Vec3d>& positions,
     }
     for (size_t k = first; k < first + n; ++k) open[uses[k].triangle] = 1;
   });
-  std::vector<double> volume(tris.size(), 0.0), up(tris.size(), 0.0);
+  std::vector<double> volume(tris.size(), 0.0);
+  std::vector<Vec3d> area_vector(tris.size(), Vec3d{0, 0, 0});
   std::vector<uint8_t> part_open(tris.size(), 0);
   for (uint32_t z = 0; z < tris.size(); ++z) {
     const uint32_t root = parts.Find(z);
@@ -92,13 +103,16 @@ std::vector<uint8_t> FacingAway(const std::vector<Vec3d>& positions,
     // Volume relative to one vertex of the part keeps the terms small for UTM-sized parts.
     const Vec3d o = positions[tris[root][0]];
     volume[root] += (positions[t[0]] - o).Dot((positions[t[1]] - o).Cross(positions[t[2]] - o));
-    up[root] += AreaVector(positions, t).z;
+    area_vector[root] = area_vector[root] + AreaVector(positions, t);
     part_open[root] |= open[z];
   }
   std::vector<uint8_t> away(tris.size(), 0);
   for (uint32_t z = 0; z < tris.size(); ++z) {
     const uint32_t root = parts.Find(z);
-    away[z] = part_open[root] ? up[root] < 0 : volume[root] < 0;
+    const Vec3d& a = area_vector[root];
+    const bool steep = part_open[root] && !(std::abs(a.z) >= kDownSine * a.Norm());
+    away[z] = part_open[root] ? !steep && a.z < 0 : volume[root] < 0;
+    if (sideways) (*sideways)[z] = steep;
   }
   return away;
 }
@@ -185,15 +199,28 @@ std::vector<uint8_t> RepairOrientation(const std::vector<Vec3d>& positions,
   PMP::orient_polygon_soup(points, soup, CGAL::parameters::visitor(visitor));
 
   // Now each part is consistent but its side is arbitrary: turn closed parts outward (positive
-  // signed volume) and open ones up (positive z of the summed area vector).
+  // signed volume) and open ones up (positive z of the summed area vector); an open part too
+  // steep to have an up (kDownSine) keeps the side most of its area had in the input.
   std::vector<std::array<uint32_t, 3>> oriented = tris;
   for (size_t z = 0; z < tris.size(); ++z) {
     if (flips[z]) std::swap(oriented[z][1], oriented[z][2]);
   }
   const std::vector<EdgeUse> uses = EdgeUses(weld, oriented);
   UnionFind parts(tris.size());
-  const std::vector<uint8_t> away = FacingAway(positions, oriented, uses, parts);
-  for (size_t z = 0; z < tris.size(); ++z) flips[z] ^= away[z];
+  std::vector<uint8_t> sideways(tris.size(), 0);
+  const std::vector<uint8_t> away = FacingAway(positions, oriented, uses, parts, &sideways);
+  std::vector<double> flipped_area(tris.size(), 0.0), part_area(tris.size(), 0.0);
+  for (size_t z = 0; z < tris.size(); ++z) {
+    if (!sideways[z]) continue;
+    const double area = AreaVector(positions, tris[z]).Norm();
+    part_area[parts.Find(uint32_t(z))] += area;
+    if (flips[z]) flipped_area[parts.Find(uint32_t(z))] += area;
+  }
+  for (size_t z = 0; z < tris.size(); ++z) {
+    const uint32_t root = parts.Find(uint32_t(z));
+    const bool turn = sideways[z] ? flipped_area[root] > 0.5 * part_area[root] : away[z] != 0;
+    flips[z] ^= turn;
+  }
   return flips;
 }
 

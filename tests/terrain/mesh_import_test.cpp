@@ -539,6 +539,40 @@ TEST(Orientation, InconsistentIsDetectedAndRepaired) {
   EXPECT_DOUBLE_EQ(r.orientation.up_area_fraction, 1.0);
 }
 
+// A steep open surface — a wall leaning 10° out over its foot, facing +x and a little down, as a
+// scanned overhanging cliff faces its scanner — has no up to face: no warning, and repair keeps
+// the side it has in the file (most of its area), turning only the triangle that disagrees.
+TEST(Orientation, AnOverhangingWallKeepsItsSide) {
+  TempDir dir;
+  // Two quads of a wall in the plane x = 0.18·z (leaning out towards +x as it rises), wound so
+  // that their normal points towards +x (and slightly down).
+  const std::string wall =
+      "v 0 0 0\nv 0 1 0\nv 0.18 1 1\nv 0.18 0 1\nv 0.36 1 2\nv 0.36 0 2\n"
+      "f 1 2 3\nf 1 3 4\nf 4 3 5\nf 4 5 6\n";
+  WriteText(dir.path() / "wall.obj", wall);
+  const ImportedMesh w = ImportMesh(dir.File("wall.obj"));
+  ASSERT_TRUE(w.orientation.consistent());
+  for (size_t z = 0; z < 4; ++z) {
+    EXPECT_GT(Normal(w, z).x, 0) << "triangle " << z;
+    EXPECT_LT(Normal(w, z).z, 0) << "triangle " << z;  // overhanging
+  }
+  EXPECT_DOUBLE_EQ(w.orientation.facing_away_fraction, 0.0);
+  EXPECT_TRUE(w.warnings.empty()) << w.warnings.front();
+  MeshImportOptions repair;
+  repair.repair = true;
+  const ImportedMesh wr = ImportMesh(dir.File("wall.obj"), repair);
+  EXPECT_FALSE(wr.orientation.repaired);
+  for (size_t z = 0; z < 4; ++z) EXPECT_GT(Normal(wr, z).x, 0) << "triangle " << z;
+  // One triangle wound the other way: repair turns that one, not the other three.
+  WriteText(dir.path() / "wall1.obj",
+            "v 0 0 0\nv 0 1 0\nv 0.18 1 1\nv 0.18 0 1\nv 0.36 1 2\nv 0.36 0 2\n"
+            "f 1 2 3\nf 1 3 4\nf 4 3 5\nf 4 6 5\n");
+  const ImportedMesh w1 = ImportMesh(dir.File("wall1.obj"), repair);
+  EXPECT_TRUE(w1.orientation.consistent());
+  EXPECT_EQ(w1.orientation.flipped_triangles, 1u);
+  for (size_t z = 0; z < 4; ++z) EXPECT_GT(Normal(w1, z).x, 0) << "triangle " << z;
+}
+
 TEST(Orientation, RepairTurnsADownwardSurfaceUpAndAClosedOneOutward) {
   TempDir dir;
   // Consistent but facing down (clockwise from above).
