@@ -239,8 +239,8 @@ struct Terrain {
   const Mesh& mesh() const { return input->mesh(); }
 };
 
-std::shared_ptr<Terrain> LoadDem(const fs::path& path_arg, int band,
-                                 std::optional<double> nodata, double z_scale) {
+std::shared_ptr<Terrain> LoadDem(const fs::path& path_arg, int band, std::optional<double> nodata,
+                                 double z_scale) {
   auto t = std::make_shared<Terrain>();
   t->options.dem = path_arg.string();
   t->options.dem_options.band = band;

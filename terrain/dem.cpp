@@ -26,7 +26,8 @@ namespace terrainfo {
 
 void DemOptions::Check() const {
   if (band < 1) {
-    throw FieldError("band", std::to_string(band), "expected a band number >= 1 (bands count from 1)");
+    throw FieldError("band", std::to_string(band),
+                     "expected a band number >= 1 (bands count from 1)");
   }
   if (max_cells == 0) throw FieldError("max_cells", "0", "expected > 0");
   if (!std::isfinite(z_scale) || z_scale == 0) {
@@ -320,12 +321,12 @@ void ReadRow(const std::string& path, GDALRasterBand& band, int r, const NodataR
     // No terrain on Earth lies 100 km from sea level: such a value is an undeclared nodata marker
     // (3.4e38, -3.4e38, 1e30), which would otherwise become a spike that hides the whole terrain.
     if (std::abs(z) > kMaxPlausibleElevation) {
-      ThrowInput(path,
-                 "cell (column " + std::to_string(c) + ", row " + std::to_string(r) + ") holds " +
-                     FormatDouble(v) +
-                     ", which is no elevation (more than 100 km from sea level): "
-                     "an undeclared nodata value? Give it with " + OptionName("nodata") +
-                     ", or set the band's nodata (gdal_edit.py -a_nodata)");
+      ThrowInput(path, "cell (column " + std::to_string(c) + ", row " + std::to_string(r) +
+                           ") holds " + FormatDouble(v) +
+                           ", which is no elevation (more than 100 km from sea level): "
+                           "an undeclared nodata value? Give it with " +
+                           OptionName("nodata") +
+                           ", or set the band's nodata (gdal_edit.py -a_nodata)");
     }
     v = z;
     ++stats.valid;

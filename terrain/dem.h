@@ -26,7 +26,7 @@ struct DemOptions {
   // Cells equal to this value are holes, in place of the band's own nodata (set: a file that
   // declares none, or declares the wrong one). Compared as the band stores it (float for Float32).
   std::optional<double> nodata;
-  void Check() const;                // throws InputError naming the wrong field
+  void Check() const;  // throws InputError naming the wrong field
 };
 
 struct DemResult {

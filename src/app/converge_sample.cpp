@@ -1,6 +1,7 @@
 #include "src/app/converge_sample.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
@@ -98,58 +99,6 @@ json AgreementSample::Measure(const ChannelResult& run, const Mesh& mesh,
     return j;
   }
   const Stopwatch clock;
-  // First stage: views drawn by size (AgreementSampleBySize). Their rows at the run's resolution
-  // are the run's own (ChannelResult::kept_rows, from the sparse store) or, where the store did
-  // not hold them, rendered again (the same rows: rendering is deterministic).
-  const ViewSample sample = AgreementSampleBySize(run.polygonal.views);
-  views_ = sample.views;
-  const size_t k = views_.size();
-  const int workers = ResolveThreads(threads);
-  std::vector<ViewHits> base(k), part(k), fine(k);
-  std::vector<const ViewHits*> base_rows(k), part_rows(k), fine_rows(k);
-  std::vector<size_t> to_render;
-  for (size_t i = 0; i < k; ++i) {
-    base_rows[i] = &base[i];
-    part_rows[i] = &part[i];
-    fine_rows[i] = &fine[i];
-    for (const auto& [v, row] : run.kept_rows) {
-      if (v == views_[i]) base_rows[i] = &row;  // the run's own row, not copied
-    }
-    if (base_rows[i] == &base[i]) {
-      to_render.push_back(i);
-    } else {
-      ++reused_;
-    }
-  }
-  if (!to_render.empty()) ParallelFor(
-      to_render.size(), workers, [&] { return engine.NewWorker(); },
-      [&](size_t r, std::unique_ptr<EngineWorker>& worker) {
-        worker->Render(cameras_[views_[to_render[r]]], base[to_render[r]]);
-      });
-  // Second stage: one tile of each drawn view (DrawAgreementTile, by the sizes of the tiles in
-  // its row), rendered at the run's resolution and at the finer one with the tile's own camera
-  // (the view's camera cropped to the tile, scaled).
-  std::vector<Camera> part_cameras(k), fine_cameras(k);
-  std::vector<double> inclusion(k);
-  for (size_t i = 0; i < k; ++i) {
-    const Camera& c = cameras_[views_[i]];
-    const TileDraw draw = DrawAgreementTile(TileSizes(mesh, c, *base_rows[i], kTilesPerSide),
-                                            UniformFor(views_[i]));
-    inclusion[i] = sample.inclusion[i] * draw.probability;
-    const PixelRect r = AgreementTileBounds(c.width, c.height, kTilesPerSide, draw.tile);
-    fine_cameras[i] = CropCamera(c, r.x0, r.y0, r.x1, r.y1, factor_);
-    part_cameras[i] = CropCamera(c, r.x0, r.y0, r.x1, r.y1, 1);
-  }
-  ParallelFor(
-      2 * k, workers, [&] { return engine.NewWorker(); },
-      [&](size_t r, std::unique_ptr<EngineWorker>& worker) {
-        // The finer (larger) renders first.
-        if (r < k) {
-          worker->Render(fine_cameras[r], fine[r]);
-        } else {
-          worker->Render(part_cameras[r - k], part[r - k]);
-        }
-      });
   const PolygonalMeasures& m = run.polygonal;
   // Compared over the seen triangles, at most kMaxCompared of them (every m-th).
   const size_t stride = std::max<size_t>(1, (m.seen_triangles + kMaxCompared - 1) / kMaxCompared);
@@ -159,28 +108,47 @@ json AgreementSample::Measure(const ChannelResult& run, const Mesh& mesh,
   for (size_t z = 0; z < m.p.size(); ++z) {
     if (m.seen[z] && seen++ % stride == 0) compared.push_back(uint32_t(z));
   }
-  std::vector<uint8_t> is_compared(m.p.size(), 0);
-  for (const uint32_t z : compared) is_compared[z] = 1;
+  // First stage: views drawn by size (AgreementSampleBySize). Second stage, unit by unit as the
+  // estimate needs it (two at a time, one per half): the view's row at the run's resolution —
+  // the run's own (ChannelResult::kept_rows) or, where it was not kept, rendered again (the same
+  // row: rendering is deterministic) —, one tile of it drawn by the sizes of the tiles in that row
+  // (DrawAgreementTile), and the tile rendered at the run's resolution and at the finer one with
+  // the tile's own camera (the view's camera cropped to the tile, scaled).
+  const ViewSample sample = AgreementSampleBySize(m.views);
+  views_ = sample.views;
+  struct Slot {
+    std::unique_ptr<EngineWorker> worker;
+    ViewHits base, part, fine;
+  };
+  Slot slots[2] = {{engine.NewWorker(), {}, {}, {}}, {engine.NewWorker(), {}, {}, {}}};
+  std::atomic<size_t> reused{0};
+  const FineUnitSource units = [&](size_t unit, int slot) {
+    Slot& s = slots[slot];
+    const Camera& c = cameras_[views_[unit]];
+    if (run.KeptRow(views_[unit], s.base)) {
+      ++reused;
+    } else {
+      s.worker->Render(c, s.base);
+    }
+    const TileDraw draw =
+        DrawAgreementTile(TileSizes(mesh, c, s.base, kTilesPerSide), UniformFor(views_[unit]));
+    const PixelRect r = AgreementTileBounds(c.width, c.height, kTilesPerSide, draw.tile);
+    s.worker->Render(CropCamera(c, r.x0, r.y0, r.x1, r.y1, factor_), s.fine);
+    s.worker->Render(CropCamera(c, r.x0, r.y0, r.x1, r.y1, 1), s.part);
+    return FineUnit{&s.base, &s.part, &s.fine, sample.inclusion[unit] * draw.probability};
+  };
   FineChangeOptions options;
-  options.base_part = &part_rows;
-  options.only = &is_compared;
-  options.threads = workers;
-  const FineChanges f = EstimateFineChanges(m, cameras_.size(), views_, inclusion, base_rows,
-                                            fine_rows, 1.0 / double(factor_ * factor_), options);
+  options.compared = &compared;
+  options.threads = ResolveThreads(threads);
+  const FineChanges f = EstimateFineChanges(m, cameras_.size(), views_,
+                                            1.0 / double(factor_ * factor_), units, options);
+  reused_ = reused;
   const std::vector<double>* run_all[3] = {&m.i1, &m.i2, &m.i3};
   ParallelFor(3, ResolveThreads(threads), [&](size_t q) {
-    const size_t n = compared.size();
-    std::vector<double> run_field(n);
-    std::vector<float> half_a(n), half_b(n), sum_sq(n);
-    for (size_t i = 0; i < n; ++i) {
-      const uint32_t z = compared[i];
-      run_field[i] = (*run_all[q])[z];
-      half_a[i] = f.half_a[q][z];
-      half_b[i] = f.half_b[q][z];
-      sum_sq[i] = f.sum_sq[q][z];
-    }
-    spearman_[q] =
-        MeasuredSpearman(run_field, half_a, half_b, sum_sq, f.num_views, f.sampled_views);
+    std::vector<double> run_field(compared.size());
+    for (size_t i = 0; i < compared.size(); ++i) run_field[i] = (*run_all[q])[compared[i]];
+    spearman_[q] = MeasuredSpearman(run_field, f.half_a[q], f.half_b[q], f.sum_sq[q], f.num_views,
+                                    f.sampled_views);
   });
   seconds_ = clock.Seconds();
   j["spearman_i1"] = NumberOrNull(spearman_[0]);

@@ -40,8 +40,8 @@ class AgreementSample {
   // mesh), renders the tiles at both resolutions with `engine` on up to `threads` threads and
   // compares. Returns summary.json's measured_agreement block (with "skipped" and no figures when
   // skipped).
-  nlohmann::json Measure(const ChannelResult& run, const Mesh& mesh,
-                         const VisibilityEngine& engine, int threads);
+  nlohmann::json Measure(const ChannelResult& run, const Mesh& mesh, const VisibilityEngine& engine,
+                         int threads);
   // Spearman I1, I2, I3 measured (NaN when skipped), and the warning when one is below the target.
   const double* spearman() const { return spearman_; }
   std::vector<std::string> Warnings(const std::string& area, int resolution_px) const;

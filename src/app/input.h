@@ -13,9 +13,9 @@
 namespace terrainfo::app {
 
 struct InputOptions {
-  std::string dem;   // a DEM raster (any GDAL format)
+  std::string dem;         // a DEM raster (any GDAL format)
   DemOptions dem_options;  // with dem: band, nodata in place of the file's, elevation factor
-  std::string mesh;  // or a mesh (.obj with its .mtl, .ply, .vtp); exclusive with dem
+  std::string mesh;        // or a mesh (.obj with its .mtl, .ply, .vtp); exclusive with dem
   bool allow_missing_textures = false;
   bool allow_outside_textures = false;
   bool repair = false;

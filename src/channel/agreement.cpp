@@ -109,8 +109,8 @@ TileDraw DrawAgreementTile(const std::vector<double>& tile_sizes, double u) {
   const double w = total > 0 ? kEven : 1.0;
   double cumulated = 0;
   for (size_t t = 0; t < n; ++t) {
-    const double q = (1 - w) * (total > 0 ? std::max(0.0, tile_sizes[t]) / total : 0.0) +
-                     w / double(n);
+    const double q =
+        (1 - w) * (total > 0 ? std::max(0.0, tile_sizes[t]) / total : 0.0) + w / double(n);
     cumulated += q;
     draw.tile = int(t);
     draw.probability = q;
@@ -132,19 +132,28 @@ double XLog2X(double a) { return a > 0 ? a * std::log2(a) : 0.0; }
 }  // namespace
 
 FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
-                                const std::vector<size_t>& views,
-                                const std::vector<double>& inclusion,
-                                const std::vector<const ViewHits*>& base,
-                                const std::vector<const ViewHits*>& fine, double fine_area_scale,
-                                const FineChangeOptions& options) {
-  const std::vector<const ViewHits*>* const base_part = options.base_part;
-  const std::vector<uint8_t>* const only = options.only;
+                                const std::vector<size_t>& views, double fine_area_scale,
+                                const FineUnitSource& units, const FineChangeOptions& options) {
   const size_t n = m.p.size(), k = views.size();
+  const std::vector<uint32_t>* const compared = options.compared;
+  const size_t count = compared ? compared->size() : n;
+  // Position of each triangle among those compared (kNone: not compared).
+  constexpr uint32_t kNone = 0xFFFFFFFFu;
+  std::vector<uint32_t> position;
+  if (compared) {
+    position.assign(n, kNone);
+    for (size_t i = 0; i < count; ++i) {
+      if ((*compared)[i] < n) position[(*compared)[i]] = uint32_t(i);
+    }
+  }
+  const auto position_of = [&](uint32_t z) -> uint32_t {
+    return z >= n ? kNone : compared ? position[z] : z;
+  };
   FineChanges out;
   for (int q = 0; q < 3; ++q) {
-    out.half_a[q].assign(n, 0.0f);
-    out.half_b[q].assign(n, 0.0f);
-    out.sum_sq[q].assign(n, 0.0f);
+    out.half_a[q].assign(count, 0.0f);
+    out.half_b[q].assign(count, 0.0f);
+    out.sum_sq[q].assign(count, 0.0f);
   }
   out.num_views = num_views;
   out.sampled_views = k;
@@ -156,87 +165,104 @@ FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
   // The two halves (even- and odd-numbered units) on up to two threads, each with its own
   // scratch and its own Σ δ² / π (added after).
   std::vector<float> sum_sq_odd[3];
-  std::vector<uint8_t> changed(n, 0), changed_odd;
+  std::vector<uint8_t> changed(count, 0), changed_odd;
   auto half_of = [&](size_t parity) {
-  std::vector<float>* const sum_sq = parity == 0 ? out.sum_sq : sum_sq_odd;
-  std::vector<uint8_t>& changed_here = parity == 0 ? changed : changed_odd;
-  if (parity == 1) {
-    for (int q = 0; q < 3; ++q) sum_sq_odd[q].assign(n, 0.0f);
-    changed_odd.assign(n, 0);
-  }
-  // Per triangle: a (run row) and b (finer row) of the view at hand.
-  std::vector<double> a(n, 0.0), b(n, 0.0);
-  std::vector<uint8_t> touched(n, 0);
-  std::vector<uint32_t> list;
-  for (size_t j = parity; j < k; j += 2) {
-    const size_t v = views[j];
-    if (v >= m.views.size()) continue;
-    std::vector<float>* half = j % 2 == 0 ? out.half_a : out.half_b;
-    const double pi = j < inclusion.size() && inclusion[j] > 0 ? inclusion[j] : 1.0;
-    const float scale = static_cast<float>(1.0 / (pi * (j % 2 == 0 ? share_a : share_b)));
-    const float square_scale = static_cast<float>(1.0 / pi);
-    const double log_at = m.views[v].total > 0 ? std::log2(m.views[v].total) : 0.0;
-    const double hzv = m.views[v].entropy_bits;
-    list.clear();
-    auto add = [&](const ViewHits& row, std::vector<double>& to, double unit) {
-      for (size_t e = 0; e < row.size(); ++e) {
-        const uint32_t z = row.ids[e];
-        if (z >= n) continue;
-        if (!touched[z]) {
-          touched[z] = 1;
-          list.push_back(z);
-        }
-        to[z] += row.areas[e] * unit;
-      }
-    };
-    if (base_part) {
-      // Only the tile's triangles change: their entries of the view's row are looked up, the
-      // rest of the row (outside the tile) is the same at both resolutions.
-      add(*(*base_part)[j], b, -1.0);
-      add(*fine[j], b, fine_area_scale);
-      const ViewHits& row = *base[j];
-      for (size_t e = 0; e < row.size(); ++e) {
-        const uint32_t z = row.ids[e];
-        if (z < n && touched[z]) {
-          a[z] += row.areas[e];
-          b[z] += row.areas[e];
-        }
-      }
-    } else {
-      add(*base[j], a, 1.0);
-      add(*fine[j], b, fine_area_scale);
+    std::vector<float>* const half = parity == 0 ? out.half_a : out.half_b;
+    std::vector<float>* const sum_sq = parity == 0 ? out.sum_sq : sum_sq_odd;
+    std::vector<uint8_t>& changed_here = parity == 0 ? changed : changed_odd;
+    if (parity == 1) {
+      for (int q = 0; q < 3; ++q) sum_sq_odd[q].assign(count, 0.0f);
+      changed_odd.assign(count, 0);
     }
-    for (const uint32_t z : list) {
-      const double az = a[z], bz = std::max(0.0, b[z]);
-      a[z] = b[z] = 0;
-      touched[z] = 0;
-      if (!m.seen[z] || az == bz || (only && !(*only)[z])) continue;
-      // The run's sums of triangle z, from its measures (docs/method.md §4).
-      const double s = m.p[z] * total, log_s = std::log2(s);
-      const double l = s * (m.i2[z] - hv + log_s);             // L_z
-      const double p = l - s * (m.i1[z] + log_s - log_total);  // P_z
-      const double qs = s * (hz - m.i3[z]);                    // Q_z
-      const double s2 = s - az + bz;
-      if (!(s2 > 0)) continue;
-      const double l2 = l - XLog2X(az) + XLog2X(bz);
-      const double p2 = p + (bz - az) * log_at, q2 = qs + (bz - az) * hzv;
-      const double log_s2 = std::log2(s2);
-      const double d[3] = {(l2 - p2) / s2 - log_s2 + log_total - m.i1[z],
-                           hv - log_s2 + l2 / s2 - m.i2[z], hz - q2 / s2 - m.i3[z]};
-      for (int q = 0; q < 3; ++q) {
-        half[q][z] += scale * static_cast<float>(d[q]);
-        sum_sq[q][z] += square_scale * static_cast<float>(d[q] * d[q]);
+    // Per compared triangle: a (run row) and b (finer row) of the unit at hand.
+    std::vector<double> a(count, 0.0), b(count, 0.0);
+    std::vector<uint8_t> touched(count, 0);
+    std::vector<uint32_t> list;
+    for (size_t j = parity; j < k; j += 2) {
+      const size_t v = views[j];
+      if (v >= m.views.size()) continue;
+      const FineUnit unit = units(j, int(parity));
+      const double pi = unit.inclusion > 0 ? unit.inclusion : 1.0;
+      const float scale = static_cast<float>(1.0 / (pi * (parity == 0 ? share_a : share_b)));
+      const float square_scale = static_cast<float>(1.0 / pi);
+      const double log_at = m.views[v].total > 0 ? std::log2(m.views[v].total) : 0.0;
+      const double hzv = m.views[v].entropy_bits;
+      list.clear();
+      auto add = [&](const ViewHits& row, std::vector<double>& to, double factor) {
+        for (size_t e = 0; e < row.size(); ++e) {
+          const uint32_t p = position_of(row.ids[e]);
+          if (p == kNone) continue;
+          if (!touched[p]) {
+            touched[p] = 1;
+            list.push_back(p);
+          }
+          to[p] += row.areas[e] * factor;
+        }
+      };
+      if (unit.part) {
+        // Only the tile's triangles change: their entries of the view's row are looked up, the
+        // rest of the row (outside the tile) is the same at both resolutions.
+        add(*unit.part, b, -1.0);
+        add(*unit.fine, b, fine_area_scale);
+        const ViewHits& row = *unit.base;
+        for (size_t e = 0; e < row.size(); ++e) {
+          const uint32_t p = position_of(row.ids[e]);
+          if (p != kNone && touched[p]) {
+            a[p] += row.areas[e];
+            b[p] += row.areas[e];
+          }
+        }
+      } else {
+        add(*unit.base, a, 1.0);
+        add(*unit.fine, b, fine_area_scale);
       }
-      changed_here[z] = 1;
+      for (const uint32_t p : list) {
+        const double az = a[p], bz = std::max(0.0, b[p]);
+        a[p] = b[p] = 0;
+        touched[p] = 0;
+        const uint32_t z = compared ? (*compared)[p] : p;
+        if (!m.seen[z] || az == bz) continue;
+        // The run's sums of triangle z, from its measures (docs/method.md §4).
+        const double s = m.p[z] * total, log_s = std::log2(s);
+        const double l = s * (m.i2[z] - hv + log_s);              // L_z
+        const double pz = l - s * (m.i1[z] + log_s - log_total);  // P_z
+        const double qs = s * (hz - m.i3[z]);                     // Q_z
+        const double s2 = s - az + bz;
+        if (!(s2 > 0)) continue;
+        const double l2 = l - XLog2X(az) + XLog2X(bz);
+        const double p2 = pz + (bz - az) * log_at, q2 = qs + (bz - az) * hzv;
+        const double log_s2 = std::log2(s2);
+        const double d[3] = {(l2 - p2) / s2 - log_s2 + log_total - m.i1[z],
+                             hv - log_s2 + l2 / s2 - m.i2[z], hz - q2 / s2 - m.i3[z]};
+        for (int q = 0; q < 3; ++q) {
+          half[q][p] += scale * static_cast<float>(d[q]);
+          sum_sq[q][p] += square_scale * static_cast<float>(d[q] * d[q]);
+        }
+        changed_here[p] = 1;
+      }
     }
-  }
   };
   ParallelFor(2, std::max(1, options.threads), [&](size_t parity) { half_of(parity); });
   for (int q = 0; q < 3; ++q)
-    for (size_t z = 0; z < n; ++z) out.sum_sq[q][z] += sum_sq_odd[q][z];
-  for (size_t z = 0; z < n; ++z) changed[z] |= changed_odd[z];
-  for (size_t z = 0; z < n; ++z) out.changed_triangles += changed[z];
+    for (size_t p = 0; p < count; ++p) out.sum_sq[q][p] += sum_sq_odd[q][p];
+  for (size_t p = 0; p < count; ++p) out.changed_triangles += changed[p] | changed_odd[p];
   return out;
+}
+
+FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
+                                const std::vector<size_t>& views,
+                                const std::vector<double>& inclusion,
+                                const std::vector<const ViewHits*>& base,
+                                const std::vector<const ViewHits*>& fine, double fine_area_scale,
+                                const std::vector<const ViewHits*>* part,
+                                const FineChangeOptions& options) {
+  return EstimateFineChanges(
+      m, num_views, views, fine_area_scale,
+      [&](size_t j, int) {
+        return FineUnit{base[j], part ? (*part)[j] : nullptr, fine[j],
+                        j < inclusion.size() ? inclusion[j] : 1.0};
+      },
+      options);
 }
 
 double MeasuredSpearman(const std::vector<double>& run, const std::vector<float>& a,

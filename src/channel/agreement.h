@@ -2,6 +2,7 @@
 // How close a run's measures are to convergence: estimated from the convergence study's table
 // (EstimateAgreement: other terrains, not the run's mesh), and measured on the run's own mesh
 // from a sample of its views at a finer resolution (EstimateFineMeasures).
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -77,37 +78,54 @@ struct PixelRect {
 PixelRect AgreementTileBounds(int width, int height, int tiles_per_side, int tile);
 
 struct FineChanges {
-  // Per triangle and measure (I1, I2, I3): the change estimated from the even-numbered and from
-  // the odd-numbered sampled views (0 where the run saw nothing).
+  // Per compared triangle (FineChangeOptions::compared; all triangles when not given) and measure
+  // (I1, I2, I3): the change estimated from the even-numbered and from the odd-numbered sampled
+  // units (0 where the run saw nothing).
   std::vector<float> half_a[3], half_b[3];
-  std::vector<float> sum_sq[3];  // Σ over the sampled views of δ_v² / π_v (estimates Σ_v δ_v²)
+  std::vector<float> sum_sq[3];  // Σ over the sampled units of δ² / π (estimates Σ δ² over all)
   size_t num_views = 0, sampled_views = 0;
-  size_t changed_triangles = 0;  // triangles whose rows differ between the resolutions
+  size_t changed_triangles = 0;  // compared triangles whose rows differ between the resolutions
 };
 
+// One sampled unit's rows: the view's row at the run's resolution (base); where the unit is a
+// tile of the view, the tile's row at the run's resolution (part), else nullptr (the unit is the
+// whole view); the unit's row at the finer resolution (fine); and its inclusion probability.
+struct FineUnit {
+  const ViewHits* base = nullptr;
+  const ViewHits* part = nullptr;
+  const ViewHits* fine = nullptr;
+  double inclusion = 1;
+};
+// Supplies unit j's rows, on `slot` 0 or 1 (the half it belongs to, each half on one thread):
+// they need stay valid only until the next call with the same slot, so that a unit's rows can be
+// rendered or decoded as they are needed and only two units' rows are held at a time.
+using FineUnitSource = std::function<FineUnit(size_t j, int slot)>;
+
 struct FineChangeOptions {
-  // The units are tiles: base_part[j] is unit j's tile at the run's resolution (see below).
-  const std::vector<const ViewHits*>* base_part = nullptr;
-  // Where given, only the triangles z with only[z] set get their changes (the others stay 0):
-  // those that will be compared.
-  const std::vector<uint8_t>* only = nullptr;
+  // Where given, the triangles (ascending) whose changes are estimated, and the outputs' order;
+  // else every triangle. The in-run measurement compares at most 400 000 seen triangles.
+  const std::vector<uint32_t>* compared = nullptr;
   int threads = 1;  // the two halves are estimated on up to this many (at most 2) threads
 };
 
 // From the run's measures `m` (over num_views views, in view order) and, for each sampled unit j
-// of view views[j], the view's row at the run's resolution (base[j]) and the unit's row at the
-// finer one (fine[j], its areas multiplied by fine_area_scale to be in the run's pixels). Where
-// the unit is a tile of the view (options.base_part given), base_part[j] is the tile's row at the run's
-// resolution and the finer row of the view is taken as base[j] − base_part[j] + fine[j] (the
-// rest of the image unchanged); without base_part, fine[j] is the whole view's finer row. Each finer row replaces its run row in
-// the triangles' sums (S, L, P, Q of docs/method.md §4, recovered from m; the views' a_t(v),
-// H(Z|v) and H(V), H(Z) kept), one view at a time; the changes δ_v of each half are summed and
-// weighted by 1 / (π_v · the half's share of the sample): with π_v = k/N, N / (views in the half).
+// of view views[j], its rows (`units`; the finer row's areas multiplied by fine_area_scale to be
+// in the run's pixels). The view's finer row is the unit's finer row where the unit is the whole
+// view, else base − part + fine (the rest of the image unchanged). Each finer row replaces its
+// run row in the triangles' sums (S, L, P, Q of docs/method.md §4, recovered from m; the views'
+// a_t(v), H(Z|v) and H(V), H(Z) kept), one unit at a time; the changes δ of each half are summed
+// and weighted by 1 / (π · the half's share of the sample): with π = k/N, N / (units in the half).
+FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
+                                const std::vector<size_t>& views, double fine_area_scale,
+                                const FineUnitSource& units, const FineChangeOptions& options = {});
+// The same with the rows given: base[j], fine[j] and, where the units are tiles, (*part)[j];
+// inclusion[j] each unit's π.
 FineChanges EstimateFineChanges(const PolygonalMeasures& m, size_t num_views,
                                 const std::vector<size_t>& views,
                                 const std::vector<double>& inclusion,
                                 const std::vector<const ViewHits*>& base,
                                 const std::vector<const ViewHits*>& fine, double fine_area_scale,
+                                const std::vector<const ViewHits*>* part = nullptr,
                                 const FineChangeOptions& options = {});
 
 // The Spearman correlation between the run's values `run` of one measure (seen triangles only)

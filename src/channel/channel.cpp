@@ -5,7 +5,9 @@
 #include <atomic>
 #include <cmath>
 #include <chrono>
+#include <limits>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -144,13 +146,23 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
     add_sums_by_blocks(cameras.size(), &progress);
   }
   result.polygonal = accumulator.Finish();
-  if (options.keep_rows && !store.overflowed()) {
+  // The rows to keep (ChannelOptions::keep_rows), in a store of their own: from the sparse store
+  // now, or as pass 2 renders them again where it overflowed (keep_view marks them).
+  auto kept = std::make_shared<SparseChannelStore>(std::numeric_limits<size_t>::max());
+  std::vector<uint8_t> keep_view;
+  std::mutex kept_mutex;
+  if (options.keep_rows) {
+    keep_view.assign(cameras.size(), 0);
     for (const size_t v : options.keep_rows(result.polygonal)) {
-      if (v >= store.views()) continue;
+      if (v >= cameras.size() || keep_view[v]) continue;
+      keep_view[v] = 1;
+      if (store.overflowed()) continue;
       ViewHits row;
       store.Decode(v, row);
-      result.kept_rows.emplace_back(v, std::move(row));
+      kept->Append(row);
+      result.kept_views.push_back(v);
     }
+    result.kept_rows = kept;
   }
   if (options.adjust_polygonal) options.adjust_polygonal(result.polygonal);
   result.seconds_pass1 = SecondsSince(t0);
@@ -213,12 +225,28 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
           [&](size_t k, Renderer& r) {
             r.worker->Render(cameras[used[k]], r.hits);
             evaluate(used[k], r.hits);
+            if (!keep_view.empty() && keep_view[used[k]]) {
+              const std::lock_guard<std::mutex> lock(kept_mutex);
+              kept->Append(r.hits);
+              result.kept_views.push_back(used[k]);
+            }
           });
     }
   }
   result.viewpoints = evaluator.Assemble(rows);
   result.seconds_pass2 = SecondsSince(t0);
   return result;
+}
+
+bool ChannelResult::KeptRow(size_t view, ViewHits& row) const {
+  if (!kept_rows) return false;
+  for (size_t i = 0; i < kept_views.size(); ++i) {
+    if (kept_views[i] == view) {
+      kept_rows->Decode(i, row);
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace terrainfo

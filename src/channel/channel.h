@@ -11,12 +11,14 @@
 // triangles when it is indexed) or, without one, by re-rendering every view that saw anything.
 // Every way gives the same bits.
 #include <functional>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "src/channel/engine.h"
 #include "src/channel/measures.h"
 #include "src/channel/ordered_views.h"  // ForEachViewOrdered
+#include "src/channel/sparse_store.h"
 #include "src/core/camera.h"
 
 namespace terrainfo {
@@ -39,9 +41,10 @@ struct ChannelOptions {
   // one process, its MPI rank across ranks), before the row is used; it may throw, to make that
   // process fail in the middle of pass 1.
   std::function<void(int rank, size_t view)> fault_hook;
-  // keep_rows(polygonal) runs after pass 1 and names views whose rows are copied, exactly as
-  // rendered, into ChannelResult::kept_rows while the sparse store holds them (none when it
-  // overflowed): the in-run agreement measurement then need not render them again.
+  // keep_rows(polygonal) runs after pass 1 and names views whose rows are kept, exactly as
+  // rendered, in ChannelResult::kept_rows (in the sparse store's encoding: 2–4 bytes an
+  // entry): decoded from the store after pass 1, or taken as pass 2 renders them again where the
+  // store overflowed. The in-run agreement measurement then need not render them again.
   std::function<std::vector<size_t>(const PolygonalMeasures&)> keep_rows;
   void Check() const;  // throws FieldError naming the field: "threads" or "alpha"
 };
@@ -55,7 +58,11 @@ struct ChannelResult {
   bool sums_from_store = false;            // pass 1's sums were added from the store by blocks
   size_t store_bytes = 0;                  // encoded size of the store (0 when re-rendered)
   int threads = 1;                         // threads actually used
-  std::vector<std::pair<size_t, ViewHits>> kept_rows;  // (view, pass-1 row): ChannelOptions::keep_rows
+  // ChannelOptions::keep_rows: row i of kept_rows is view kept_views[i] (views in no set order).
+  std::vector<size_t> kept_views;
+  std::shared_ptr<const SparseChannelStore> kept_rows;
+  // Decodes the kept row of `view` into `row`; false when it was not kept. Thread-safe.
+  bool KeptRow(size_t view, ViewHits& row) const;
 };
 
 ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_triangles,

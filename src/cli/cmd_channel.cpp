@@ -98,7 +98,7 @@ void AddChannelCommand(CLI::App& app, Action& action) {
   cmd->add_flag_callback(
       "--no-measure-agreement", [args] { args->measure_agreement = false; },
       "Skip the agreement measured on this mesh (by default one image tile of each of a sample "
-      "of the views is rendered again at the run's and at 2x the resolution, about 6-10 % of "
+      "of the views is rendered again at the run's and at 2x the resolution, about 7-10 % of "
       "the run; summary.json measured_agreement, docs/convergence.md)");
   cmd->callback([args, &action] {
     RequireInput(args->input);

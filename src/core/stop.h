@@ -1,12 +1,12 @@
 #pragma once
 // Stopping a running job from outside it (the Python module: Ctrl-C, or a progress callback that
-// raises). The thread that runs a job installs a flag (StopScope); the job calls CheckStop() between
-// units of its work on that thread — after reading its input, between selection steps, between
-// the files it writes — and ParallelFor (core/parallel_for.h) checks the calling thread's flag
-// before each item on all its threads, so that long parallel loops (obscurances, texture bakes,
-// reading a channel file) stop too. Once the flag is set, Stopped is thrown and the job unwinds as
-// for any error: its staged output folder is removed, nothing is left behind. Without a flag (the
-// command line, whose Ctrl-C ends the process) the checks do nothing.
+// raises). The thread that runs a job installs a flag (StopScope); the job calls CheckStop()
+// between units of its work on that thread — after reading its input, between selection steps,
+// between the files it writes — and ParallelFor (core/parallel_for.h) checks the calling thread's
+// flag before each item on all its threads, so that long parallel loops (obscurances, texture
+// bakes, reading a channel file) stop too. Once the flag is set, Stopped is thrown and the job
+// unwinds as for any error: its staged output folder is removed, nothing is left behind. Without a
+// flag (the command line, whose Ctrl-C ends the process) the checks do nothing.
 #include <atomic>
 
 #include "src/core/error.h"

@@ -338,31 +338,37 @@ TEST(EstimateFineChanges, TileReplacesTheViewsRowOverTheTileOnly) {
   const FineChanges expected =
       EstimateFineChanges(m, a.size(), views, pi, whole.base_rows, whole.fine_rows, 4.0);
   FineChangeOptions options;
-  options.base_part = &parts.base_rows;
   options.threads = 2;
   const FineChanges got = EstimateFineChanges(m, a.size(), views, pi, whole.base_rows,
-                                              parts.fine_rows, 4.0, options);
+                                              parts.fine_rows, 4.0, &parts.base_rows, options);
   EXPECT_EQ(got.changed_triangles, expected.changed_triangles);
   EXPECT_GT(got.changed_triangles, 50u);
   for (int q = 0; q < 3; ++q) {
     for (size_t z = 0; z < a[0].size(); ++z) {
-      EXPECT_NEAR(got.half_a[q][z], expected.half_a[q][z], 1e-6 + 1e-5 * std::abs(expected.half_a[q][z]));
-      EXPECT_NEAR(got.half_b[q][z], expected.half_b[q][z], 1e-6 + 1e-5 * std::abs(expected.half_b[q][z]));
+      EXPECT_NEAR(got.half_a[q][z], expected.half_a[q][z],
+                  1e-6 + 1e-5 * std::abs(expected.half_a[q][z]));
+      EXPECT_NEAR(got.half_b[q][z], expected.half_b[q][z],
+                  1e-6 + 1e-5 * std::abs(expected.half_b[q][z]));
       if (z < 100 || z >= 200) {
         EXPECT_EQ(got.half_a[q][z], 0.0f);
       }
     }
   }
-  // Only the triangles asked for: the same changes for them, none for the others.
-  std::vector<uint8_t> only(a[0].size(), 0);
-  for (size_t z = 0; z < only.size(); z += 3) only[z] = 1;
-  options.only = &only;
+  // Only the triangles asked for, in their order: the same changes for them.
+  std::vector<uint32_t> compared;
+  for (uint32_t z = 0; z < a[0].size(); z += 3) compared.push_back(z);
+  options.compared = &compared;
   const FineChanges some = EstimateFineChanges(m, a.size(), views, pi, whole.base_rows,
-                                               parts.fine_rows, 4.0, options);
-  for (size_t z = 0; z < only.size(); ++z) {
-    EXPECT_EQ(some.half_a[1][z], only[z] ? got.half_a[1][z] : 0.0f);
-    EXPECT_EQ(some.sum_sq[1][z], only[z] ? got.sum_sq[1][z] : 0.0f);
+                                               parts.fine_rows, 4.0, &parts.base_rows, options);
+  ASSERT_EQ(some.half_a[1].size(), compared.size());
+  size_t in_tile = 0;
+  for (size_t i = 0; i < compared.size(); ++i) {
+    EXPECT_EQ(some.half_a[1][i], got.half_a[1][compared[i]]);
+    EXPECT_EQ(some.half_b[2][i], got.half_b[2][compared[i]]);
+    EXPECT_EQ(some.sum_sq[1][i], got.sum_sq[1][compared[i]]);
+    in_tile += compared[i] >= 100 && compared[i] < 200;
   }
+  EXPECT_EQ(some.changed_triangles, in_tile);
 }
 
 }  // namespace

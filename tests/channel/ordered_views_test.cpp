@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -150,7 +151,8 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 // keep_rows: the named views' pass-1 rows come back exactly as a worker renders them (the
-// measured agreement takes them instead of rendering them again); none when the store is off.
+// measured agreement takes them instead of rendering them again): from the store, or, with the
+// store off, as pass 2 renders them again.
 TEST(ComputeChannel, KeepsTheRowsItIsAskedFor) {
   const Mesh mesh = test::SyntheticTerrain(30, 30, 1.0, 0.3);
   const std::vector<Camera> cams = RingCameras(6, 64);
@@ -163,26 +165,30 @@ TEST(ComputeChannel, KeepsTheRowsItIsAskedFor) {
   std::vector<size_t> asked_views_of;
   options.keep_rows = [&](const PolygonalMeasures& m) {
     asked_views_of.push_back(m.views.size());
-    return std::vector<size_t>{4, 1, 99};  // 99: no such view, ignored
+    return std::vector<size_t>{4, 1, 99, 4};  // 99: no such view, ignored; 4 once
   };
-  const ChannelResult r = ComputeChannel(cams, mesh.NumTriangles(), engine, options);
-  EXPECT_EQ(asked_views_of, std::vector<size_t>{cams.size()});
-  ASSERT_EQ(r.kept_rows.size(), 2u);
-  const std::unique_ptr<EngineWorker> worker = engine.NewWorker();
-  for (const auto& [v, row] : r.kept_rows) {
-    ViewHits rendered;
-    worker->Render(cams[v], rendered);
-    EXPECT_EQ(row.ids, rendered.ids) << v;
-    EXPECT_TRUE(SameBits(row.areas, rendered.areas)) << v;
-    EXPECT_EQ(row.total, rendered.total) << v;
-    EXPECT_EQ(row.area_codes, rendered.area_codes) << v;
-    EXPECT_FALSE(row.ids.empty()) << v;
-  }
-  EXPECT_EQ(r.kept_rows[0].first, 4u);
-  EXPECT_EQ(r.kept_rows[1].first, 1u);
   ChannelOptions no_store = options;
   no_store.store_budget_bytes = 0;
-  EXPECT_TRUE(ComputeChannel(cams, mesh.NumTriangles(), engine, no_store).kept_rows.empty());
+  const std::unique_ptr<EngineWorker> worker = engine.NewWorker();
+  for (const ChannelOptions& o : {options, no_store}) {
+    const ChannelResult r = ComputeChannel(cams, mesh.NumTriangles(), engine, o);
+    EXPECT_EQ(r.second_pass_from_store, o.store_budget_bytes != 0);
+    ASSERT_EQ(r.kept_views.size(), 2u);
+    EXPECT_EQ(std::set<size_t>(r.kept_views.begin(), r.kept_views.end()), (std::set<size_t>{1, 4}));
+    for (const size_t v : {size_t(1), size_t(4)}) {
+      ViewHits row, rendered;
+      ASSERT_TRUE(r.KeptRow(v, row)) << v;
+      worker->Render(cams[v], rendered);
+      EXPECT_EQ(row.ids, rendered.ids) << v;
+      EXPECT_TRUE(SameBits(row.areas, rendered.areas)) << v;
+      EXPECT_EQ(row.total, rendered.total) << v;
+      EXPECT_EQ(row.area_codes, rendered.area_codes) << v;
+      EXPECT_FALSE(row.ids.empty()) << v;
+    }
+    ViewHits none;
+    EXPECT_FALSE(r.KeptRow(0, none));
+  }
+  EXPECT_EQ(asked_views_of, (std::vector<size_t>{cams.size(), cams.size()}));
 }
 
 TEST(LocalChannelRunner, RunsComputeChannelAndStreamsTheRowsAfterOpening) {

@@ -637,10 +637,10 @@ TEST(CliChannel, DemOptionsAreRecordedAndReusedFromTheFolder) {
   const fs::path dem_path = tmp.File("feet.tif");
   test::WriteRaster(dem_path.string(), dem.width, dem.height, dem.z, dem.gt, dem.epsg);
   const fs::path out = tmp.path() / "ch";
-  test::CliResult r = test::RunCli({"channel", "--dem", dem_path.string(), "--nodata", "0",
-                                    "--z-scale", "0.3048", "--band", "1", "--views",
-                                    "hemisphere:42", "--resolution", "96", "--keep-channel",
-                                    "--out", out.string(), "-q"});
+  test::CliResult r =
+      test::RunCli({"channel", "--dem", dem_path.string(), "--nodata", "0", "--z-scale", "0.3048",
+                    "--band", "1", "--views", "hemisphere:42", "--resolution", "96",
+                    "--keep-channel", "--out", out.string(), "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const json in = ReadSummary(out).at("input");
   EXPECT_EQ(in.at("valid_cells").get<size_t>(), dem.z.size() - holes);
@@ -652,8 +652,8 @@ TEST(CliChannel, DemOptionsAreRecordedAndReusedFromTheFolder) {
   // or in feet.
   const json frame = ReadSummary(out).at("frame");
   EXPECT_NEAR(frame.at("origin")[2].get<double>(), ProjectedDem().MinValid(), 0.01);
-  r = test::RunCli({"enhance", "--channel", out.string(), "--measure", "i2", "--out",
-                    tmp.File("enh"), "-q"});
+  r = test::RunCli(
+      {"enhance", "--channel", out.string(), "--measure", "i2", "--out", tmp.File("enh"), "-q"});
   EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
   r = test::RunCli({"bestviews", "--channel", (out / "channel.tfc").string(), "--n", "3", "--out",
                     tmp.File("bv"), "-q"});

@@ -70,7 +70,7 @@ SKIP = [
     (r"^\.?/?build/tests/bench/", "a benchmark binary (-DTERRAINFO_BUILD_BENCH=ON)"),
     (r"^\.?/?build/bin/terrainfo .*--dem (rough|D\b|/tmp/dem1m)",
      "a measurement on a synthetic benchmark DEM (build/tests/bench/make_synthetic_dem)"),
-    (r"^(THREADS=\d+ )?bash tests/bench/", "a benchmark or study script (minutes to hours)"),
+    (r"^([A-Z_]+=\S+ )*bash tests/bench/", "a benchmark or study script (minutes to hours)"),
     (r"^ctest ", "runs tests of the build tree"),
     (r"^node tests/report/browser_test\.mjs", "the browser test (CTest report_browser runs it)"),
 ]

@@ -217,8 +217,8 @@ TEST(ImportDem, GivenNodataReplacesTheFiles) {
   // A file declaring -9999 whose holes are really 0: with 0 given, the 0 cell is a hole and the
   // -9999 cell an elevation (within the importer's 100 km bound).
   const std::string wrong = dir.File("wrong_nodata.tif");
-  WriteRaster(wrong, 4, 3, {0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, -9999},
-              NorthUp(500000, 5000000, 10), 32633, true, -9999);
+  WriteRaster(wrong, 4, 3, {0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, -9999}, NorthUp(500000, 5000000, 10),
+              32633, true, -9999);
   EXPECT_EQ(ImportDem(wrong).grid.first_triangle[11], DemGrid::kNoCell);
   const DemResult w = ImportDem(wrong, zero);
   EXPECT_EQ(w.valid_cells, 11u);
