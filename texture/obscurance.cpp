@@ -9,22 +9,11 @@
 
 #include "src/core/error.h"
 #include "src/core/parallel_for.h"
+#include "src/core/random.h"
 #include "src/core/text.h"
 
 namespace terrainfo {
 namespace {
-
-// SplitMix64: a small, fast, well-mixed generator; one stream per triangle.
-struct SplitMix {
-  uint64_t state;
-  uint64_t Next() {
-    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-};
 
 Vec3d ToD(const Vec3f& v) { return v.ToDouble(); }
 

@@ -11,6 +11,7 @@
 #include "src/channel/agreement.h"
 #include "src/core/error.h"
 #include "src/core/memory_budget.h"
+#include "src/core/random.h"
 #include "src/core/parallel_for.h"
 #include "src/core/text.h"
 #include "texture/field_agreement.h"
@@ -42,10 +43,8 @@ std::vector<double> TileSizes(const Mesh& mesh, const Camera& c, const ViewHits&
     const uint32_t z = row.ids[e];
     if (z >= mesh.triangles.size()) continue;
     Vec3d centroid{0, 0, 0};
-    for (const uint32_t i : mesh.triangles[z]) {
-      const Vec3f& p = mesh.vertices[i];
-      centroid = centroid + Vec3d{p.x, p.y, p.z} * (1.0 / 3.0);
-    }
+    for (const uint32_t i : mesh.triangles[z])
+      centroid = centroid + mesh.vertices[i].ToDouble() * (1.0 / 3.0);
     const auto px = c.Project(centroid);
     if (!px) continue;
     const int tx = std::clamp(int(std::floor((*px)[0] * t / c.width)), 0, t - 1);
@@ -57,15 +56,9 @@ std::vector<double> TileSizes(const Mesh& mesh, const Camera& c, const ViewHits&
   return hits;
 }
 
-// A uniform number in [0, 1) that depends on the view alone (SplitMix64 of its index): the tile
-// drawn for a view is the same in every run of the same views.
-double UniformFor(size_t view) {
-  uint64_t x = uint64_t(view) + 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  x ^= x >> 31;
-  return double(x >> 11) * 0x1.0p-53;
-}
+// A uniform number in [0, 1) that depends on the view alone (the first of SplitMix64 seeded
+// with its index): the tile drawn for a view is the same in every run of the same views.
+double UniformFor(size_t view) { return SplitMix{uint64_t(view)}.Uniform(); }
 
 }  // namespace
 

@@ -148,10 +148,11 @@ ChannelResult ComputeChannel(const std::vector<Camera>& cameras, size_t num_tria
   result.polygonal = accumulator.Finish();
   // The rows to keep (ChannelOptions::keep_rows), in a store of their own: from the sparse store
   // now, or as pass 2 renders them again where it overflowed (keep_view marks them).
-  auto kept = std::make_shared<SparseChannelStore>(std::numeric_limits<size_t>::max());
+  std::shared_ptr<SparseChannelStore> kept;
   std::vector<uint8_t> keep_view;
   std::mutex kept_mutex;
   if (options.keep_rows) {
+    kept = std::make_shared<SparseChannelStore>(std::numeric_limits<size_t>::max());
     keep_view.assign(cameras.size(), 0);
     for (const size_t v : options.keep_rows(result.polygonal)) {
       if (v >= cameras.size() || keep_view[v]) continue;
